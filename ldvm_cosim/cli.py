@@ -1,0 +1,43 @@
+"""The ``ldvm-cosim`` command line: one subcommand per main job (see ``ldvm_cosim.commands``)."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+# One module per subcommand; each exposes register(subparsers).
+COMMAND_MODULES = (
+    "ldvm_cosim.commands.run",
+)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from . import __version__
+
+    parser = argparse.ArgumentParser(
+        prog="ldvm-cosim",
+        description="LDVM unsteady aerofoil aerodynamics with a trailing-edge flap, as a co-simulation component.",
+    )
+    parser.add_argument("--version", action="version", version=f"ldvm-cosim {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name in COMMAND_MODULES:
+        importlib.import_module(name).register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 2
+    try:
+        return int(args.func(args) or 0)
+    except (ValueError, FileNotFoundError) as exc:  # bad input: a clear message, no traceback
+        print(f"ldvm-cosim {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

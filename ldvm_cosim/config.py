@@ -1,0 +1,228 @@
+"""Configuration of the aerofoil solver: geometry, discretisation, numerical scheme, limits.
+
+Units: lengths in the unit of ``chord``, speeds in the unit of ``u_ref``, time in the matching unit
+(non-dimensional by default: chord 1, u_ref 1, rho 1, so time is in c/U).  ``pivot`` and ``hinge`` are
+fractions of the chord measured from the leading edge.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field, fields, replace
+
+__all__ = ["Scheme", "SolverConfig", "WakeManagement", "CONVERGED", "CLASSIC"]
+
+
+@dataclass(frozen=True)
+class Scheme:
+    """The numerical choices that distinguish the classic LDVM from the convergent default.
+
+    Every knob is a choice of SPEC §3 or of the solver issue's "known trap"; the validation report
+    switches them one at a time to show each one's effect.
+
+    * ``tev_first_offset`` — first TEV placed this many U·dt behind the trailing edge.
+    * ``tev_fraction`` — later TEVs placed this fraction of the way from the TE to the previous TEV.
+    * ``plate_core_tev`` / ``plate_core_lev`` — Vatistas core radius (fraction of chord) of a TEV / an
+      LEV when it induces velocity on the plate (0 = point vortex).
+    * ``rate_order`` — 1: backward Euler for dA_n/dt; 2: second-order backward difference (BDF2).
+    * ``cm_a1_coeff`` — coefficient of dA1/dt in the closed-form moment (11/64 from the pressure
+      integral; the classic codes print 3/16).
+    * ``split_at_hinge`` — integrate piecewise, split at the hinge (True), or by the trapezoid rule on
+      the chord nodes across the slope jump (False, classic).
+    * ``convection`` — "ab2" (second-order Adams–Bashforth) or "euler" (classic forward Euler).
+    * ``lev_pressure_correction`` — include in the unsteady pressure the circulation that the
+      leading-edge shear layer carries away (see ``ldvm_cosim.loads``).
+    * ``pressure_loads`` — loads from the pressure integral (True) or from the flat-plate closed forms
+      (False, classic; only meaningful for a rigid flat plate).
+    """
+
+    name: str = "converged"
+    tev_first_offset: float = 0.30
+    tev_fraction: float = 0.2324
+    plate_core_tev: float = 0.0
+    plate_core_lev: float = 0.02
+    rate_order: int = 2
+    cm_a1_coeff: float = 11.0 / 64.0
+    split_at_hinge: bool = True
+    convection: str = "ab2"
+    lev_pressure_correction: bool = True
+    pressure_loads: bool = True
+
+    def validate(self) -> None:
+        if not (self.tev_first_offset > 0 and math.isfinite(self.tev_first_offset)):
+            raise ValueError(f"Scheme.tev_first_offset = {self.tev_first_offset!r}: must be > 0")
+        if not (0 < self.tev_fraction < 1):
+            raise ValueError(f"Scheme.tev_fraction = {self.tev_fraction!r}: must lie in (0, 1)")
+        for name in ("plate_core_tev", "plate_core_lev"):
+            v = getattr(self, name)
+            if not (v >= 0 and math.isfinite(v)):
+                raise ValueError(f"Scheme.{name} = {v!r}: must be >= 0 (fraction of chord)")
+        if self.rate_order not in (1, 2):
+            raise ValueError(f"Scheme.rate_order = {self.rate_order!r}: must be 1 or 2")
+        if self.convection not in ("ab2", "euler"):
+            raise ValueError(f"Scheme.convection = {self.convection!r}: must be 'ab2' or 'euler'")
+
+
+CONVERGED = Scheme()
+CLASSIC = Scheme(
+    name="classic",
+    tev_first_offset=0.5,
+    tev_fraction=1.0 / 3.0,
+    plate_core_tev=0.02,
+    plate_core_lev=0.02,
+    rate_order=1,
+    cm_a1_coeff=3.0 / 16.0,
+    split_at_hinge=False,
+    convection="euler",
+    lev_pressure_correction=False,
+    pressure_loads=False,
+)
+_SCHEMES = {"converged": CONVERGED, "classic": CLASSIC}
+
+
+@dataclass(frozen=True)
+class WakeManagement:
+    """Far-wake management for long runs (off by default: it changes results).
+
+    * ``remove_beyond`` — free vortices farther than this [chords] downstream of the trailing edge
+      are removed; their circulation is kept in the Kelvin balance (``None``: never remove).
+    * ``merge_beyond`` — free vortices farther than this [chords] downstream of the TE may be merged
+      with a neighbour of the same kind and sign (``None``: never merge).
+    * ``merge_tolerance`` — Spalart's criterion constant: two vortices merge when
+      |Γ1 Γ2| / |Γ1 + Γ2| · |r1 − r2| / (d0 + |r_mid − r_TE|)^e < tol · U c (see ``ldvm_cosim.wake``).
+    """
+
+    remove_beyond: float | None = None
+    merge_beyond: float | None = None
+    merge_tolerance: float = 1e-4
+
+    @property
+    def active(self) -> bool:
+        return self.remove_beyond is not None or self.merge_beyond is not None
+
+    def validate(self) -> None:
+        for name in ("remove_beyond", "merge_beyond"):
+            v = getattr(self, name)
+            if v is not None and not (math.isfinite(v) and v > 0):
+                raise ValueError(f"WakeManagement.{name} = {v!r}: must be a positive distance in chords or None")
+        if not (math.isfinite(self.merge_tolerance) and self.merge_tolerance > 0):
+            raise ValueError(f"WakeManagement.merge_tolerance = {self.merge_tolerance!r}: must be > 0")
+
+
+@dataclass(frozen=True)
+class SolverConfig:
+    """Everything that defines an aerofoil solver; immutable, hashable, serialisable.
+
+    * ``foil`` — "flat", a NACA 4-digit code ("NACA2412", "0012"), or a path to a coordinate file
+      (Selig or Lednicer format); only the camber line is used (thin-aerofoil theory).
+    * ``pivot`` — pitch axis, x_p/c; heave is applied here and Cm is taken about it.
+    * ``hinge`` — flap hinge x_b/c, or ``None`` (or 1.0) for a rigid foil.
+    * ``lesp_crit`` — critical leading-edge suction parameter; ``None``: never shed an LEV.
+    * ``dt`` — the solver's time step (time units); longer steps asked of ``step`` are sub-stepped.
+    * ``chord`` [length], ``u_ref`` [length/time], ``rho`` [mass/length³] — for dimensional loads.
+    * ``n_nodes`` — chord nodes N (cosine spacing); ``n_fourier`` — Fourier terms A_1..A_M (M).
+    * ``core_radius`` — Vatistas core radius for vortex–vortex induction, fraction of chord.
+    * ``scheme`` — "converged" (default), "classic", or a :class:`Scheme`.
+    * ``wake`` — :class:`WakeManagement` (off by default).
+    * ``alpha_limit`` / ``beta_limit`` — largest |α| / |β| accepted [rad] (80° / 60°).
+    """
+
+    foil: str = "flat"
+    pivot: float = 0.25
+    hinge: float | None = None
+    lesp_crit: float | None = None
+    dt: float = 0.015
+    chord: float = 1.0
+    u_ref: float = 1.0
+    rho: float = 1.0
+    n_nodes: int = 70
+    n_fourier: int = 35
+    core_radius: float = 0.02
+    scheme: Scheme | str = "converged"
+    wake: WakeManagement = field(default_factory=WakeManagement)
+    alpha_limit: float = math.radians(80.0)
+    beta_limit: float = math.radians(60.0)
+
+    def __post_init__(self):
+        if isinstance(self.scheme, str):
+            if self.scheme not in _SCHEMES:
+                raise ValueError(f"SolverConfig.scheme = {self.scheme!r}: must be one of {sorted(_SCHEMES)} or a Scheme")
+            object.__setattr__(self, "scheme", _SCHEMES[self.scheme])
+        if isinstance(self.wake, dict):
+            object.__setattr__(self, "wake", WakeManagement(**self.wake))
+        if self.hinge is not None and float(self.hinge) == 1.0:
+            object.__setattr__(self, "hinge", None)
+        self.validate()
+
+    # -- validation -------------------------------------------------------------------------------
+    def validate(self) -> None:
+        """Raise ``ValueError`` naming the field, the value and the reason for any bad setting."""
+
+        def real(name, lo=None, hi=None, lo_open=False, hi_open=False):
+            v = getattr(self, name)
+            try:
+                x = float(v)
+            except (TypeError, ValueError):
+                raise ValueError(f"SolverConfig.{name} = {v!r}: not a real number") from None
+            if not math.isfinite(x):
+                raise ValueError(f"SolverConfig.{name} = {v!r}: must be finite")
+            if lo is not None and (x <= lo if lo_open else x < lo):
+                raise ValueError(f"SolverConfig.{name} = {v!r}: must be {'>' if lo_open else '>='} {lo}")
+            if hi is not None and (x >= hi if hi_open else x > hi):
+                raise ValueError(f"SolverConfig.{name} = {v!r}: must be {'<' if hi_open else '<='} {hi}")
+
+        if not isinstance(self.foil, str) or not self.foil.strip():
+            raise ValueError(f"SolverConfig.foil = {self.foil!r}: give 'flat', a NACA 4-digit code or a file path")
+        real("pivot", -1.0, 2.0)
+        if self.hinge is not None:
+            real("hinge", 0.0, 1.0, lo_open=True, hi_open=True)
+        if self.lesp_crit is not None:
+            real("lesp_crit", 0.0, lo_open=True)
+        real("dt", 0.0, lo_open=True)
+        real("chord", 0.0, lo_open=True)
+        real("u_ref", 0.0, lo_open=True)
+        real("rho", 0.0, lo_open=True)
+        real("core_radius", 0.0)
+        real("alpha_limit", 0.0, math.pi / 2, lo_open=True)
+        real("beta_limit", 0.0, math.pi / 2, lo_open=True, hi_open=True)
+        if not isinstance(self.n_nodes, int) or self.n_nodes < 8:
+            raise ValueError(f"SolverConfig.n_nodes = {self.n_nodes!r}: must be an integer >= 8")
+        if not isinstance(self.n_fourier, int) or not (3 <= self.n_fourier < self.n_nodes):
+            raise ValueError(
+                f"SolverConfig.n_fourier = {self.n_fourier!r}: must be an integer with 3 <= M < n_nodes ({self.n_nodes})"
+            )
+        if not isinstance(self.scheme, Scheme):
+            raise ValueError(f"SolverConfig.scheme = {self.scheme!r}: must be a Scheme or a scheme name")
+        self.scheme.validate()
+        if not isinstance(self.wake, WakeManagement):
+            raise ValueError(f"SolverConfig.wake = {self.wake!r}: must be a WakeManagement")
+        self.wake.validate()
+
+    # -- conveniences -----------------------------------------------------------------------------
+    @property
+    def has_flap(self) -> bool:
+        return self.hinge is not None
+
+    @property
+    def q_ref(self) -> float:
+        """Dynamic pressure ½ρU² of the reference speed."""
+        return 0.5 * self.rho * self.u_ref**2
+
+    def replace(self, **changes) -> "SolverConfig":
+        return replace(self, **changes)
+
+    def as_dict(self) -> dict:
+        """Plain-data form (JSON-serialisable) of the whole configuration."""
+        d = {f.name: getattr(self, f.name) for f in fields(self)}
+        d["scheme"] = asdict(self.scheme)
+        d["wake"] = asdict(self.wake)
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "SolverConfig":
+        d = dict(d)
+        if isinstance(d.get("scheme"), dict):
+            d["scheme"] = Scheme(**d["scheme"])
+        if isinstance(d.get("wake"), dict):
+            d["wake"] = WakeManagement(**d["wake"])
+        return cls(**d)

@@ -1,0 +1,101 @@
+"""Filling the protobuf messages from the solver: one reusable ``Step`` message, fresh snapshots.
+
+Kept free of any file handling so that the recorder and the live viewer share it.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .schema import STEP_FIELDS, STEP_TYPE, WAKE_TYPE, message_classes
+
+__all__ = ["StepFiller", "snapshot_message", "flap_line", "INPUT_FIELDS", "LOAD_FIELDS"]
+
+INPUT_FIELDS = ("alpha", "alpha_dot", "h", "h_dot", "beta", "beta_dot")
+# Step fields that come from Loads under the same name (everything but the bookkeeping ones).
+_NOT_FROM_LOADS = {"step", "t", "dt", "u", "u_is_reference", *INPUT_FIELDS}
+LOAD_FIELDS = tuple(name for name, *_ in STEP_FIELDS if name not in _NOT_FROM_LOADS)
+_FIELD_TYPE = {name: ftype for name, _, ftype, _, _ in STEP_FIELDS}
+
+
+class StepFiller:
+    """Fills one pre-built ``Step`` message per call and returns its serialised bytes.
+
+    The message object and the per-field converters are built once, so a step costs a few dozen
+    attribute assignments and one ``SerializeToString`` (no dicts, no dataclass conversion).
+    """
+
+    def __init__(self, u_ref: float):
+        self.u_ref = float(u_ref)
+        self.message = message_classes()[STEP_TYPE]()
+        conv = {"double": float, "uint32": int, "uint64": int, "bool": bool}
+        self._loads = tuple((name, conv[_FIELD_TYPE[name]]) for name in LOAD_FIELDS)
+
+    def fill(self, state, dt: float, loads):
+        """Set every field from the body ``state`` (end of step), ``dt`` and the solver's ``loads``."""
+        m = self.message
+        m.step = int(loads.step)
+        m.t = float(loads.time)
+        m.dt = float(dt)
+        m.alpha = float(state.alpha)
+        m.alpha_dot = float(state.alpha_dot)
+        m.h = float(state.h)
+        m.h_dot = float(state.h_dot)
+        m.beta = float(state.beta)
+        m.beta_dot = float(state.beta_dot)
+        if state.u is None:
+            m.u = self.u_ref
+            m.u_is_reference = True
+        else:
+            m.u = float(state.u)
+            m.u_is_reference = False
+        for name, cast in self._loads:
+            setattr(m, name, cast(getattr(loads, name)))
+        return m
+
+
+def flap_line(cx: np.ndarray, cz: np.ndarray, hinge) -> tuple[np.ndarray, np.ndarray]:
+    """The flap as a line strip: the hinge point, then the camber nodes aft of it (LE first input).
+
+    A node is aft of the hinge when it is farther from the leading edge than the hinge is; this is
+    exact for a deflected flap on any mildly cambered foil (flap rotation keeps the distance order
+    for |beta| < 90 deg) and needs no knowledge of the solver's node layout.
+    """
+    if hinge is None or cx.size == 0:
+        return np.empty(0), np.empty(0)
+    hx, hz = float(hinge[0]), float(hinge[1])
+    d_hinge = math.hypot(hx - cx[0], hz - cz[0])
+    aft = np.hypot(cx - cx[0], cz - cz[0]) > d_hinge
+    return np.concatenate([[hx], cx[aft]]), np.concatenate([[hz], cz[aft]])
+
+
+def snapshot_message(solver):
+    """A ``WakeSnapshot`` message of the solver's current wake and deformed camber line."""
+    wake = solver.wake
+    t = float(solver.time)
+    birth = np.asarray(wake.birth, dtype=np.float64)
+    cx, cz = solver.camber_line()
+    cx = np.asarray(cx, dtype=np.float64)
+    cz = np.asarray(cz, dtype=np.float64)
+    hinge = solver.hinge_point()
+    fx, fz = flap_line(cx, cz, hinge)
+    msg = message_classes()[WAKE_TYPE](
+        step=int(solver.step_count),
+        t=t,
+        x=np.asarray(wake.x, dtype=np.float64).tolist(),
+        z=np.asarray(wake.z, dtype=np.float64).tolist(),
+        gamma=np.asarray(wake.gamma, dtype=np.float64).tolist(),
+        kind=np.asarray(wake.kind, dtype=np.int64).tolist(),
+        age=(t - birth).tolist(),
+        birth=birth.tolist(),
+        camber_x=cx.tolist(),
+        camber_z=cz.tolist(),
+        has_hinge=hinge is not None,
+        hinge_x=float(hinge[0]) if hinge is not None else 0.0,
+        hinge_z=float(hinge[1]) if hinge is not None else 0.0,
+        flap_x=fx.tolist(),
+        flap_z=fz.tolist(),
+    )
+    return msg

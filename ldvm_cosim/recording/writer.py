@@ -1,0 +1,250 @@
+"""The recorder: wraps an ``AeroSolver`` and writes one MCAP file per run.
+
+::
+
+    with Recorder(solver, "run.mcap", snapshot_every=10, case_file="case.toml") as rec:
+        for state in motion:
+            loads = rec.step(state, dt)      # exactly solver.step(state, dt), plus one Step message
+        rec.snapshot()                       # a wake snapshot on demand
+
+File layout (see ``recordings/README.md``): the header; metadata records ``ldvm_cosim``, ``config``
+(and ``run``); the case file as an attachment; then zstd-compressed chunks holding the ``/step``
+messages and the ``/wake`` snapshots. The chunk in progress is closed and written out after every
+snapshot, so a killed run loses only the steps after its last snapshot; ``recover`` rebuilds the
+index of such a file. Log time = simulation time in ns, and nothing depends on the wall clock, so
+the same run gives the same bytes.
+
+Errors: a step the solver refuses (``ValueError``) writes nothing and leaves the file valid. Leaving
+the ``with`` block by an exception still finishes the file (final snapshot, index, footer).
+"""
+
+from __future__ import annotations
+
+import os
+import warnings
+from pathlib import Path
+
+from mcap.well_known import MessageEncoding, SchemaEncoding
+from mcap.writer import CompressionType, Writer
+
+from . import metadata as md
+from .messages import StepFiller, snapshot_message
+from .schema import PACKAGE, STEP_TYPE, WAKE_TYPE, file_descriptor_set_bytes
+
+__all__ = ["Recorder"]
+
+_COMPRESSION = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4, "none": CompressionType.NONE}
+_MEDIA_TYPES = {".toml": "application/toml", ".json": "application/json", ".yaml": "application/yaml",
+                ".yml": "application/yaml", ".txt": "text/plain", ".csv": "text/csv"}
+
+
+def _library_string() -> str:
+    from mcap import __version__ as mcap_version  # noqa: F401  (mcap exposes it since 1.0)
+
+    from .. import __version__
+
+    return f"ldvm-cosim/{__version__} mcap-python/{mcap_version}"
+
+
+class Recorder:
+    """Record every step of ``solver`` and periodic wake snapshots to the MCAP file ``path``.
+
+    Parameters
+    ----------
+    solver:
+        An ``AeroSolver`` (anything with ``step``, ``time``, ``step_count``, ``config``, ``wake``,
+        ``camber_line()`` and ``hinge_point()``). It is used, never modified, by the recorder.
+    path:
+        The ``.mcap`` file to write (replaced if it exists; parent folders are created).
+    snapshot_every:
+        Take a wake snapshot whenever the solver's step count passes a multiple of this (K steps);
+        ``0`` or ``None``: only on demand (:meth:`snapshot`) and at the end.
+    case_file:
+        Optional path of the case file (e.g. TOML) to store as an MCAP attachment, byte for byte.
+    metadata:
+        Optional extra ``{key: value}`` stored as the ``run`` metadata record (values as strings,
+        non-strings as JSON). Keep it deterministic (no dates) if you want identical files.
+    final_snapshot:
+        Take a snapshot of the final state when closing (unless the last step already has one).
+    compression:
+        "zstd" (default), "lz4" or "none"; ``chunk_size`` [bytes] closes a chunk early if it grows
+        beyond this between two snapshots.
+    listeners:
+        Objects with ``on_step(step_message)`` and ``on_snapshot(wake_message)`` (e.g. the live Rerun
+        viewer of :mod:`ldvm_cosim.recording.live`); called after each write. A listener that raises
+        is warned about and dropped; it never breaks the recording.
+    """
+
+    def __init__(
+        self,
+        solver,
+        path,
+        snapshot_every: int | None = 10,
+        *,
+        case_file=None,
+        metadata: dict | None = None,
+        final_snapshot: bool = True,
+        compression: str = "zstd",
+        chunk_size: int = 4 * 1024 * 1024,
+        listeners=(),
+    ):
+        if snapshot_every is not None and (int(snapshot_every) != snapshot_every or snapshot_every < 0):
+            raise ValueError(f"snapshot_every = {snapshot_every!r}: must be a non-negative integer or None")
+        if compression not in _COMPRESSION:
+            raise ValueError(f"compression = {compression!r}: must be one of {sorted(_COMPRESSION)}")
+        self.solver = solver
+        self.path = Path(path)
+        self.snapshot_every = int(snapshot_every or 0)
+        self.final_snapshot = bool(final_snapshot)
+        self._listeners = list(listeners)
+        self._filler = StepFiller(solver.config.u_ref)
+        self._last_snapshot_step: int | None = None
+        self._next_snapshot_at = self._first_boundary(int(solver.step_count))
+        self.n_steps = 0          # Step messages written
+        self.n_snapshots = 0      # WakeSnapshot messages written
+        self._closed = False
+        case = None
+        if case_file is not None:
+            case_path = Path(case_file)
+            case = (case_path.name, _MEDIA_TYPES.get(case_path.suffix.lower(), "application/octet-stream"),
+                    case_path.read_bytes())
+
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._file = open(self.path, "wb")
+        try:
+            self._writer = Writer(self._file, chunk_size=int(chunk_size), compression=_COMPRESSION[compression])
+            self._writer.start(profile="", library=_library_string())
+            self._write_header_records(case, metadata)
+        except BaseException:
+            self._file.close()
+            raise
+
+    # -- set-up -----------------------------------------------------------------------------------
+    def _first_boundary(self, step_count: int) -> int | None:
+        if not self.snapshot_every:
+            return None
+        return (step_count // self.snapshot_every + 1) * self.snapshot_every
+
+    def _write_header_records(self, case, extra) -> None:
+        from .. import __version__
+
+        w = self._writer
+        w.add_metadata(md.SOFTWARE_RECORD, md.software_metadata(__version__, PACKAGE, self.snapshot_every))
+        w.add_metadata(md.CONFIG_RECORD, md.config_metadata(self.solver.config))
+        run = md.run_metadata(extra)
+        if run:
+            w.add_metadata(md.RUN_RECORD, run)
+        if case is not None:
+            name, media_type, data = case
+            w.add_attachment(create_time=0, log_time=0, name=name, media_type=media_type, data=data)
+        fds = file_descriptor_set_bytes()
+        step_schema = w.register_schema(STEP_TYPE, SchemaEncoding.Protobuf, fds)
+        wake_schema = w.register_schema(WAKE_TYPE, SchemaEncoding.Protobuf, fds)
+        self._step_channel = w.register_channel(md.STEP_TOPIC, MessageEncoding.Protobuf, step_schema)
+        self._wake_channel = w.register_channel(md.WAKE_TOPIC, MessageEncoding.Protobuf, wake_schema)
+
+    # -- the step ---------------------------------------------------------------------------------
+    def step(self, state, dt: float):
+        """``solver.step(state, dt)``, then one ``/step`` message (and a snapshot when due).
+
+        Returns the solver's ``Loads`` unchanged. If the solver raises, nothing is written.
+        """
+        self._check_open()
+        loads = self.solver.step(state, dt)
+        msg = self._filler.fill(state, dt, loads)
+        log_time = md.time_to_ns(msg.t)
+        self._writer.add_message(self._step_channel, log_time, msg.SerializeToString(), log_time,
+                                 sequence=msg.step & 0xFFFFFFFF)
+        self.n_steps += 1
+        self._notify("on_step", msg)
+        nxt = self._next_snapshot_at
+        if nxt is not None and self.solver.step_count >= nxt:
+            self.snapshot()
+        return loads
+
+    def snapshot(self) -> int:
+        """Write a ``/wake`` snapshot of the current state now and flush; returns its step index.
+
+        A second call at the same step writes nothing more.
+        """
+        self._check_open()
+        step = int(self.solver.step_count)
+        if self._last_snapshot_step == step:
+            return step
+        msg = snapshot_message(self.solver)
+        log_time = md.time_to_ns(msg.t)
+        self._writer.add_message(self._wake_channel, log_time, msg.SerializeToString(), log_time,
+                                 sequence=step & 0xFFFFFFFF)
+        self._last_snapshot_step = step
+        self._next_snapshot_at = self._first_boundary(step)
+        self.n_snapshots += 1
+        self.flush()
+        self._notify("on_snapshot", msg)
+        return step
+
+    def flush(self) -> None:
+        """Close the chunk in progress and push everything written so far to the OS."""
+        w = self._writer
+        if hasattr(w, "flush"):
+            w.flush()
+        else:  # mcap < 1.2 has no public flush: close the chunk the same way finish() does
+            w._Writer__finalize_chunk()  # noqa: SLF001
+            self._file.flush()
+
+    # -- pass-throughs ----------------------------------------------------------------------------
+    @property
+    def time(self) -> float:
+        return self.solver.time
+
+    @property
+    def step_count(self) -> int:
+        return self.solver.step_count
+
+    @property
+    def closed(self) -> bool:
+        return self._closed
+
+    # -- closing ----------------------------------------------------------------------------------
+    def close(self) -> None:
+        """Final snapshot (if asked and not already taken), then the index and footer. Idempotent."""
+        if self._closed:
+            return
+        try:
+            if self.final_snapshot and self.n_steps and self._last_snapshot_step != self.solver.step_count:
+                try:
+                    self.snapshot()
+                except Exception as exc:  # never lose the file for want of a last snapshot
+                    warnings.warn(f"Recorder: final snapshot failed ({exc!r}); closing without it", stacklevel=2)
+            self._writer.finish()
+        finally:
+            self._closed = True
+            self._file.close()
+        for listener in self._listeners:
+            close = getattr(listener, "on_close", None)
+            if close is not None:
+                try:
+                    close()
+                except Exception as exc:  # pragma: no cover - listener's own problem
+                    warnings.warn(f"Recorder: listener {listener!r} failed on close: {exc!r}", stacklevel=2)
+
+    def __enter__(self) -> "Recorder":
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        self.close()
+
+    def _check_open(self) -> None:
+        if self._closed:
+            raise RuntimeError(f"Recorder for {os.fspath(self.path)!r} is closed")
+
+    def _notify(self, method: str, msg) -> None:
+        for listener in list(self._listeners):
+            try:
+                getattr(listener, method)(msg)
+            except Exception as exc:
+                warnings.warn(f"Recorder: listener {listener!r} failed in {method} ({exc!r}); dropped", stacklevel=3)
+                self._listeners.remove(listener)
+
+    def __repr__(self) -> str:
+        state = "closed" if self._closed else "open"
+        return f"Recorder({os.fspath(self.path)!r}, {self.n_steps} steps, {self.n_snapshots} snapshots, {state})"
