@@ -50,6 +50,7 @@ class LoadCoefficients:
 def _resolve(cn, cs, cxp, cm, ch, alpha) -> LoadCoefficients:
     ca, sa = math.cos(alpha), math.sin(alpha)
     cx = cs + cxp
+    cn, cx, cxp, cs, cm, ch = (float(v) for v in (cn, cx, cxp, cs, cm, ch))
     return LoadCoefficients(cn, cs, cxp, cn * ca + cx * sa, cn * sa - cx * ca, cm, ch)
 
 

@@ -209,6 +209,25 @@ class AeroSolver:
                           float(s["gamma_le"]), float(s["gamma_le_prev"]), float(s["gamma_le_prev2"]),
                           float(s["gamma_removed"]), bool(s["lev_active"]), wake)
 
+    def _kinematic_downwash(self, body: BodyState, u_fwd: float):
+        """Camber η, slope ∂η/∂x and the motion's part of W at the quadrature points (SPEC §3):
+        W_kin = −U sin α + ḣ cos α − α̇ (x − x_p) + ∂η/∂t + ∂η/∂x (U cos α + ḣ sin α − α̇ η)."""
+        c, g = self.config.chord, self.grid
+        ca, sa = math.cos(body.alpha), math.sin(body.alpha)
+        eta_d, slope_d, rate_d = self.deformation.shape(g.xc_q, body)
+        eta = self._eta_af_q + c * eta_d
+        eta_x = self._slope_af_q + slope_d
+        w_kin = (-u_fwd * sa + body.h_dot * ca - body.alpha_dot * self._x_rel_q + c * rate_d
+                 + eta_x * (u_fwd * ca + body.h_dot * sa - body.alpha_dot * eta))
+        return eta, eta_x, w_kin
+
+    def quasi_steady(self, body: BodyState) -> np.ndarray:
+        """A_0…A_M of the body's motion alone, without free vortices: thin-aerofoil theory of the
+        current camber line (e.g. a steady flap: A_0 = α + β(1 − θ_h/π) to first order)."""
+        body.validate(self.config.alpha_limit, self.config.beta_limit)
+        u = body.u if body.u is not None else self.config.u_ref
+        return self.grid.project @ self._kinematic_downwash(body, u)[2] / self.config.u_ref
+
     # ------------------------------------------------------------------ the step
     def step(self, body: BodyState, dt: float) -> Loads:
         """Advance by ``dt`` to the body state ``body`` (at the end of the step); see the contract above."""
@@ -257,10 +276,7 @@ class AeroSolver:
         eta_d_n, _, _ = self.deformation.shape(g.xc, body)
         eta_n = self._eta_af_nodes + c * eta_d_n
         xn, zn = to_inertial(self._x_rel_nodes, eta_n, alpha, x_piv, body.h)
-        eta_d_q, slope_d_q, rate_d_q = self.deformation.shape(g.xc_q, body)
-        eta_q = self._eta_af_q + c * eta_d_q
-        etax_q = self._slope_af_q + slope_d_q
-        etat_q = c * rate_d_q
+        eta_q, etax_q, w_kin = self._kinematic_downwash(body, uf1)
 
         # the existing wake's velocity at the nodes (body axes)
         wake = st.wake
@@ -269,8 +285,6 @@ class AeroSolver:
         u_n, w_n = to_body(ux, uz, alpha)
 
         # Fourier coefficients of the body motion and the existing wake
-        w_kin = (-uf1 * sa + body.h_dot * ca - ad * self._x_rel_q + etat_q
-                 + etax_q * (uf1 * ca + hd * sa - ad * eta_q))
         a_base = (g.project @ (w_kin + etax_q * (g.interp @ u_n)) - g.project_nodes @ w_n) / U
 
         def unit_influence(px, pz, kind):

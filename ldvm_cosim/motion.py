@@ -1,0 +1,291 @@
+"""Prescribed motions: functions of time that give the body state (values and rates).
+
+A motion is any callable ``motion(t) -> BodyState``; they all drive the same ``AeroSolver.step``.
+Angles in radians, heave in the solver's length unit (chords by default), time in its time unit.
+
+* :class:`Constant` — a fixed state (e.g. an impulsive start).
+* :class:`Harmonic` — mean + amplitude·cos(ωt + phase) for each of α, h, β (the Theodorsen form
+  Re[x₀ e^{iωt}]; a sine is a phase of −π/2).
+* :class:`Eldredge` — the smoothed pitch ramp–hold–return of Eldredge et al. (2009).
+* :class:`Tabulated` — time histories from a CSV file (cubic spline; rates from the spline unless
+  given).
+* :func:`anderson` — the heave–pitch kinematics of Anderson et al. (1998) from (h0/c, α0, ψ, St),
+  under either reading of α0.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from .state import BodyState
+
+__all__ = ["Motion", "Constant", "Harmonic", "Eldredge", "Tabulated", "anderson", "AndersonKinematics",
+           "READINGS", "motion_from_dict"]
+
+
+class Motion:
+    """Interface: ``motion(t) -> BodyState``. ``period`` is the period for periodic motions (else None)."""
+
+    period: float | None = None
+
+    def __call__(self, t: float) -> BodyState:  # pragma: no cover - interface
+        raise NotImplementedError
+
+
+@dataclass(frozen=True)
+class Constant(Motion):
+    alpha: float = 0.0
+    h: float = 0.0
+    beta: float = 0.0
+
+    def __call__(self, t):
+        return BodyState(alpha=self.alpha, h=self.h, beta=self.beta)
+
+
+@dataclass(frozen=True)
+class Harmonic(Motion):
+    """x(t) = mean + amp·cos(ω t + phase) for x in (α, h, β); ω [rad/time unit].
+
+    Build from the reduced frequency with ``Harmonic.from_k(k, chord, u_ref, ...)`` (k = ωc/2U).
+    """
+
+    omega: float
+    alpha_mean: float = 0.0
+    alpha_amp: float = 0.0
+    alpha_phase: float = 0.0
+    h_mean: float = 0.0
+    h_amp: float = 0.0
+    h_phase: float = 0.0
+    beta_mean: float = 0.0
+    beta_amp: float = 0.0
+    beta_phase: float = 0.0
+
+    def __post_init__(self):
+        if not (math.isfinite(self.omega) and self.omega > 0):
+            raise ValueError(f"Harmonic.omega = {self.omega!r}: must be finite and > 0")
+
+    @classmethod
+    def from_k(cls, k: float, chord: float = 1.0, u_ref: float = 1.0, **kw) -> "Harmonic":
+        if not (math.isfinite(k) and k > 0):
+            raise ValueError(f"Harmonic: reduced frequency k = {k!r}: must be finite and > 0")
+        return cls(omega=2.0 * k * u_ref / chord, **kw)
+
+    @property
+    def period(self) -> float:
+        return 2.0 * math.pi / self.omega
+
+    def reduced_frequency(self, chord: float = 1.0, u_ref: float = 1.0) -> float:
+        return self.omega * chord / (2.0 * u_ref)
+
+    def __call__(self, t):
+        w = self.omega
+
+        def part(mean, amp, ph):
+            x = w * t + ph
+            return mean + amp * math.cos(x), -amp * w * math.sin(x)
+
+        a, ad = part(self.alpha_mean, self.alpha_amp, self.alpha_phase)
+        h, hd = part(self.h_mean, self.h_amp, self.h_phase)
+        b, bd = part(self.beta_mean, self.beta_amp, self.beta_phase)
+        return BodyState(a, ad, h, hd, b, bd)
+
+
+def _logcosh(x):
+    ax = abs(x)
+    return ax + math.log1p(math.exp(-2.0 * ax)) - math.log(2.0)
+
+
+@dataclass(frozen=True)
+class Eldredge(Motion):
+    """Pitch ramp–hold–return (Eldredge, Wang & Ol 2009): α = α_max G(t)/max G, with
+    G = ln[cosh(s(t−t1)) cosh(s(t−t4)) / (cosh(s(t−t2)) cosh(s(t−t3)))], s = a·U/c.
+    Ramp up between t1 and t2, hold to t3, return by t4; ``a`` sets the smoothing (≈ 11)."""
+
+    amplitude: float
+    t1: float = 1.0
+    t2: float = 3.0
+    t3: float = 4.0
+    t4: float = 6.0
+    a: float = 11.0
+    chord: float = 1.0
+    u_ref: float = 1.0
+
+    def __post_init__(self):
+        if not (self.t1 < self.t2 <= self.t3 < self.t4):
+            raise ValueError(f"Eldredge: need t1 < t2 <= t3 < t4, got {self.t1}, {self.t2}, {self.t3}, {self.t4}")
+        if not self.a > 0:
+            raise ValueError(f"Eldredge.a = {self.a!r}: must be > 0")
+        ts = np.linspace(self.t1, self.t4, 2001)
+        object.__setattr__(self, "_gmax", max(self._g(t) for t in ts))
+
+    def _g(self, t):
+        s = self.a * self.u_ref / self.chord
+        return (_logcosh(s * (t - self.t1)) + _logcosh(s * (t - self.t4))
+                - _logcosh(s * (t - self.t2)) - _logcosh(s * (t - self.t3)))
+
+    def __call__(self, t):
+        s = self.a * self.u_ref / self.chord
+        dg = s * (math.tanh(s * (t - self.t1)) + math.tanh(s * (t - self.t4))
+                  - math.tanh(s * (t - self.t2)) - math.tanh(s * (t - self.t3)))
+        k = self.amplitude / self._gmax
+        return BodyState(alpha=k * self._g(t), alpha_dot=k * dg)
+
+
+class Tabulated(Motion):
+    """Time histories from arrays or a CSV file with a header row.
+
+    Columns: ``t`` (or ``time``) and any of ``alpha, h, beta`` (radians / length) or
+    ``alpha_deg, beta_deg`` (degrees); rates ``alpha_dot, h_dot, beta_dot`` (or ``*_deg`` rates
+    ``alpha_dot_deg``) are used when given, otherwise taken from the cubic spline of the values.
+    Outside the table the first / last values are held (rates zero).
+    """
+
+    def __init__(self, t, alpha=None, h=None, beta=None, alpha_dot=None, h_dot=None, beta_dot=None):
+        t = np.asarray(t, dtype=float)
+        if t.ndim != 1 or t.size < 2 or not np.all(np.diff(t) > 0):
+            raise ValueError("Tabulated: the time column must hold at least two strictly increasing values")
+        self.t = t
+        self._parts = {}
+        for name, v, vd in (("alpha", alpha, alpha_dot), ("h", h, h_dot), ("beta", beta, beta_dot)):
+            v = np.zeros_like(t) if v is None else np.asarray(v, dtype=float)
+            if v.shape != t.shape or not np.all(np.isfinite(v)):
+                raise ValueError(f"Tabulated: column {name!r} must have {t.size} finite values")
+            spline = CubicSpline(t, v)
+            rate = spline.derivative() if vd is None else CubicSpline(t, np.asarray(vd, dtype=float))
+            self._parts[name] = (spline, rate)
+
+    @classmethod
+    def from_csv(cls, path: str | Path) -> "Tabulated":
+        path = Path(path)
+        if not path.is_file():
+            raise FileNotFoundError(f"motion table {str(path)!r}: no such file")
+        with path.open(newline="") as fh:
+            rows = list(csv.DictReader(fh))
+        if not rows:
+            raise ValueError(f"motion table {str(path)!r}: no data rows")
+        cols = {k.strip(): np.array([float(r[k]) for r in rows]) for k in rows[0] if k is not None}
+        tcol = cols.get("t", cols.get("time"))
+        if tcol is None:
+            raise ValueError(f"motion table {str(path)!r}: needs a 't' (or 'time') column; found {sorted(cols)}")
+        kw = {}
+        for name in ("alpha", "h", "beta", "alpha_dot", "h_dot", "beta_dot"):
+            if name in cols:
+                kw[name] = cols[name]
+            elif f"{name}_deg" in cols:
+                kw[name] = np.radians(cols[f"{name}_deg"])
+        return cls(tcol, **kw)
+
+    def __call__(self, t):
+        tt = min(max(t, self.t[0]), self.t[-1])
+        out = {}
+        for name, (s, d) in self._parts.items():
+            out[name] = float(s(tt))
+            out[name + "_dot"] = float(d(tt)) if self.t[0] <= t <= self.t[-1] else 0.0
+        return BodyState(**out)
+
+
+READINGS = {
+    "max_aoa": "α0 is the maximum angle of attack (Anderson et al. 1998, the paper's reading)",
+    "pitch_amplitude": "α0 is the pitch amplitude θ0 (the reading of the 2016 flap study)",
+}
+
+
+@dataclass(frozen=True)
+class AndersonKinematics:
+    """The resolved Anderson case: heave h0 [chords], pitch θ0 [rad], phase ψ [rad], ω [rad/time]."""
+
+    h0: float
+    theta0: float
+    psi: float
+    omega: float
+    strouhal: float
+    alpha0: float
+    reading: str
+
+    def motion(self, beta_amp: float = 0.0, beta_phase: float = 0.0, beta_mean: float = 0.0) -> Harmonic:
+        """h = h0 sin ωt, θ = θ0 sin(ωt + ψ); an optional flap β = β0 sin(ωt + φ) (φ relative to heave)."""
+        return Harmonic(omega=self.omega, h_amp=self.h0, h_phase=-math.pi / 2,
+                        alpha_amp=self.theta0, alpha_phase=self.psi - math.pi / 2,
+                        beta_mean=beta_mean, beta_amp=beta_amp, beta_phase=beta_phase - math.pi / 2)
+
+
+def anderson(h0: float, alpha0: float, psi: float, strouhal: float, reading: str = "max_aoa",
+             chord: float = 1.0, u_ref: float = 1.0) -> AndersonKinematics:
+    """Kinematics of Anderson et al. (1998) from h0/c, α0 [rad], ψ [rad] and St = 2 f h0 / U.
+
+    ``reading="max_aoa"``: α0 is the amplitude of the harmonic angle of attack
+    α(t) ≈ θ0 sin(ωt + ψ) − arctan(πSt) cos ωt, so θ0 = a cos φ − √(α0² − a² sin² φ), a = arctan(πSt),
+    φ = ψ − 90° (for ψ = 90°, θ0 = arctan(πSt) − α0; negative at low St).
+    ``reading="pitch_amplitude"``: θ0 = α0.
+    """
+    if reading not in READINGS:
+        raise ValueError(f"anderson: reading = {reading!r}: must be one of {sorted(READINGS)}")
+    for name, v in (("h0", h0), ("strouhal", strouhal)):
+        if not (math.isfinite(v) and v > 0):
+            raise ValueError(f"anderson: {name} = {v!r}: must be finite and > 0")
+    f = strouhal * u_ref / (2.0 * h0 * chord)
+    omega = 2.0 * math.pi * f
+    if reading == "pitch_amplitude":
+        theta0 = alpha0
+    else:
+        a = math.atan(math.pi * strouhal)
+        phi = psi - math.pi / 2
+        disc = alpha0**2 - (a * math.sin(phi)) ** 2
+        if disc < 0:
+            raise ValueError(
+                f"anderson: α0 = {math.degrees(alpha0):.2f}° is below a|sin φ| = {math.degrees(a * abs(math.sin(phi))):.2f}°: "
+                f"no pitch amplitude gives that maximum angle of attack at St = {strouhal}")
+        theta0 = a * math.cos(phi) - math.sqrt(disc)
+    return AndersonKinematics(h0 * chord, theta0, psi, omega, strouhal, alpha0, reading)
+
+
+def motion_from_dict(d: dict, chord: float = 1.0, u_ref: float = 1.0) -> Motion:
+    """Build a motion from a case-file table (angles in degrees where the key ends in ``_deg``)."""
+    d = dict(d)
+    kind = d.pop("kind", None)
+    if kind is None:
+        raise ValueError("motion: missing 'kind' (one of constant, harmonic, eldredge, tabulated, anderson)")
+
+    def ang(key, default=0.0):
+        if f"{key}_deg" in d:
+            return math.radians(float(d.pop(f"{key}_deg")))
+        return float(d.pop(key, default))
+
+    if kind == "constant":
+        m = Constant(alpha=ang("alpha"), h=float(d.pop("h", 0.0)), beta=ang("beta"))
+    elif kind == "harmonic":
+        if "k" in d:
+            omega = 2.0 * float(d.pop("k")) * u_ref / chord
+        elif "omega" in d:
+            omega = float(d.pop("omega"))
+        else:
+            raise ValueError("motion (harmonic): give 'k' (reduced frequency ωc/2U) or 'omega'")
+        m = Harmonic(omega=omega, alpha_mean=ang("alpha_mean"), alpha_amp=ang("alpha_amp"), alpha_phase=ang("alpha_phase"),
+                     h_mean=float(d.pop("h_mean", 0.0)), h_amp=float(d.pop("h_amp", 0.0)), h_phase=ang("h_phase"),
+                     beta_mean=ang("beta_mean"), beta_amp=ang("beta_amp"), beta_phase=ang("beta_phase"))
+    elif kind == "eldredge":
+        m = Eldredge(amplitude=ang("amplitude"), t1=float(d.pop("t1", 1.0)), t2=float(d.pop("t2", 3.0)),
+                     t3=float(d.pop("t3", 4.0)), t4=float(d.pop("t4", 6.0)), a=float(d.pop("a", 11.0)),
+                     chord=chord, u_ref=u_ref)
+    elif kind == "tabulated":
+        if "file" not in d:
+            raise ValueError("motion (tabulated): give 'file', a CSV with columns t, alpha, h, beta")
+        m = Tabulated.from_csv(d.pop("file"))
+    elif kind == "anderson":
+        for key in ("h0", "strouhal"):
+            if key not in d:
+                raise ValueError(f"motion (anderson): missing {key!r}")
+        kin = anderson(float(d.pop("h0")), ang("alpha0"), ang("psi", math.pi / 2), float(d.pop("strouhal")),
+                       reading=d.pop("reading", "max_aoa"), chord=chord, u_ref=u_ref)
+        m = kin.motion(beta_amp=ang("beta_amp"), beta_phase=ang("beta_phase"), beta_mean=ang("beta_mean"))
+    else:
+        raise ValueError(f"motion: kind = {kind!r}: must be one of constant, harmonic, eldredge, tabulated, anderson")
+    if d:
+        raise ValueError(f"motion ({kind}): unknown keys {sorted(d)}")
+    return m

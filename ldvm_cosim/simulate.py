@@ -1,0 +1,152 @@
+"""Drive the solver with a prescribed motion and collect the time histories.
+
+``simulate`` is a loop over ``step`` and nothing more: a prescribed run and the same motion fed by
+hand through ``AeroSolver.step`` give identical loads. Anything with a ``step(body, dt) -> Loads``
+method can be driven (the solver itself, or a wrapper such as the MCAP ``Recorder``).
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from .config import SolverConfig
+from .state import BodyState, Loads
+
+__all__ = ["History", "simulate", "INPUT_FIELDS", "LOAD_FIELDS"]
+
+INPUT_FIELDS = ("alpha", "alpha_dot", "h", "h_dot", "beta", "beta_dot")
+LOAD_FIELDS = tuple(f for f in Loads.field_names() if f not in ("time", "step"))
+
+
+@dataclass
+class History:
+    """Time histories of a run: ``columns[name]`` is a float64 array per step (``t`` first).
+
+    Columns: t, the inputs (alpha, alpha_dot, h, h_dot, beta, beta_dot) and every field of
+    :class:`~ldvm_cosim.state.Loads`. Access as ``hist["cl"]`` or ``hist.cl``.
+    """
+
+    columns: dict[str, np.ndarray]
+    config: SolverConfig | None = None
+    meta: dict = field(default_factory=dict)
+
+    def __getitem__(self, name):
+        return self.columns[name]
+
+    def __getattr__(self, name):
+        cols = self.__dict__.get("columns", {})
+        if name in cols:
+            return cols[name]
+        raise AttributeError(name)
+
+    def __len__(self):
+        return len(self.columns["t"])
+
+    def names(self):
+        return tuple(self.columns)
+
+    def to_csv(self, path: str | Path) -> Path:
+        path = Path(path)
+        names = self.names()
+        with path.open("w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(names)
+            for row in zip(*(self.columns[n] for n in names)):
+                w.writerow([repr(float(v)) for v in row])
+        return path
+
+    def to_npz(self, path: str | Path) -> Path:
+        path = Path(path)
+        np.savez(path, **self.columns)
+        return path
+
+    def save(self, path: str | Path) -> Path:
+        """Write CSV (``.csv``) or NumPy ``.npz`` by the file's suffix."""
+        path = Path(path)
+        if path.suffix.lower() == ".npz":
+            return self.to_npz(path)
+        if path.suffix.lower() == ".csv":
+            return self.to_csv(path)
+        raise ValueError(f"history output {str(path)!r}: the suffix must be .csv or .npz")
+
+
+class _Collector:
+    def __init__(self, n):
+        self.n = n
+        self.cols = {name: np.empty(n) for name in ("t", *INPUT_FIELDS, *LOAD_FIELDS)}
+        self.k = 0
+
+    def add(self, body: BodyState, loads: Loads):
+        k, c = self.k, self.cols
+        c["t"][k] = loads.time
+        for name in INPUT_FIELDS:
+            c[name][k] = getattr(body, name)
+        for name in LOAD_FIELDS:
+            c[name][k] = float(getattr(loads, name))
+        self.k += 1
+
+    def columns(self):
+        return {k: v[: self.k] for k, v in self.cols.items()}
+
+
+def simulate(config: SolverConfig | None, motion: Callable[[float], BodyState], duration: float | None = None,
+             n_steps: int | None = None, dt: float | None = None, solver=None, stepper=None,
+             progress: bool = False, callback: Callable[[int, BodyState, Loads], None] | None = None) -> History:
+    """Run ``motion`` through the solver and return the time histories.
+
+    * ``config`` — a :class:`SolverConfig` (ignored when ``solver`` is given).
+    * ``motion`` — callable ``t -> BodyState`` (see :mod:`ldvm_cosim.motion`).
+    * ``duration`` or ``n_steps`` — how long; ``dt`` — the step (default ``config.dt``).
+    * ``solver`` — an existing :class:`AeroSolver` to continue; ``stepper`` — an object with
+      ``step(body, dt)`` wrapping that solver (a Recorder), used instead of ``solver.step``.
+    * ``progress`` — show a progress bar; ``callback(k, body, loads)`` after every step.
+
+    The step k (1-based) ends at t = t_start + k·dt, where t_start is the solver's time at the start.
+    A fresh solver is first told the body state at t_start (``reset(motion(t_start))``).
+    """
+    from .solver import AeroSolver
+
+    if solver is None:
+        solver = stepper.solver if stepper is not None and hasattr(stepper, "solver") else AeroSolver(config)
+    cfg = solver.config
+    dt = cfg.dt if dt is None else float(dt)
+    if not (math.isfinite(dt) and dt > 0):
+        raise ValueError(f"simulate: dt = {dt!r}: must be finite and > 0")
+    if n_steps is None:
+        if duration is None:
+            raise ValueError("simulate: give duration or n_steps")
+        if not (math.isfinite(duration) and duration > 0):
+            raise ValueError(f"simulate: duration = {duration!r}: must be finite and > 0")
+        n_steps = int(round(duration / dt))
+    n_steps = int(n_steps)
+    if n_steps < 1:
+        raise ValueError(f"simulate: n_steps = {n_steps!r}: must be >= 1")
+    t_start = solver.time
+    if solver.step_count == 0 and solver.last_body is None:
+        solver.reset(motion(t_start))
+    step = (stepper or solver).step
+    out = _Collector(n_steps)
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=n_steps, unit="step", leave=False, dynamic_ncols=True)
+    try:
+        for k in range(1, n_steps + 1):
+            body = motion(t_start + k * dt)
+            loads = step(body, dt)
+            out.add(body, loads)
+            if callback is not None:
+                callback(k, body, loads)
+            if bar is not None and (k % 50 == 0 or k == n_steps):
+                bar.update(k - bar.n)
+    finally:
+        if bar is not None:
+            bar.close()
+    return History(out.columns(), cfg)
