@@ -9,6 +9,7 @@ import sys
 # One module per subcommand; each exposes register(subparsers).
 COMMAND_MODULES = (
     "ldvm_cosim.commands.run",
+    "ldvm_cosim.commands.demo",
 )
 
 

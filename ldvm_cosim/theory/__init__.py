@@ -1,0 +1,58 @@
+"""Linear unsteady thin-aerofoil theory: the reference the LDVM solver is validated against.
+
+* :mod:`.theodorsen` — Theodorsen's function C(k), harmonic loads of a flat plate with a flap
+  (T-functions of NACA Report 496), the aerodynamic operators shared with the flutter solvers, and
+  steady thin-aerofoil theory with a flap.
+* :mod:`.wagner` — Wagner's and Küssner's indicial functions, exact and approximate.
+* :mod:`.garrick` — Garrick's thrust, power and efficiency of oscillating plates.
+
+Conventions are the project's (SPEC §2) unless a name says otherwise; see each module's docstring.
+"""
+
+from .garrick import GarrickPlunge, garrick_plunge, harmonic_lesp, mean_input_power, mean_thrust
+from .theodorsen import (
+    AeroOperators,
+    HarmonicLoads,
+    SteadyLoads,
+    TFunctions,
+    aero_matrix,
+    harmonic_loads,
+    steady_thin_aerofoil,
+    t_functions,
+    theodorsen_function,
+    theodorsen_operators,
+)
+from .wagner import (
+    KUSSNER_SEARS,
+    WAGNER_JONES,
+    exponential_indicial,
+    exponential_lift_deficiency,
+    kussner,
+    sears_function,
+    wagner,
+)
+
+__all__ = [
+    "AeroOperators",
+    "GarrickPlunge",
+    "HarmonicLoads",
+    "KUSSNER_SEARS",
+    "SteadyLoads",
+    "TFunctions",
+    "WAGNER_JONES",
+    "aero_matrix",
+    "exponential_indicial",
+    "exponential_lift_deficiency",
+    "garrick_plunge",
+    "harmonic_lesp",
+    "harmonic_loads",
+    "kussner",
+    "mean_input_power",
+    "mean_thrust",
+    "sears_function",
+    "steady_thin_aerofoil",
+    "t_functions",
+    "theodorsen_function",
+    "theodorsen_operators",
+    "wagner",
+]

@@ -1,0 +1,126 @@
+"""Case files: one TOML file describes a run (solver, motion, duration, outputs, recording).
+
+    [solver]      any SolverConfig field (foil, pivot, hinge, lesp_crit, dt, chord, u_ref, rho,
+                  n_nodes, n_fourier, core_radius, scheme); [solver.wake] WakeManagement fields.
+                  Angles given as *_deg keys are converted (alpha_limit_deg, beta_limit_deg).
+    [motion]      kind = constant | harmonic | eldredge | tabulated | anderson, and its parameters
+                  (see ldvm_cosim.motion.motion_from_dict; *_deg keys are degrees).
+    [run]         duration (time units) or cycles (periodic motions) or n_steps; output (a .csv or
+                  .npz path for the time histories, relative to the case file).
+    [recording]   path (an .mcap file, relative to the case file) and snapshot_every.
+
+Unknown sections or keys are errors that name them.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+from .config import SolverConfig, WakeManagement
+from .motion import Motion, motion_from_dict
+
+__all__ = ["Case", "load_case", "parse_case", "demo_case_text"]
+
+_SECTIONS = {"solver", "motion", "run", "recording"}
+_RUN_KEYS = {"duration", "cycles", "n_steps", "output"}
+_REC_KEYS = {"path", "snapshot_every"}
+
+
+@dataclass
+class Case:
+    config: SolverConfig
+    motion: Motion
+    n_steps: int
+    period: float | None
+    output: Path | None = None
+    record_path: Path | None = None
+    snapshot_every: int = 10
+    source: str = ""
+    name: str = "case"
+    raw: dict = field(default_factory=dict)
+
+
+def _solver_config(d: dict) -> SolverConfig:
+    d = dict(d)
+    wake = d.pop("wake", None)
+    for key in ("alpha_limit", "beta_limit"):
+        if f"{key}_deg" in d:
+            d[key] = math.radians(float(d.pop(f"{key}_deg")))
+    known = {f.name for f in fields(SolverConfig)}
+    unknown = sorted(set(d) - known)
+    if unknown:
+        raise ValueError(f"case [solver]: unknown keys {unknown}; known: {sorted(known - {'wake'})}")
+    if wake is not None:
+        wk = {f.name for f in fields(WakeManagement)}
+        bad = sorted(set(wake) - wk)
+        if bad:
+            raise ValueError(f"case [solver.wake]: unknown keys {bad}; known: {sorted(wk)}")
+        d["wake"] = WakeManagement(**wake)
+    return SolverConfig(**d)
+
+
+def parse_case(text: str, base: Path | None = None, name: str = "case") -> Case:
+    try:
+        raw = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError(f"case file: not valid TOML ({exc})") from None
+    unknown = sorted(set(raw) - _SECTIONS)
+    if unknown:
+        raise ValueError(f"case file: unknown sections {unknown}; known: {sorted(_SECTIONS)}")
+    if "motion" not in raw:
+        raise ValueError("case file: a [motion] section is required")
+    config = _solver_config(raw.get("solver", {}))
+    motion = motion_from_dict(raw["motion"], config.chord, config.u_ref)
+    run = raw.get("run", {})
+    bad = sorted(set(run) - _RUN_KEYS)
+    if bad:
+        raise ValueError(f"case [run]: unknown keys {bad}; known: {sorted(_RUN_KEYS)}")
+    period = getattr(motion, "period", None)
+    if "n_steps" in run:
+        n_steps = int(run["n_steps"])
+    elif "duration" in run:
+        n_steps = int(round(float(run["duration"]) / config.dt))
+    elif "cycles" in run:
+        if period is None:
+            raise ValueError("case [run]: cycles needs a periodic motion (harmonic or anderson); give duration")
+        n_steps = int(round(float(run["cycles"]) * period / config.dt))
+    else:
+        raise ValueError("case [run]: give duration, cycles or n_steps")
+    if n_steps < 1:
+        raise ValueError(f"case [run]: the run has {n_steps} steps; it needs at least one")
+    base = base or Path.cwd()
+    output = Path(run["output"]) if "output" in run else None
+    if output is not None and not output.is_absolute():
+        output = base / output
+    rec = raw.get("recording", {})
+    bad = sorted(set(rec) - _REC_KEYS)
+    if bad:
+        raise ValueError(f"case [recording]: unknown keys {bad}; known: {sorted(_REC_KEYS)}")
+    record_path = Path(rec["path"]) if "path" in rec else None
+    if record_path is not None and not record_path.is_absolute():
+        record_path = base / record_path
+    every = int(rec.get("snapshot_every", 10))
+    if every < 1:
+        raise ValueError(f"case [recording]: snapshot_every = {every}: must be >= 1")
+    return Case(config, motion, n_steps, period, output, record_path, every, text, name, raw)
+
+
+def load_case(path: str | Path) -> Case:
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"case file {str(path)!r}: no such file")
+    return parse_case(path.read_text(), base=path.parent, name=path.stem)
+
+
+def demo_case_text() -> str:
+    from importlib.resources import files
+
+    return (files("ldvm_cosim") / "cases" / "demo.toml").read_text()

@@ -1,0 +1,137 @@
+"""``ldvm-cosim run CASE.toml`` — run a case file; and the shared machinery of ``demo``."""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ..case import Case, load_case
+
+__all__ = ["register", "execute", "print_summary"]
+
+
+def register(sub) -> None:
+    p = sub.add_parser("run", help="run a case file (TOML): solver, motion, duration, outputs",
+                       description="Run a case file and print a summary of the loads and the propulsion.")
+    p.add_argument("case", help="case file (TOML); see ldvm_cosim.case for its sections")
+    add_run_options(p)
+    p.set_defaults(func=_main)
+
+
+def add_run_options(p) -> None:
+    p.add_argument("--out", help="write the time histories here (.csv or .npz); overrides [run] output")
+    p.add_argument("--record", help="record the run to this MCAP file; overrides [recording] path")
+    p.add_argument("--snapshot-every", type=int, help="wake snapshot every K steps (recording)")
+    p.add_argument("--rerun", action="store_true", help="stream the run live to a Rerun viewer")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON (for scripts)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def _main(args) -> int:
+    case = load_case(args.case)
+    return run_case(case, args)
+
+
+def run_case(case: Case, args) -> int:
+    if args.out:
+        case.output = Path(args.out)
+    if args.record:
+        case.record_path = Path(args.record)
+    if args.snapshot_every is not None:
+        if args.snapshot_every < 1:
+            raise ValueError(f"--snapshot-every = {args.snapshot_every}: must be >= 1")
+        case.snapshot_every = args.snapshot_every
+    summary = execute(case, progress=not (args.no_progress or args.json), live=args.rerun)
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        print_summary(summary)
+    return 0
+
+
+def execute(case: Case, progress: bool = True, live: bool = False) -> dict:
+    """Run the case through ``simulate`` (wrapped by the recorder / live viewer when asked)."""
+    from ..analysis import cycle_analysis
+    from ..simulate import simulate
+    from ..solver import AeroSolver
+
+    solver = AeroSolver(case.config)
+    stepper = None
+    closers = []
+    if case.record_path is not None:
+        from ..recording import Recorder
+
+        case.record_path.parent.mkdir(parents=True, exist_ok=True)
+        stepper = Recorder(solver, case.record_path, snapshot_every=case.snapshot_every,
+                           case_text=case.source, case_name=f"{case.name}.toml")
+        closers.append(stepper)
+    if live:
+        from ..recording.live import LiveViewer
+
+        stepper = LiveViewer(stepper or solver)
+        closers.append(stepper)
+    t0 = time.perf_counter()
+    try:
+        hist = simulate(None, case.motion, n_steps=case.n_steps, solver=solver, stepper=stepper, progress=progress)
+    finally:
+        for c in reversed(closers):
+            c.close()
+    wall = time.perf_counter() - t0
+    if case.output is not None:
+        case.output.parent.mkdir(parents=True, exist_ok=True)
+        hist.save(case.output)
+
+    cfg = case.config
+    summary = {
+        "case": case.name,
+        "solver": {"foil": cfg.foil, "pivot": cfg.pivot, "hinge": cfg.hinge, "lesp_crit": cfg.lesp_crit,
+                   "dt": cfg.dt, "n_nodes": cfg.n_nodes, "n_fourier": cfg.n_fourier, "scheme": cfg.scheme.name},
+        "steps": int(len(hist)),
+        "t_end": float(hist["t"][-1]),
+        "wall_time_s": wall,
+        "steps_per_s": len(hist) / wall if wall > 0 else math.inf,
+        "n_tev": int(hist["n_tev"][-1]),
+        "n_lev": int(hist["n_lev"][-1]),
+        "loads": {name: {"mean": float(np.mean(hist[name])), "min": float(np.min(hist[name])),
+                         "max": float(np.max(hist[name]))} for name in ("cl", "cd", "cm", "ch", "lesp")},
+        "output": str(case.output) if case.output else None,
+        "recording": str(case.record_path) if case.record_path else None,
+    }
+    if case.period is not None:
+        n_cyc = int(math.floor(hist["t"][-1] / case.period + 1e-9))
+        if n_cyc >= 2:
+            ca = cycle_analysis(hist, case.period, cycles=(2, n_cyc), chord=cfg.chord, u_ref=cfg.u_ref)
+            summary["propulsion"] = {k: (float(v) if not isinstance(v, (list, dict)) else v)
+                                     for k, v in ca.as_dict().items()}
+            summary["period"] = case.period
+    return summary
+
+
+def print_summary(s: dict, file=sys.stdout) -> None:
+    sv = s["solver"]
+    hinge = "none" if sv["hinge"] is None else f"{sv['hinge']:.3g}c"
+    lesp = "off" if sv["lesp_crit"] is None else f"{sv['lesp_crit']:.3g}"
+    w = file.write
+    w(f"case {s['case']}: {sv['foil']} foil, pivot {sv['pivot']:.4g}c, flap hinge {hinge}, LESP_crit {lesp}, "
+      f"dt {sv['dt']:.4g}, scheme {sv['scheme']}\n")
+    w(f"  {s['steps']} steps to t = {s['t_end']:.4g} in {s['wall_time_s']:.2f} s ({s['steps_per_s']:.0f} steps/s); "
+      f"{s['n_tev']} TEVs and {s['n_lev']} LEVs in the wake\n")
+    w("           mean       min       max\n")
+    for name, v in s["loads"].items():
+        w(f"  {name:<5} {v['mean']:>9.4f} {v['min']:>9.4f} {v['max']:>9.4f}\n")
+    p = s.get("propulsion")
+    if p:
+        c0, c1 = p["cycles"]
+        ch = p["cycle_change"]
+        w(f"  cycles {c0}-{c1}: CT = {p['ct']:.4f}, CP = {p['cp']:.4f} (heave {p['cp_heave']:.4f}, pitch "
+          f"{p['cp_pitch']:.4f}, flap {p['cp_flap']:.4f}), efficiency = {p['eta']:.3f}\n")
+        w(f"  change over the last cycle: CT {100 * ch['ct']:.2f} %, CP {100 * ch['cp']:.2f} %\n")
+    if s.get("output"):
+        w(f"  time histories: {s['output']}\n")
+    if s.get("recording"):
+        w(f"  recording: {s['recording']}  (view: ldvm-cosim view {s['recording']})\n")
