@@ -10,6 +10,7 @@ import sys
 COMMAND_MODULES = (
     "ldvm_cosim.commands.run",
     "ldvm_cosim.commands.demo",
+    "ldvm_cosim.commands.view",
 )
 
 

@@ -62,25 +62,26 @@ def execute(case: Case, progress: bool = True, live: bool = False) -> dict:
 
     solver = AeroSolver(case.config)
     stepper = None
-    closers = []
+    if live and case.record_path is None:  # the live view streams what the recorder writes
+        import tempfile
+
+        case.record_path = Path(tempfile.mkdtemp(prefix="ldvm-cosim-")) / f"{case.name}.mcap"
     if case.record_path is not None:
         from ..recording import Recorder
 
         case.record_path.parent.mkdir(parents=True, exist_ok=True)
         stepper = Recorder(solver, case.record_path, snapshot_every=case.snapshot_every,
-                           case_text=case.source, case_name=f"{case.name}.toml")
-        closers.append(stepper)
-    if live:
-        from ..recording.live import LiveViewer
+                           case_file=(f"{case.name}.toml", case.source.encode()))
+        if live:
+            from ..recording.live import add_live_viewer
 
-        stepper = LiveViewer(stepper or solver)
-        closers.append(stepper)
+            add_live_viewer(stepper)
     t0 = time.perf_counter()
     try:
         hist = simulate(None, case.motion, n_steps=case.n_steps, solver=solver, stepper=stepper, progress=progress)
     finally:
-        for c in reversed(closers):
-            c.close()
+        if stepper is not None:
+            stepper.close()
     wall = time.perf_counter() - t0
     if case.output is not None:
         case.output.parent.mkdir(parents=True, exist_ok=True)

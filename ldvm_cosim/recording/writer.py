@@ -39,11 +39,26 @@ _MEDIA_TYPES = {".toml": "application/toml", ".json": "application/json", ".yaml
 
 
 def _library_string() -> str:
-    from mcap import __version__ as mcap_version  # noqa: F401  (mcap exposes it since 1.0)
+    """The MCAP header's library field: deterministic (versions only)."""
+    import mcap
 
     from .. import __version__
 
-    return f"ldvm-cosim/{__version__} mcap-python/{mcap_version}"
+    return f"ldvm-cosim/{__version__} mcap-python/{getattr(mcap, '__version__', '?')}"
+
+
+def _case_attachment(case_file):
+    """``(name, media type, bytes)`` of the case-file attachment, or None."""
+    if case_file is None:
+        return None
+    if isinstance(case_file, tuple):
+        name, data = case_file
+        name = str(name)
+        data = data.encode("utf-8") if isinstance(data, str) else bytes(data)
+    else:
+        path = Path(case_file)
+        name, data = path.name, path.read_bytes()
+    return name, _MEDIA_TYPES.get(Path(name).suffix.lower(), "application/octet-stream"), data
 
 
 class Recorder:
@@ -60,7 +75,8 @@ class Recorder:
         Take a wake snapshot whenever the solver's step count passes a multiple of this (K steps);
         ``0`` or ``None``: only on demand (:meth:`snapshot`) and at the end.
     case_file:
-        Optional path of the case file (e.g. TOML) to store as an MCAP attachment, byte for byte.
+        Optional case file (e.g. TOML) to store as an MCAP attachment, byte for byte: a path, or a
+        ``(name, bytes)`` pair for a case held in memory.
     metadata:
         Optional extra ``{key: value}`` stored as the ``run`` metadata record (values as strings,
         non-strings as JSON). Keep it deterministic (no dates) if you want identical files.
@@ -103,11 +119,7 @@ class Recorder:
         self.n_steps = 0          # Step messages written
         self.n_snapshots = 0      # WakeSnapshot messages written
         self._closed = False
-        case = None
-        if case_file is not None:
-            case_path = Path(case_file)
-            case = (case_path.name, _MEDIA_TYPES.get(case_path.suffix.lower(), "application/octet-stream"),
-                    case_path.read_bytes())
+        case = _case_attachment(case_file)
 
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._file = open(self.path, "wb")
@@ -190,6 +202,10 @@ class Recorder:
         else:  # mcap < 1.2 has no public flush: close the chunk the same way finish() does
             w._Writer__finalize_chunk()  # noqa: SLF001
             self._file.flush()
+
+    def add_listener(self, listener) -> None:
+        """Add a listener (``on_step``, ``on_snapshot``, optional ``on_close``) from now on."""
+        self._listeners.append(listener)
 
     # -- pass-throughs ----------------------------------------------------------------------------
     @property

@@ -1,0 +1,99 @@
+"""Live view of a running recording: a ``Recorder`` listener that streams to a Rerun viewer.
+
+::
+
+    from ldvm_cosim.recording import Recorder
+    from ldvm_cosim.recording.live import LiveViewer
+
+    live = LiveViewer(solver.config)                 # spawns a viewer (or connect="rerun+http://...")
+    with Recorder(solver, "run.mcap", snapshot_every=10, listeners=[live]) as rec:
+        ...
+
+Same entities, colours and layout as the file replay (:mod:`.scene`). To keep the cost per step
+small, steps are buffered and sent as columns with each snapshot (and at the end), so the viewer
+updates at the snapshot rate. Differences from the replay, which sees the whole run: the strength
+that gets full colour only grows as stronger vortices appear, and the foil-following frame is
+anchored at the first snapshot.
+
+``add_live_viewer(recorder, ...)`` attaches one to an existing recorder (for a ``--rerun`` flag).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import scene
+from .messages import INPUT_FIELDS
+
+__all__ = ["LiveViewer", "add_live_viewer"]
+
+_COLUMNS = ("step", "t", "u", "dt", "cl", "cd", "cm", "ch", "lesp", *INPUT_FIELDS)
+
+
+class LiveViewer:
+    """Streams ``on_step`` / ``on_snapshot`` messages of a :class:`~.writer.Recorder` to Rerun.
+
+    ``spawn=True`` starts a native viewer (default when no ``connect`` URL is given); ``connect``
+    is the gRPC URL of a running one; ``stream`` lets you pass your own ``rerun.RecordingStream``.
+    """
+
+    def __init__(self, config, *, spawn: bool | None = None, connect: str | None = None, stream=None,
+                 recording_id: str | None = None):
+        import rerun as rr
+
+        from .. import __version__
+
+        self._config = config.as_dict()
+        self._lesp_crit = config.lesp_crit
+        if stream is None:
+            stream = rr.RecordingStream(scene.APP_ID, recording_id=recording_id)
+            bp = scene.blueprint()
+            if connect is not None:
+                stream.connect_grpc(connect, default_blueprint=bp)
+            elif spawn is None or spawn:
+                stream.spawn(default_blueprint=bp)
+        self.stream = stream
+        self._scales = {0: 0.0, 1: 0.0}
+        c = float(config.chord)
+        scene.log_static(stream, self._config, __version__, {0: 1.0, 1: 1.0}, (-0.75 * c, 8.0 * c))
+        self._rows = {k: [] for k in _COLUMNS}
+        self._travelled = 0.0
+        self._c0: float | None = None
+
+    def on_step(self, msg) -> None:
+        rows = self._rows
+        for k in _COLUMNS:
+            rows[k].append(getattr(msg, k))
+        self._travelled += msg.u * msg.dt
+
+    def _send_rows(self) -> None:
+        if not self._rows["step"]:
+            return
+        cols = {k: np.asarray(v) for k, v in self._rows.items()}
+        scene.send_step_columns(self.stream, cols, self._lesp_crit)
+        self._rows = {k: [] for k in _COLUMNS}
+
+    def on_snapshot(self, msg) -> None:
+        self._send_rows()
+        gamma = np.asarray(msg.gamma)
+        kind = np.asarray(msg.kind)
+        for k in (0, 1):
+            g = np.abs(gamma[kind == k])
+            if g.size:
+                self._scales[k] = max(self._scales[k], float(np.percentile(g, 95)))
+        if self._c0 is None and len(msg.camber_x):
+            self._c0 = float(msg.camber_x[0]) + self._travelled
+        x_ref = (self._c0 or 0.0) - self._travelled
+        scales = {k: (v if v > 0 else 1.0) for k, v in self._scales.items()}
+        scene.log_snapshot(self.stream, msg, x_ref, scales)
+
+    def on_close(self) -> None:
+        self._send_rows()
+        self.stream.flush()
+
+
+def add_live_viewer(recorder, *, spawn: bool | None = None, connect: str | None = None) -> LiveViewer:
+    """Attach a :class:`LiveViewer` to ``recorder`` (from now on) and return it."""
+    live = LiveViewer(recorder.solver.config, spawn=spawn, connect=connect)
+    recorder.add_listener(live)
+    return live

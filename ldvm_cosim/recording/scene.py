@@ -1,0 +1,248 @@
+"""How a run looks in Rerun: entity paths, colours, the foil-following frame and the blueprint.
+
+Shared by the file replay (:mod:`.replay`) and the live viewer (:mod:`.live`). Imports ``rerun``
+lazily (inside functions), so that the recorder works without it.
+
+Entities (all 2-D geometry under ``/world``, drawn with z up; coordinates in the foil-following
+frame: x' = x − x_ref(t), z unchanged):
+
+* ``/world/foil/camber`` the camber line ahead of the hinge (the whole foil if rigid),
+  ``/world/foil/flap`` the flap (hinge to trailing edge), ``/world/foil/hinge`` the hinge point;
+* ``/world/wake/tev`` and ``/world/wake/lev`` the free vortices: colour by sign (clockwise, Γ > 0:
+  red for TEVs, orange for LEVs; counter-clockwise, Γ < 0: blue for TEVs, green for LEVs) and by
+  strength (grey for |Γ| → 0, full colour at the run's 95th percentile of |Γ| of that kind); LEVs
+  are drawn larger;
+* ``/plots/loads/{cl,cd,cm,ch}``, ``/plots/lesp/{lesp,crit_pos,crit_neg}``,
+  ``/plots/angles/{alpha,beta}`` [deg], ``/plots/heave/h`` [length];
+* ``/info`` a text legend.
+
+Timelines: ``step`` (sequence: the solver step count) and ``time`` (duration: simulation time,
+shown as seconds — one "second" is one time unit, c/U when non-dimensional).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = [
+    "APP_ID",
+    "vortex_colors",
+    "strength_scale",
+    "FollowFrame",
+    "log_static",
+    "log_snapshot",
+    "send_step_columns",
+    "blueprint",
+    "legend_text",
+]
+
+APP_ID = "ldvm_cosim"
+WORLD = "world"
+_GREY = np.array([120.0, 120.0, 120.0])
+# (positive Γ, negative Γ) colours per kind: 0 = TEV, 1 = LEV
+_SIGN_COLOURS = {
+    0: (np.array([230.0, 40.0, 40.0]), np.array([40.0, 110.0, 240.0])),
+    1: (np.array([255.0, 165.0, 0.0]), np.array([40.0, 220.0, 120.0])),
+}
+# Point radii and line widths in UI points (negative radii in Rerun: constant size on screen).
+_RADIUS = {0: -2.0, 1: -3.5}
+_LINE = -1.75
+SERIES = {
+    # entity: (label, colour)
+    "plots/loads/cl": ("Cl", (230, 80, 80)),
+    "plots/loads/cd": ("Cd", (80, 160, 240)),
+    "plots/loads/cm": ("Cm", (120, 210, 90)),
+    "plots/loads/ch": ("Ch", (230, 170, 60)),
+    "plots/lesp/lesp": ("LESP", (220, 220, 220)),
+    "plots/lesp/crit_pos": ("+LESP_crit", (200, 80, 200)),
+    "plots/lesp/crit_neg": ("-LESP_crit", (200, 80, 200)),
+    "plots/angles/alpha": ("alpha [deg]", (240, 120, 60)),
+    "plots/angles/beta": ("beta [deg]", (90, 200, 220)),
+    "plots/heave/h": ("h", (160, 140, 240)),
+}
+
+
+def strength_scale(gammas) -> float:
+    """The |Γ| that gets full colour: the 95th percentile of |Γ| (1 if there is none)."""
+    g = np.abs(np.concatenate([np.asarray(x, dtype=float).ravel() for x in gammas] or [np.empty(0)]))
+    g = g[np.isfinite(g) & (g > 0)]
+    return float(np.percentile(g, 95)) if g.size else 1.0
+
+
+def vortex_colors(gamma: np.ndarray, kind: int, scale: float) -> np.ndarray:
+    """RGBA uint8 colours of vortices of one ``kind`` (0 TEV, 1 LEV) with circulations ``gamma``."""
+    gamma = np.asarray(gamma, dtype=float)
+    frac = np.sqrt(np.clip(np.abs(gamma) / (scale if scale > 0 else 1.0), 0.0, 1.0))[:, None]
+    pos, neg = _SIGN_COLOURS[int(kind)]
+    full = np.where(gamma[:, None] >= 0.0, pos, neg)
+    rgb = _GREY + (full - _GREY) * frac
+    out = np.empty((gamma.size, 4), dtype=np.uint8)
+    out[:, :3] = np.clip(np.rint(rgb), 0, 255)
+    out[:, 3] = 255
+    return out
+
+
+class FollowFrame:
+    """x_ref(t) of a frame that follows the foil's mean translation (the foil moves in −x).
+
+    x_ref = c0 − S(step), where S is the distance travelled, Σ u·dt over the recorded steps, and c0
+    is chosen so that the leading edge sits on average at x' = 0 over the snapshots. The pitching and
+    flapping motion therefore shows in the view, the steady translation does not.
+    """
+
+    def __init__(self, steps, travelled, c0: float = 0.0):
+        self.steps = np.asarray(steps, dtype=np.int64)
+        self.travelled = np.asarray(travelled, dtype=float)
+        self.c0 = float(c0)
+
+    @classmethod
+    def from_recording(cls, rec) -> "FollowFrame":
+        st = rec.steps
+        travelled = np.cumsum(st["u"] * st["dt"]) if st.n_rows else np.empty(0)
+        frame = cls(st["step"] if st.n_rows else np.empty(0, np.int64), travelled)
+        if len(rec.snapshots):
+            le = [s.camber_x[0] + frame.distance(s.step) for s in rec.snapshots if s.camber_x.size]
+            frame.c0 = float(np.mean(le)) if le else 0.0
+        return frame
+
+    def distance(self, step: int) -> float:
+        """Distance travelled up to solver step ``step`` (0 before the first recorded step)."""
+        if self.steps.size == 0:
+            return 0.0
+        i = int(np.searchsorted(self.steps, step, side="right")) - 1
+        return float(self.travelled[i]) if i >= 0 else 0.0
+
+    def x_ref(self, step: int) -> float:
+        return self.c0 - self.distance(step)
+
+
+def _fmt(v) -> str:
+    return f"{v:.4g}" if isinstance(v, float) else str(v)
+
+
+def legend_text(config_dict: dict, version: str | None, scales: dict) -> str:
+    """Markdown legend: the run's main settings and what the colours mean."""
+    lc = config_dict.get("lesp_crit")
+    hinge = config_dict.get("hinge")
+    lines = [
+        f"**LDVM run** (ldvm-cosim {version or '?'}): foil {config_dict.get('foil', '?')}, "
+        f"pivot x_p/c = {_fmt(config_dict.get('pivot', '?'))}, "
+        f"hinge x_b/c = {_fmt(hinge) if hinge is not None else 'none'}, "
+        f"LESP_crit = {_fmt(lc) if lc is not None else 'off'}, dt = {_fmt(config_dict.get('dt', '?'))}.",
+        "**Wake** in a frame following the foil, z up. Small dots: TEVs, red Γ > 0 (clockwise), blue Γ < 0. "
+        "Large dots: LEVs, orange Γ > 0, green Γ < 0. "
+        f"Grey = weak; full colour from |Γ| = {scales.get(0, 1.0):.3g} (TEV), {scales.get(1, 1.0):.3g} (LEV). "
+        "**Foil**: white; flap and hinge: yellow.",
+    ]
+    return "\n\n".join(lines)
+
+
+def log_static(stream, config_dict: dict, version: str | None, scales: dict, x_range=(-0.75, 6.0)) -> None:
+    """Series styles, the z-up transform, the z = 0 reference line and the legend (all static)."""
+    import rerun as rr
+
+    # Rerun's 2-D views draw y downwards: flip the world so that z is up (hover shows true z).
+    stream.log(WORLD, rr.Transform3D(scale=[1.0, -1.0, 1.0]), static=True)
+    stream.log(f"{WORLD}/reference", rr.LineStrips2D([[[x_range[0], 0.0], [x_range[1], 0.0]]], colors=[(70, 70, 70)],
+                                                      radii=-0.75, draw_order=0.0), static=True)
+    for path, (label, colour) in SERIES.items():
+        width = 1.0 if "crit" in path else 2.0
+        stream.log(path, rr.SeriesLines(names=label, colors=[colour], widths=width), static=True)
+    stream.log("info", rr.TextDocument(legend_text(config_dict, version, scales), media_type=rr.MediaType.MARKDOWN),
+               static=True)
+
+
+def set_time(stream, step: int, t: float) -> None:
+    stream.set_time("step", sequence=int(step))
+    stream.set_time("time", duration=float(t))
+
+
+def log_snapshot(stream, snap, x_ref: float, scales: dict) -> None:
+    """Log one wake snapshot (any object with the fields of :class:`.reader.WakeSnapshot`)."""
+    import rerun as rr
+
+    set_time(stream, snap.step, snap.t)
+    cx = np.asarray(snap.camber_x) - x_ref
+    cz = np.asarray(snap.camber_z)
+    fx = np.asarray(snap.flap_x) - x_ref
+    fz = np.asarray(snap.flap_z)
+    if fx.size:
+        n_fore = int(np.count_nonzero(np.hypot(cx - cx[0], cz - cz[0]) <= math.hypot(fx[0] - cx[0], fz[0] - cz[0])))
+        fore = np.column_stack([np.concatenate([cx[:n_fore], fx[:1]]), np.concatenate([cz[:n_fore], fz[:1]])])
+        stream.log(f"{WORLD}/foil/camber", rr.LineStrips2D([fore], colors=[(235, 235, 235)], radii=_LINE,
+                                                             draw_order=30.0))
+        stream.log(f"{WORLD}/foil/flap", rr.LineStrips2D([np.column_stack([fx, fz])], colors=[(250, 210, 40)],
+                                                           radii=_LINE, draw_order=31.0))
+        stream.log(f"{WORLD}/foil/hinge", rr.Points2D([[fx[0], fz[0]]], colors=[(250, 210, 40)],
+                                                        radii=-3.5, draw_order=32.0))
+    else:
+        stream.log(f"{WORLD}/foil/camber", rr.LineStrips2D([np.column_stack([cx, cz])], colors=[(235, 235, 235)],
+                                                             radii=_LINE, draw_order=30.0))
+    kind = np.asarray(snap.kind)
+    x = np.asarray(snap.x) - x_ref
+    z = np.asarray(snap.z)
+    gamma = np.asarray(snap.gamma)
+    for k, name in ((0, "tev"), (1, "lev")):
+        sel = kind == k
+        stream.log(
+            f"{WORLD}/wake/{name}",
+            rr.Points2D(np.column_stack([x[sel], z[sel]]), colors=vortex_colors(gamma[sel], k, scales.get(k, 1.0)),
+                        radii=_RADIUS[k], draw_order=10.0 + k),
+        )
+
+
+def send_step_columns(stream, steps, lesp_crit) -> None:
+    """All the time series at once (``steps``: a mapping of numpy columns like ``Recording.steps``)."""
+    import rerun as rr
+
+    n = len(steps["step"])
+    if n == 0:
+        return
+    indexes = [rr.TimeColumn("step", sequence=np.asarray(steps["step"], dtype=np.int64)),
+               rr.TimeColumn("time", duration=np.asarray(steps["t"], dtype=np.float64))]
+    series = {
+        "plots/loads/cl": steps["cl"], "plots/loads/cd": steps["cd"],
+        "plots/loads/cm": steps["cm"], "plots/loads/ch": steps["ch"],
+        "plots/lesp/lesp": steps["lesp"],
+        "plots/angles/alpha": np.degrees(steps["alpha"]), "plots/angles/beta": np.degrees(steps["beta"]),
+        "plots/heave/h": steps["h"],
+    }
+    if lesp_crit is not None:
+        series["plots/lesp/crit_pos"] = np.full(n, float(lesp_crit))
+        series["plots/lesp/crit_neg"] = np.full(n, -float(lesp_crit))
+    for path, values in series.items():
+        stream.send_columns(path, indexes=indexes, columns=rr.Scalars.columns(scalars=np.asarray(values, dtype=float)))
+
+
+def blueprint(x_range=(-0.75, 6.0), z_range=(-1.5, 1.5)):
+    """The default layout: the wake view and the legend on top, the four plots in a 2 x 2 grid below."""
+    import rerun.blueprint as rrb
+
+    return rrb.Blueprint(
+        rrb.Vertical(
+            rrb.Horizontal(
+                rrb.Spatial2DView(
+                    name="Foil and wake (frame following the foil, z up)",
+                    origin="/",
+                    contents=[f"/{WORLD}/**"],
+                    visual_bounds=rrb.VisualBounds2D(x_range=list(x_range), y_range=[-z_range[1], -z_range[0]]),
+                ),
+                rrb.TextDocumentView(name="Legend", origin="/info"),
+                column_shares=[5, 1],
+            ),
+            rrb.Grid(
+                rrb.TimeSeriesView(name="Loads: Cl, Cd, Cm, Ch", origin="/plots/loads"),
+                rrb.TimeSeriesView(name="LESP and ±LESP_crit", origin="/plots/lesp"),
+                rrb.TimeSeriesView(name="Pitch α and flap β [deg]", origin="/plots/angles"),
+                rrb.TimeSeriesView(name="Heave h", origin="/plots/heave"),
+                grid_columns=2,
+            ),
+            row_shares=[1, 1],
+        ),
+        rrb.TimePanel(timeline="time", state="collapsed", play_state="following"),
+        rrb.SelectionPanel(state="hidden"),
+        rrb.BlueprintPanel(state="hidden"),
+        collapse_panels=True,
+    )
