@@ -21,18 +21,18 @@ import math
 import numba as nb
 import numpy as np
 
-__all__ = ["induced_velocity", "PARALLEL_THRESHOLD"]
+__all__ = ["induced_velocity", "self_induced_velocity", "PARALLEL_THRESHOLD"]
 
 INV_2PI = 1.0 / (2.0 * math.pi)
 _TINY = 1e-300  # keeps 0/0 at r = r_c = 0 finite; leaves every other distance unchanged
 PARALLEL_THRESHOLD = 40_000  # target × source pairs above which both cores are used
 
-_FASTMATH = {"reassoc", "contract", "arcp"}  # vectorisable; keeps NaN/Inf semantics
+_FASTMATH = {"reassoc", "contract", "arcp"}  # with error_model="numpy" the loop vectorises; NaN/Inf kept
 
 
-def _body(tx, tz, sx, sz, sg, sc4, out_u, out_w, i):
-    xi = tx[i]
-    zi = tz[i]
+@nb.njit(fastmath=_FASTMATH, error_model="numpy", cache=True)
+def _target_sum(xi, zi, sx, sz, sg, sc4):
+    """Σ over the sources for one target (a function of its own, so that LLVM vectorises it)."""
     u = 0.0
     w = 0.0
     for j in range(sx.shape[0]):
@@ -42,23 +42,19 @@ def _body(tx, tz, sx, sz, sg, sc4, out_u, out_w, i):
         f = sg[j] / (math.sqrt(r2 * r2 + sc4[j]) + _TINY)
         u += f * dz
         w -= f * dx
-    out_u[i] = u * INV_2PI
-    out_w[i] = w * INV_2PI
+    return u * INV_2PI, w * INV_2PI
 
 
-_body_jit = nb.njit(inline="always", fastmath=_FASTMATH, cache=True)(_body)
-
-
-@nb.njit(fastmath=_FASTMATH, cache=True)
+@nb.njit(cache=True)
 def _induce_serial(tx, tz, sx, sz, sg, sc4, out_u, out_w):
     for i in range(tx.shape[0]):
-        _body_jit(tx, tz, sx, sz, sg, sc4, out_u, out_w, i)
+        out_u[i], out_w[i] = _target_sum(tx[i], tz[i], sx, sz, sg, sc4)
 
 
-@nb.njit(parallel=True, fastmath=_FASTMATH, cache=True)
+@nb.njit(parallel=True, cache=True)
 def _induce_parallel(tx, tz, sx, sz, sg, sc4, out_u, out_w):
     for i in nb.prange(tx.shape[0]):
-        _body_jit(tx, tz, sx, sz, sg, sc4, out_u, out_w, i)
+        out_u[i], out_w[i] = _target_sum(tx[i], tz[i], sx, sz, sg, sc4)
 
 
 def induced_velocity(tx, tz, sx, sz, sg, sc4):
@@ -80,6 +76,79 @@ def induced_velocity(tx, tz, sx, sz, sg, sc4):
         _induce_parallel(tx, tz, sx, sz, sg, sc4, out_u, out_w)
     else:
         _induce_serial(tx, tz, sx, sz, sg, sc4, out_u, out_w)
+    return out_u, out_w
+
+
+# Self-induction of one set of vortices with one core radius: each pair once (Newton's third law),
+# half the work of the general kernel. The rows are dealt to a fixed number of chunks, each with its
+# own accumulators, and the chunks are summed in a fixed order: the result depends on N_CHUNKS (a
+# constant), never on the number of threads.
+N_CHUNKS = 16
+
+
+@nb.njit(fastmath=_FASTMATH, error_model="numpy", cache=True)
+def _row(i, x, z, g, c4, qz, qx):
+    """Row i of the pair sum (j > i): its own velocity, and the kernel values kept in qz, qx."""
+    xi = x[i]
+    zi = z[i]
+    u = 0.0
+    w = 0.0
+    for j in range(i + 1, x.shape[0]):
+        dx = xi - x[j]
+        dz = zi - z[j]
+        r2 = dx * dx + dz * dz
+        q = 1.0 / (math.sqrt(r2 * r2 + c4) + _TINY)
+        a = q * dz
+        b = q * dx
+        qz[j] = a
+        qx[j] = b
+        u += g[j] * a
+        w -= g[j] * b
+    return u, w
+
+
+@nb.njit(fastmath=_FASTMATH, error_model="numpy", cache=True)
+def _react(i, gi, qz, qx, au, aw):
+    """The reaction of row i on the vortices j > i (Newton's third law)."""
+    for j in range(i + 1, au.shape[0]):
+        au[j] -= gi * qz[j]
+        aw[j] += gi * qx[j]
+
+
+@nb.njit(parallel=True, cache=True)
+def _self_induce(x, z, g, c4, out_u, out_w):
+    n = x.shape[0]
+    acc_u = np.zeros((N_CHUNKS, n))
+    acc_w = np.zeros((N_CHUNKS, n))
+    for ch in nb.prange(N_CHUNKS):
+        au = acc_u[ch]
+        aw = acc_w[ch]
+        qz = np.empty(n)
+        qx = np.empty(n)
+        for i in range(ch, n, N_CHUNKS):
+            u, w = _row(i, x, z, g, c4, qz, qx)
+            _react(i, g[i], qz, qx, au, aw)
+            au[i] += u
+            aw[i] += w
+    for i in nb.prange(n):
+        su = 0.0
+        sw = 0.0
+        for ch in range(N_CHUNKS):
+            su += acc_u[ch, i]
+            sw += acc_w[ch, i]
+        out_u[i] = su * INV_2PI
+        out_w[i] = sw * INV_2PI
+
+
+def self_induced_velocity(x, z, g, core4: float):
+    """Velocity (u, w) that vortices (x, z, Γ = g) with one Vatistas core r_c⁴ = ``core4`` induce on
+    each other (each pair computed once). For small sets the general kernel is used."""
+    n = x.shape[0]
+    if n * n < 4 * PARALLEL_THRESHOLD:
+        return induced_velocity(x, z, x, z, g, np.full(n, core4))
+    out_u = np.empty(n)
+    out_w = np.empty(n)
+    _self_induce(x, z, g, float(core4), out_u, out_w)
     return out_u, out_w
 
 

@@ -36,13 +36,14 @@ from .camber import camber_from_spec
 from .chord import ChordGrid
 from .config import SolverConfig
 from .deformation import Flap, Rigid
-from .kernels import induced_velocity
+from .kernels import induced_velocity, self_induced_velocity
 from .kinematics import extrapolated_start, hermite_states, to_body, to_inertial
 from .lesp import bound_circulation, solve_tev, solve_tev_lev
 from .loads import closed_form_loads, pressure_loads
 from .state import BodyState, Loads
 from .statefile import pack, unpack
 from .wake import LEV, TEV, Wake
+from .wake_management import manage_wake
 
 __all__ = ["AeroSolver", "MAX_SUBSTEPS"]
 
@@ -114,6 +115,7 @@ class AeroSolver:
         self._slope_af_q = self.camber.slope(g.xc_q)
         self._weight_q = self.deformation.force_weight(g.xc_q)
         self._core4 = (config.core_radius * c) ** 4
+        self._panel_core4 = np.full(config.n_nodes - 1, self._core4)
         self._plate_core4 = {int(TEV): (scheme.plate_core_tev * c) ** 4, int(LEV): (scheme.plate_core_lev * c) ** 4}
         self._closed_form = (not scheme.pressure_loads) and self.camber.is_flat and config.hinge is None
         self.reset()
@@ -357,11 +359,10 @@ class AeroSolver:
         eta_d_p, _, _ = self.deformation.shape(g.xc_panel, body)
         xp, zp = to_inertial(self._x_rel_panel, self._eta_af_panel + c * eta_d_p, alpha, x_piv, body.h)
         gp = c * U * (g.panel_circ @ a)
-        sx = np.concatenate([new.x, xp])
-        sz = np.concatenate([new.z, zp])
-        sg = np.concatenate([new.gamma, gp])
-        sc4 = np.full(sx.shape, self._core4)
-        vx, vz = induced_velocity(new.x, new.z, sx, sz, sg, sc4)
+        vx, vz = self_induced_velocity(new.x, new.z, new.gamma, self._core4)
+        bx, bz = induced_velocity(new.x, new.z, xp, zp, gp, self._panel_core4)
+        vx += bx
+        vz += bz
         if scheme.convection == "ab2":
             r = dt / st.dt_prev if st.dt_prev > 0 else 0.0
             have = np.isfinite(new.vx)
@@ -370,11 +371,16 @@ class AeroSolver:
         else:
             ex, ez = vx, vz
         moved = new.moved(new.x + dt * ex, new.z + dt * ez, vx, vz)
+        gamma_removed = st.gamma_removed
+        if cfg.wake.active:
+            moved, removed = manage_wake(moved, x_te, z_te, cfg.wake, c, U)
+            gamma_removed += removed
 
         st_new = replace(
             st, time=t1, step=st.step + 1, x_pivot=x_piv, body=body, dt_prev=dt, dt_prev2=st.dt_prev,
             n_hist=min(st.n_hist + 1, 2), a_prev=a, a_prev2=st.a_prev, gamma_le=gamma_le,
-            gamma_le_prev=st.gamma_le, gamma_le_prev2=st.gamma_le_prev, lev_active=bool(shed), wake=moved,
+            gamma_le_prev=st.gamma_le, gamma_le_prev2=st.gamma_le_prev, gamma_removed=gamma_removed,
+            lev_active=bool(shed), wake=moved,
         )
         return st_new, loads
 

@@ -1,0 +1,212 @@
+"""Benchmark suite: prints a table and writes benchmarks/RESULTS.md.
+
+    python benchmarks/run.py            # everything (a few minutes)
+    python benchmarks/run.py --quick    # smaller sizes, fewer repeats
+
+Timings on shared machines are noisy: the figures that count are ratios measured in the same run
+(numba kernel vs the same kernel in plain numpy; recorded vs unrecorded run; FMU vs direct step).
+No unit test asserts a timing.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import platform
+import resource
+import subprocess
+import sys
+import tempfile
+import textwrap
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent))
+
+from ldvm_cosim import AeroSolver, SolverConfig  # noqa: E402
+from ldvm_cosim.kernels import induced_velocity, induced_velocity_numpy  # noqa: E402
+from ldvm_cosim.motion import anderson  # noqa: E402
+from ldvm_cosim.simulate import simulate  # noqa: E402
+from ldvm_cosim.wake import LEV, TEV, Wake  # noqa: E402
+
+REFERENCE = dict(h0=0.75, alpha0=math.radians(15), psi=math.radians(90), strouhal=0.27)
+
+
+def best_of(fn, repeat):
+    best = math.inf
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def synthetic_wake(n, rng):
+    x = 1.0 + 30.0 * rng.random(n)
+    z = 0.5 * rng.standard_normal(n)
+    g = 0.01 * rng.standard_normal(n)
+    kind = np.where(rng.random(n) < 0.2, LEV, TEV).astype(np.int8)
+    nan = np.full(n, np.nan)
+    return Wake(x, z, g, kind, np.zeros(n), nan, nan)
+
+
+def bench_kernel(sizes, repeat):
+    rows = []
+    rng = np.random.default_rng(0)
+    for n in sizes:
+        x, z = rng.random(n) * 20, rng.random(n)
+        g, c4 = rng.standard_normal(n) * 0.01, np.full(n, 0.02**4)
+        induced_velocity(x, z, x, z, g, c4)  # compile / warm
+        t_nb = best_of(lambda: induced_velocity(x, z, x, z, g, c4), repeat)
+        t_np = math.nan
+        if n <= 5000:
+            t_np = best_of(lambda: induced_velocity_numpy(x, z, x, z, g, c4), max(1, repeat // 2))
+        rows.append({"n": n, "pairs": n * n, "numba_s": t_nb, "numba_rate": n * n / t_nb,
+                     "numpy_s": t_np, "numpy_rate": n * n / t_np if t_np == t_np else math.nan,
+                     "ratio": t_np / t_nb if t_np == t_np else math.nan})
+    return rows
+
+
+def bench_step_vs_wake(sizes, n_steps):
+    rows = []
+    rng = np.random.default_rng(1)
+    kin = anderson(**REFERENCE, reading="pitch_amplitude")
+    motion = kin.motion()
+    for n in sizes:
+        solver = AeroSolver(SolverConfig(pivot=1 / 3, lesp_crit=0.19))
+        solver.reset(motion(0.0))
+        solver.step(motion(0.015), 0.015)
+        solver._st = replace(solver._st, wake=synthetic_wake(n, rng))  # benchmark only: inject a wake
+        blob = solver.get_state()
+        k = [1]
+
+        def run():
+            solver.set_state(blob)
+            for j in range(n_steps):
+                solver.step(motion(0.015 * (2 + j)), 0.015)
+
+        run()
+        t = best_of(run, 2 if n <= 5000 else 1)
+        rows.append({"n": n, "step_ms": 1e3 * t / n_steps})
+    return rows
+
+
+def reference_case(record: bool, snapshot_every: int = 10):
+    kin = anderson(**REFERENCE, reading="pitch_amplitude")
+    motion = kin.motion()
+    period = 2 * math.pi / kin.omega
+    cfg = SolverConfig(pivot=1 / 3, lesp_crit=0.19, dt=period / 388)
+    n = 5 * 388 - 1
+    if not record:
+        t0 = time.perf_counter()
+        h = simulate(cfg, motion, n_steps=n)
+        return time.perf_counter() - t0, h
+    from ldvm_cosim.recording import Recorder
+
+    with tempfile.TemporaryDirectory() as d:
+        solver = AeroSolver(cfg)
+        t0 = time.perf_counter()
+        with Recorder(solver, Path(d) / "ref.mcap", snapshot_every=snapshot_every) as rec:
+            h = simulate(None, motion, n_steps=n, solver=solver, stepper=rec)
+        return time.perf_counter() - t0, h
+
+
+def cold_start(tmp: Path):
+    case = tmp / "tiny.toml"
+    case.write_text(textwrap.dedent("""
+        [solver]
+        dt = 0.015
+        [motion]
+        kind = "harmonic"
+        k = 0.5
+        alpha_amp_deg = 1.0
+        [run]
+        n_steps = 20
+    """))
+    exe = [sys.executable, "-m", "ldvm_cosim.cli", "run", str(case), "--json"]
+    out = {}
+    cache = tmp / "numba-cache"
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(cache))
+    for label in ("cold", "warm"):
+        t0 = time.perf_counter()
+        subprocess.run(exe, env=env, check=True, capture_output=True)
+        out[label] = time.perf_counter() - t0
+    return out
+
+
+def peak_memory_mb(code: str) -> float:
+    r = subprocess.run([sys.executable, "-c", code + "\nimport resource;print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)"],
+                       check=True, capture_output=True, text=True, cwd=str(HERE.parent))
+    return int(r.stdout.strip().splitlines()[-1]) / 1024.0
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--out", default=str(HERE / "RESULTS.md"))
+    args = ap.parse_args(argv)
+    import numba
+
+    sizes = [100, 1000, 5000, 20000] if args.quick else [100, 1000, 5000, 20000, 50000]
+    results = {"machine": f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
+                          f"numba {numba.__version__}, {numba.get_num_threads()} threads"}
+    print("kernel ...", flush=True)
+    results["kernel"] = bench_kernel([1000, 5000, 20000] if args.quick else [1000, 5000, 20000, 50000], 3)
+    print("step vs wake size ...", flush=True)
+    results["steps"] = bench_step_vs_wake(sizes, 5 if args.quick else 10)
+    print("reference case ...", flush=True)
+    reference_case(False)  # warm-up
+    t_plain, h = reference_case(False)
+    t_rec, _ = reference_case(True)
+    t_plain2, _ = reference_case(False)
+    results["reference"] = {"steps": int(len(h)), "n_free_end": int(h["n_tev"][-1] + h["n_lev"][-1]),
+                            "wall_s": min(t_plain, t_plain2), "recorded_wall_s": t_rec,
+                            "recording_overhead": t_rec / min(t_plain, t_plain2) - 1.0}
+    print("cold start ...", flush=True)
+    with tempfile.TemporaryDirectory() as d:
+        results["cold_start"] = cold_start(Path(d))
+    print("peak memory ...", flush=True)
+    results["peak_memory_mb"] = peak_memory_mb(
+        "import sys; sys.argv=['x']; exec(open('benchmarks/run.py').read().split('def main')[0]); reference_case(False)")
+    write(results, Path(args.out), quick=args.quick)
+    print(Path(args.out).read_text())
+
+
+def write(r, path: Path, quick: bool):
+    lines = ["# Benchmark results", "",
+             f"Produced by `python benchmarks/run.py{' --quick' if quick else ''}` on {r['machine']}. "
+             "Timings on this shared machine are noisy; the ratios measured in one run are the figures that count.", "",
+             "## Induction kernel (vortex–vortex, Vatistas core), all pairs", "",
+             "| vortices | pairs | numba time | numba rate (pairs/s) | numpy rate (pairs/s) | numba / numpy |",
+             "|---|---|---|---|---|---|"]
+    for k in r["kernel"]:
+        lines.append(f"| {k['n']} | {k['pairs']:.2e} | {1e3 * k['numba_s']:.2f} ms | {k['numba_rate']:.3e} | "
+                     f"{k['numpy_rate']:.3e} | {k['ratio']:.1f} |")
+    lines += ["", "## Time per step against the number of free vortices", "",
+              "Heaving and pitching foil (reference kinematics) with a synthetic wake of the given size.", "",
+              "| free vortices | ms per step |", "|---|---|"]
+    for s in r["steps"]:
+        lines.append(f"| {s['n']} | {s['step_ms']:.3f} |")
+    ref = r["reference"]
+    lines += ["", "## Reference case", "",
+              "h0/c = 0.75, pitch amplitude 15°, ψ = 90°, St = 0.27, pivot c/3, flat plate, LESP_crit = 0.19, "
+              "5 cycles at 388 steps per cycle.", "",
+              f"- steps: {ref['steps']}, free vortices at the end: {ref['n_free_end']}",
+              f"- wall time after warm-up, recording off: **{ref['wall_s']:.3f} s** (target ≤ 0.5 s)",
+              f"- recorded, snapshot every 10 steps: {ref['recorded_wall_s']:.3f} s, overhead "
+              f"**{100 * ref['recording_overhead']:.1f} %** (target ≤ 10 %)",
+              "", "## Start-up and memory", "",
+              f"- `ldvm-cosim run` on a 20-step case: numba cache cold {r['cold_start']['cold']:.2f} s, "
+              f"warm **{r['cold_start']['warm']:.2f} s** (target ≤ 5 s)",
+              f"- peak memory of the reference case (max RSS): {r['peak_memory_mb']:.0f} MB", ""]
+    path.write_text("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
