@@ -124,6 +124,9 @@ class SolverConfig:
     * ``core_radius`` — Vatistas core radius for vortex–vortex induction, fraction of chord.
     * ``scheme`` — "converged" (default), "classic", or a :class:`Scheme`.
     * ``wake`` — :class:`WakeManagement` (off by default).
+    * ``fast_summation`` — above this many free vortices the wake–wake pass uses the fast multipole
+      method (``ldvm_cosim.fastsum``, needs ``pyfmmlib``; about 1e-7 relative error); ``None``: always
+      direct summation (the default, bitwise reproducible).
     * ``alpha_limit`` / ``beta_limit`` — largest |α| / |β| accepted [rad] (80° / 60°).
     """
 
@@ -140,6 +143,7 @@ class SolverConfig:
     core_radius: float = 0.02
     scheme: Scheme | str = "converged"
     wake: WakeManagement = field(default_factory=WakeManagement)
+    fast_summation: int | None = None
     alpha_limit: float = math.radians(80.0)
     beta_limit: float = math.radians(60.0)
 
@@ -194,6 +198,8 @@ class SolverConfig:
         if not isinstance(self.scheme, Scheme):
             raise ValueError(f"SolverConfig.scheme = {self.scheme!r}: must be a Scheme or a scheme name")
         self.scheme.validate()
+        if self.fast_summation is not None and (not isinstance(self.fast_summation, int) or self.fast_summation < 2):
+            raise ValueError(f"SolverConfig.fast_summation = {self.fast_summation!r}: an integer >= 2 or None")
         if not isinstance(self.wake, WakeManagement):
             raise ValueError(f"SolverConfig.wake = {self.wake!r}: must be a WakeManagement")
         self.wake.validate()

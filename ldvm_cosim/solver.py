@@ -36,6 +36,7 @@ from .camber import camber_from_spec
 from .chord import ChordGrid
 from .config import SolverConfig
 from .deformation import Flap, Rigid
+from .fastsum import fmm_self_induced_velocity
 from .kernels import induced_velocity, self_induced_velocity
 from .kinematics import extrapolated_start, hermite_states, to_body, to_inertial
 from .lesp import bound_circulation, solve_tev, solve_tev_lev
@@ -359,7 +360,10 @@ class AeroSolver:
         eta_d_p, _, _ = self.deformation.shape(g.xc_panel, body)
         xp, zp = to_inertial(self._x_rel_panel, self._eta_af_panel + c * eta_d_p, alpha, x_piv, body.h)
         gp = c * U * (g.panel_circ @ a)
-        vx, vz = self_induced_velocity(new.x, new.z, new.gamma, self._core4)
+        if cfg.fast_summation is not None and len(new) > cfg.fast_summation:
+            vx, vz = fmm_self_induced_velocity(new.x, new.z, new.gamma, cfg.core_radius * c)
+        else:
+            vx, vz = self_induced_velocity(new.x, new.z, new.gamma, self._core4)
         bx, bz = induced_velocity(new.x, new.z, xp, zp, gp, self._panel_core4)
         vx += bx
         vz += bz

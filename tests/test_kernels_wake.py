@@ -97,3 +97,31 @@ def test_managed_run_keeps_kelvin_exact_and_bounds_the_wake():
     assert s.gamma_removed != 0.0
     assert max(counts[1000:]) < 1.3 * max(counts[500:1000])  # bounded, not growing with time
     assert max(counts) < 1500
+
+
+def test_fast_summation_matches_direct_summation():
+    from ldvm_cosim.fastsum import fmm_self_induced_velocity
+
+    rng = np.random.default_rng(7)
+    n = 6000
+    s = rng.random(n) * 30
+    x = s + 0.05 * rng.standard_normal(n)
+    z = 0.5 * np.sin(s) + 0.05 * rng.standard_normal(n)
+    g = 0.01 * rng.standard_normal(n)
+    ud, wd = self_induced_velocity(x, z, g, 0.02**4)
+    u, w = fmm_self_induced_velocity(x, z, g, 0.02)
+    scale = max(np.abs(ud).max(), np.abs(wd).max())
+    assert max(np.abs(u - ud).max(), np.abs(w - wd).max()) <= 1e-6 * scale
+
+
+def test_solver_with_fast_summation_tracks_the_direct_one():
+    kin = anderson(0.75, math.radians(38.1), math.radians(75), 0.355, reading="pitch_amplitude")
+    m = kin.motion()
+    a = AeroSolver(SolverConfig(pivot=1 / 3, lesp_crit=0.11))
+    b = AeroSolver(SolverConfig(pivot=1 / 3, lesp_crit=0.11, fast_summation=50))
+    for s in (a, b):
+        s.reset(m(0.0))
+    for k in range(1, 120):
+        la, lb = a.step(m(k * 0.015), 0.015), b.step(m(k * 0.015), 0.015)
+    assert len(b.wake) > 50
+    assert abs(la.cl - lb.cl) <= 1e-6 * max(1.0, abs(la.cl))
