@@ -11,6 +11,8 @@ COMMAND_MODULES = (
     "ldvm_cosim.commands.run",
     "ldvm_cosim.commands.demo",
     "ldvm_cosim.commands.view",
+    "ldvm_cosim.commands.validate",
+    "ldvm_cosim.commands.fmu",
 )
 
 

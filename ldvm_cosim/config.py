@@ -24,6 +24,10 @@ class Scheme:
     * ``tev_fraction`` — later TEVs placed this fraction of the way from the TE to the previous TEV.
     * ``plate_core_tev`` / ``plate_core_lev`` — Vatistas core radius (fraction of chord) of a TEV / an
       LEV when it induces velocity on the plate (0 = point vortex).
+    * ``plate_core_tev_ratio``, ``plate_core_tev_max`` — a TEV's core on the plate grows with its
+      distance d from the trailing edge: r_c = max(plate_core_tev, min(plate_core_tev_max, ratio·d)).
+      Near the TE (d ~ U dt) it is nearly a point vortex, as the convergence to Theodorsen needs;
+      an old TEV swept back along the plate gets the full core, so it cannot spike the loads.
     * ``rate_order`` — 1: backward Euler for dA_n/dt; 2: second-order backward difference (BDF2).
     * ``cm_a1_coeff`` — coefficient of dA1/dt in the closed-form moment (11/64 from the pressure
       integral; the classic codes print 3/16).
@@ -41,6 +45,8 @@ class Scheme:
     tev_fraction: float = 0.2324
     plate_core_tev: float = 0.0
     plate_core_lev: float = 0.02
+    plate_core_tev_ratio: float = 0.2
+    plate_core_tev_max: float = 0.02
     rate_order: int = 2
     cm_a1_coeff: float = 11.0 / 64.0
     split_at_hinge: bool = True
@@ -53,7 +59,7 @@ class Scheme:
             raise ValueError(f"Scheme.tev_first_offset = {self.tev_first_offset!r}: must be > 0")
         if not (0 < self.tev_fraction < 1):
             raise ValueError(f"Scheme.tev_fraction = {self.tev_fraction!r}: must lie in (0, 1)")
-        for name in ("plate_core_tev", "plate_core_lev"):
+        for name in ("plate_core_tev", "plate_core_lev", "plate_core_tev_ratio", "plate_core_tev_max"):
             v = getattr(self, name)
             if not (v >= 0 and math.isfinite(v)):
                 raise ValueError(f"Scheme.{name} = {v!r}: must be >= 0 (fraction of chord)")
@@ -70,6 +76,7 @@ CLASSIC = Scheme(
     tev_fraction=1.0 / 3.0,
     plate_core_tev=0.02,
     plate_core_lev=0.02,
+    plate_core_tev_ratio=0.0,
     rate_order=1,
     cm_a1_coeff=3.0 / 16.0,
     split_at_hinge=False,
@@ -85,7 +92,11 @@ class WakeManagement:
     """Far-wake management for long runs (off by default: it changes results).
 
     * ``remove_beyond`` — free vortices farther than this [chords] downstream of the trailing edge
-      are removed; their circulation is kept in the Kelvin balance (``None``: never remove).
+      fade out: over the next ``fade`` × ``remove_beyond`` chords the circulation they induce with
+      falls smoothly to zero, then they are removed. Their circulation stays in the Kelvin balance
+      throughout (``None``: never remove). The fade keeps the plate from seeing a sudden change,
+      which would shed a spurious TEV and spike the added-mass loads.
+    * ``fade`` — length of the fade band as a fraction of ``remove_beyond``.
     * ``merge_beyond`` — free vortices farther than this [chords] downstream of the TE may be merged
       with a neighbour of the same kind and sign (``None``: never merge).
     * ``merge_tolerance`` — Spalart's criterion constant: two vortices merge when
@@ -93,6 +104,7 @@ class WakeManagement:
     """
 
     remove_beyond: float | None = None
+    fade: float = 0.5
     merge_beyond: float | None = None
     merge_tolerance: float = 1e-4
 
@@ -105,6 +117,8 @@ class WakeManagement:
             v = getattr(self, name)
             if v is not None and not (math.isfinite(v) and v > 0):
                 raise ValueError(f"WakeManagement.{name} = {v!r}: must be a positive distance in chords or None")
+        if not (math.isfinite(self.fade) and self.fade > 0):
+            raise ValueError(f"WakeManagement.fade = {self.fade!r}: must be > 0")
         if not (math.isfinite(self.merge_tolerance) and self.merge_tolerance > 0):
             raise ValueError(f"WakeManagement.merge_tolerance = {self.merge_tolerance!r}: must be > 0")
 

@@ -44,7 +44,7 @@ from .loads import closed_form_loads, pressure_loads
 from .state import BodyState, Loads
 from .statefile import pack, unpack
 from .wake import LEV, TEV, Wake
-from .wake_management import manage_wake
+from .wake_management import fade_weights, manage_wake
 
 __all__ = ["AeroSolver", "MAX_SUBSTEPS"]
 
@@ -117,7 +117,6 @@ class AeroSolver:
         self._weight_q = self.deformation.force_weight(g.xc_q)
         self._core4 = (config.core_radius * c) ** 4
         self._panel_core4 = np.full(config.n_nodes - 1, self._core4)
-        self._plate_core4 = {int(TEV): (scheme.plate_core_tev * c) ** 4, int(LEV): (scheme.plate_core_lev * c) ** 4}
         self._closed_form = (not scheme.pressure_loads) and self.camber.is_flat and config.hinge is None
         self.reset()
 
@@ -224,6 +223,30 @@ class AeroSolver:
                  + eta_x * (u_fwd * ca + body.h_dot * sa - body.alpha_dot * eta))
         return eta, eta_x, w_kin
 
+    def _plate_core4_of(self, x, z, kind, x_te, z_te) -> np.ndarray:
+        """r_c⁴ of each free vortex for its velocity on the plate (see ``Scheme.plate_core_*``)."""
+        sch, c = self.config.scheme, self.config.chord
+        if sch.plate_core_tev_ratio > 0.0:
+            d = np.hypot(x - x_te, z - z_te)
+            rc_tev = np.maximum(sch.plate_core_tev * c, np.minimum(sch.plate_core_tev_max * c, sch.plate_core_tev_ratio * d))
+            c4_tev = rc_tev**4
+        else:
+            c4_tev = (sch.plate_core_tev * c) ** 4
+        return np.where(kind == LEV, (sch.plate_core_lev * c) ** 4, c4_tev)
+
+    def _inducing(self, wake: Wake, x_te: float) -> np.ndarray:
+        """The circulation each free vortex induces with (faded beyond ``wake.remove_beyond``)."""
+        w = fade_weights(wake, x_te, self.config.wake, self.config.chord)
+        return wake.gamma if w is None else wake.gamma * w
+
+    def _wake_fourier(self, wake: Wake, xn, zn, alpha, etax_q) -> np.ndarray:
+        """The free vortices' part of A_0…A_M for the plate at nodes (xn, zn)."""
+        g = self.grid
+        c4 = self._plate_core4_of(wake.x, wake.z, wake.kind, xn[-1], zn[-1])
+        ux, uz = induced_velocity(xn, zn, wake.x, wake.z, self._inducing(wake, xn[-1]), c4)
+        u_n, w_n = to_body(ux, uz, alpha)
+        return (g.project @ (etax_q * (g.interp @ u_n)) - g.project_nodes @ w_n) / self.config.u_ref
+
     def quasi_steady(self, body: BodyState) -> np.ndarray:
         """A_0…A_M of the body's motion alone, without free vortices: thin-aerofoil theory of the
         current camber line (e.g. a steady flap: A_0 = α + β(1 − θ_h/π) to first order)."""
@@ -283,21 +306,22 @@ class AeroSolver:
 
         # the existing wake's velocity at the nodes (body axes)
         wake = st.wake
-        plate_c4 = np.where(wake.kind == LEV, self._plate_core4[int(LEV)], self._plate_core4[int(TEV)])
-        ux, uz = induced_velocity(xn, zn, wake.x, wake.z, wake.gamma, plate_c4)
+        x_te, z_te = xn[-1], zn[-1]
+        ux, uz = induced_velocity(xn, zn, wake.x, wake.z, self._inducing(wake, x_te),
+                                  self._plate_core4_of(wake.x, wake.z, wake.kind, x_te, z_te))
         u_n, w_n = to_body(ux, uz, alpha)
 
         # Fourier coefficients of the body motion and the existing wake
         a_base = (g.project @ (w_kin + etax_q * (g.interp @ u_n)) - g.project_nodes @ w_n) / U
 
         def unit_influence(px, pz, kind):
-            vx, vz = induced_velocity(xn, zn, np.array([px]), np.array([pz]), np.ones(1),
-                                      np.array([self._plate_core4[int(kind)]]))
+            px, pz = np.array([px]), np.array([pz])
+            vx, vz = induced_velocity(xn, zn, px, pz, np.ones(1),
+                                      self._plate_core4_of(px, pz, np.array([kind], dtype=np.int8), x_te, z_te))
             ub, wb = to_body(vx, vz, alpha)
             return ub, (g.project @ (etax_q * (g.interp @ ub)) - g.project_nodes @ wb) / U
 
         # new TEV: placement, then Kelvin (1×1)
-        x_te, z_te = xn[-1], zn[-1]
         i_t = wake.last_of(TEV)
         if i_t < 0:
             pt = (x_te + scheme.tev_first_offset * uf1 * dt, z_te)
@@ -360,10 +384,11 @@ class AeroSolver:
         eta_d_p, _, _ = self.deformation.shape(g.xc_panel, body)
         xp, zp = to_inertial(self._x_rel_panel, self._eta_af_panel + c * eta_d_p, alpha, x_piv, body.h)
         gp = c * U * (g.panel_circ @ a)
+        g_ind = self._inducing(new, x_te)
         if cfg.fast_summation is not None and len(new) > cfg.fast_summation:
-            vx, vz = fmm_self_induced_velocity(new.x, new.z, new.gamma, cfg.core_radius * c)
+            vx, vz = fmm_self_induced_velocity(new.x, new.z, g_ind, cfg.core_radius * c)
         else:
-            vx, vz = self_induced_velocity(new.x, new.z, new.gamma, self._core4)
+            vx, vz = self_induced_velocity(new.x, new.z, g_ind, self._core4)
         bx, bz = induced_velocity(new.x, new.z, xp, zp, gp, self._panel_core4)
         vx += bx
         vz += bz
@@ -376,13 +401,21 @@ class AeroSolver:
             ex, ez = vx, vz
         moved = new.moved(new.x + dt * ex, new.z + dt * ez, vx, vz)
         gamma_removed = st.gamma_removed
+        a_hist = (a, st.a_prev)
         if cfg.wake.active:
-            moved, removed = manage_wake(moved, x_te, z_te, cfg.wake, c, U)
+            managed, removed = manage_wake(moved, x_te, z_te, cfg.wake, c, U)
+            if managed is not moved:
+                # The far wake changed between two steps; shift the Fourier history by the change it
+                # makes on the plate, so that dA/dt (the added-mass pressure) sees no artificial jump.
+                shift = (self._wake_fourier(managed, xn, zn, alpha, etax_q)
+                         - self._wake_fourier(moved, xn, zn, alpha, etax_q))
+                a_hist = (a + shift, st.a_prev + shift)
+                moved = managed
             gamma_removed += removed
 
         st_new = replace(
             st, time=t1, step=st.step + 1, x_pivot=x_piv, body=body, dt_prev=dt, dt_prev2=st.dt_prev,
-            n_hist=min(st.n_hist + 1, 2), a_prev=a, a_prev2=st.a_prev, gamma_le=gamma_le,
+            n_hist=min(st.n_hist + 1, 2), a_prev=a_hist[0], a_prev2=a_hist[1], gamma_le=gamma_le,
             gamma_le_prev=st.gamma_le, gamma_le_prev2=st.gamma_le_prev, gamma_removed=gamma_removed,
             lev_active=bool(shed), wake=moved,
         )

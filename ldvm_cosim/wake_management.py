@@ -2,9 +2,12 @@
 
 Both keep Kelvin's theorem exact:
 
-* **Removal** — a vortex farther than ``remove_beyond`` chords downstream of the trailing edge (its
-  x minus the TE's x, in the inertial frame where the foil moves in −x) leaves the simulation; its
-  circulation is added to the solver's ``gamma_removed`` and stays in the Kelvin balance.
+* **Removal** — a vortex farther than ``remove_beyond`` = R chords downstream of the trailing edge
+  (its x minus the TE's x, in the inertial frame where the foil moves in −x) fades out: the
+  circulation it induces with is Γ·w, w falling smoothly (a cubic smoothstep) from 1 at R to 0 at
+  R(1 + fade). Beyond that it leaves the simulation and its circulation is added to the solver's
+  ``gamma_removed``. Kelvin's theorem always uses the full Γ, so it stays exact; the plate sees the far
+  wake vanish gradually instead of a jump (a jump makes the Kutta condition shed a spurious TEV).
 * **Merging** — beyond ``merge_beyond`` chords, a vortex is merged into its predecessor of the same
   kind (TEV/LEV) and sign in shedding order when Spalart's (1988) criterion holds:
 
@@ -27,7 +30,16 @@ import numpy as np
 
 from .wake import Wake
 
-__all__ = ["manage_wake"]
+__all__ = ["manage_wake", "fade_weights"]
+
+
+def fade_weights(wake: Wake, x_te: float, settings, chord: float):
+    """w ∈ [0, 1] per vortex (None when removal is off): the fraction of its circulation that induces."""
+    if settings.remove_beyond is None or not len(wake):
+        return None
+    r = settings.remove_beyond * chord
+    s = np.clip((r * (1.0 + settings.fade) - (wake.x - x_te)) / (r * settings.fade), 0.0, 1.0)
+    return s * s * (3.0 - 2.0 * s)
 
 
 @nb.njit(cache=True)
@@ -65,10 +77,11 @@ def _merge_pass(x, z, g, kind, birth, vx, vz, x_te, z_te, start_dx, tol_v, d0):
 
 
 def manage_wake(wake: Wake, x_te: float, z_te: float, settings, chord: float, u_ref: float) -> tuple[Wake, float]:
-    """Apply removal and merging; returns the new wake and the circulation removed from it."""
+    """Apply removal and merging; returns the new wake (the same object if nothing changed) and
+    the circulation removed from it."""
     removed = 0.0
     if settings.remove_beyond is not None and len(wake):
-        far = (wake.x - x_te) > settings.remove_beyond * chord
+        far = (wake.x - x_te) >= settings.remove_beyond * chord * (1.0 + settings.fade)
         if far.any():
             removed = float(np.sum(wake.gamma[far]))
             wake = wake.subset(~far)

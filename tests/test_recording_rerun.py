@@ -13,8 +13,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-rr = pytest.importorskip("rerun")
-pa = pytest.importorskip("pyarrow")
+import rerun as rr
+import pyarrow as pa
 from rerun.chunk import McapReader, RrdReader  # noqa: E402
 
 from ldvm_cosim import AeroSolver, BodyState, SolverConfig  # noqa: E402
@@ -87,8 +87,7 @@ def test_mcap_reader_decodes_the_step_fields_as_typed_columns(mcap_path):
 
 def test_rerun_mcap_convert_cli(mcap_path, tmp_path):
     exe = shutil.which("rerun", path=str(Path(sys.executable).parent)) or shutil.which("rerun")
-    if exe is None:
-        pytest.skip("no rerun executable")
+    assert exe is not None, "rerun-sdk's rerun executable is missing"
     out = tmp_path / "converted.rrd"
     subprocess.run([exe, "mcap", "convert", str(mcap_path), "-o", str(out), "--timeline-type", "duration"],
                    check=True, capture_output=True, timeout=120)

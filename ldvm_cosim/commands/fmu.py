@@ -1,0 +1,91 @@
+"""``ldvm-cosim fmu`` — build, check and document the FMI 2.0 co-simulation FMU ``LdvmAero.fmu``.
+
+* ``ldvm-cosim fmu build [-o PATH] [--no-bundle] [--no-validate]`` builds the FMU (default
+  ``interface/build/LdvmAero.fmu``) with pythonfmu 0.7.0, completes its modelDescription and runs
+  the validation; exit code 0 when it validates, 1 when it does not;
+* ``ldvm-cosim fmu validate [PATH]`` runs fmpy's validation and the project's own checks;
+  exit code 1 and one line per problem if any;
+* ``ldvm-cosim fmu variables [--write]`` prints the variable table (Markdown), or rewrites the
+  generated part of ``interface/VARIABLES.md``.
+
+Needs the ``fmu`` extra (``pip install 'ldvm-cosim[fmu]'``: pythonfmu 0.7.0 and fmpy).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+__all__ = ["register", "build", "validate", "variables"]
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "fmu",
+        help="build and check the FMI 2.0 co-simulation FMU (LdvmAero.fmu)",
+        description="Build, validate and document the LdvmAero FMU (FMI 2.0 co-simulation, pythonfmu 0.7.0).",
+    )
+    sub = p.add_subparsers(dest="fmu_command", metavar="ACTION")
+    p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
+
+    b = sub.add_parser("build", help="build the FMU", description="Build LdvmAero.fmu and validate it.")
+    b.add_argument("-o", "--output", metavar="PATH", default=None,
+                   help="the .fmu file (or a folder) to write; default interface/build/LdvmAero.fmu")
+    b.add_argument("--no-bundle", action="store_true",
+                   help="do not bundle the ldvm_cosim source into the FMU (the host's installed package is used)")
+    b.add_argument("--no-validate", action="store_true", help="skip the validation")
+    b.set_defaults(func=build)
+
+    v = sub.add_parser("validate", help="validate an FMU",
+                       description="Run fmpy's validation and the project's checks on an FMU.")
+    v.add_argument("fmu", nargs="?", default=None, help="the .fmu file; default interface/build/LdvmAero.fmu")
+    v.set_defaults(func=validate)
+
+    t = sub.add_parser("variables", help="print the variable table",
+                       description="Print the FMU's variable table as Markdown.")
+    t.add_argument("--write", action="store_true", help="rewrite the table in interface/VARIABLES.md")
+    t.set_defaults(func=variables)
+
+
+def build(args) -> int:
+    from ..fmu.build import build_fmu
+
+    path = build_fmu(args.output, bundle_package=not args.no_bundle)
+    print(f"built {path} ({path.stat().st_size / 1024:.0f} KiB)")
+    if args.no_validate:
+        return 0
+    return _report(path)
+
+
+def validate(args) -> int:
+    from ..fmu.build import DEFAULT_FMU_PATH
+
+    path = Path(args.fmu) if args.fmu else DEFAULT_FMU_PATH
+    if not path.exists():
+        raise FileNotFoundError(f"no such FMU: {path} (build it with: ldvm-cosim fmu build)")
+    return _report(path)
+
+
+def _report(path) -> int:
+    from ..fmu.validate import validate_fmu
+
+    problems = validate_fmu(path)
+    if problems:
+        print(f"{path}: {len(problems)} problem(s)", file=sys.stderr)
+        for problem in problems:
+            print(f"- {problem}", file=sys.stderr)
+        return 1
+    print(f"{path}: valid (fmpy validation and project checks)")
+    return 0
+
+
+def variables(args) -> int:
+    from ..fmu.docs import write_variables_md
+    from ..fmu.variables import markdown_table
+
+    if args.write:
+        path = write_variables_md()
+        print(f"updated {path}")
+    else:
+        sys.stdout.write(markdown_table())
+    return 0

@@ -1,0 +1,329 @@
+"""The FMU's behaviour, free of any FMI machinery: values, the solver's life cycle, steps and states.
+
+``AeroAdapter`` is what the pythonfmu slave (``interface/ldvm_cosim_aero_slave.py``) delegates to; it
+is plain Python so that it can be tested without building an FMU. It never raises from its public
+methods: every failure is reported to ``emit(status, message)`` (status as FMI 2.0 numbers: 0 ok,
+1 warning, 2 discard, 3 error), written to the ``last_error`` output, and turned into a return
+value (``False`` for a failed step).
+
+Life cycle (FMI 2.0 co-simulation):
+
+* instantiated / initialisation mode — inputs and parameters can be set;
+* ``exit_initialisation()`` — the parameters become a :class:`SolverConfig`, the solver is created
+  and reset to the body state given by the inputs at that moment (the state at the start time),
+  and a recorder is opened if ``record_path`` is set. A bad parameter is logged there and makes
+  every ``do_step`` fail with the same message (FMI 2.0 gives ``exitInitializationMode`` no way to
+  fail from Python without destroying the instance, see ``interface/README.md``);
+* ``do_step(t, h)`` — the inputs are the body state at t + h (the END of the step); the solver
+  sub-steps if h > dt; the outputs become the loads at t + h. Outputs are zero until the first step
+  (documented choice: no load has been computed yet; the solver starts from rest with no wake).
+  A step the solver refuses (bad input, dt ≤ 0) or fails (any exception) leaves the solver exactly
+  as it was (``AeroSolver.step`` contract 3), so the instance stays usable at once;
+* ``get_state()`` / ``set_state()`` — an :class:`FmuState` with everything, for rollback;
+* ``terminate()`` / ``close()`` — close the recording.
+"""
+
+from __future__ import annotations
+
+import math
+import operator
+
+from .. import __version__
+from ..state import BodyState
+from .fmustate import FmuState, InvalidState
+from .parameters import recording_options, solver_config
+from .variables import VARIABLES
+
+__all__ = ["AeroAdapter", "OK", "WARNING", "DISCARD", "ERROR"]
+
+OK, WARNING, DISCARD, ERROR = 0, 1, 2, 3
+
+INSTANTIATED, INITIALISATION, STEPPING, TERMINATED = "instantiated", "initialisation", "stepping", "terminated"
+
+_TYPE_OF = tuple(v.type for v in VARIABLES)
+_NAME_OF = tuple(v.name for v in VARIABLES)
+VRS_BY_TYPE = {t: frozenset(i for i, v in enumerate(VARIABLES) if v.type == t)
+               for t in ("Real", "Integer", "Boolean", "String")}
+INPUT_VRS = frozenset(i for i, v in enumerate(VARIABLES) if v.causality == "input")
+PARAMETER_VRS = frozenset(i for i, v in enumerate(VARIABLES) if v.causality == "parameter")
+_INPUT_SLICE = slice(0, 6)
+_OUTPUTS = [(i, v.source) for i, v in enumerate(VARIABLES) if v.causality == "output" and v.source]
+_OUT_FIRST, _OUT_LAST = _OUTPUTS[0][0], _OUTPUTS[-1][0]
+assert [i for i, _ in _OUTPUTS] == list(range(_OUT_FIRST, _OUT_LAST + 1)), "load outputs must be contiguous"
+_OUT_SLICE = slice(_OUT_FIRST, _OUT_LAST + 1)
+_READ_LOADS = operator.attrgetter(*(s for _, s in _OUTPUTS))
+_LAST_ERROR = _NAME_OF.index("last_error")
+_CONVERT = {"Real": float, "Integer": int, "Boolean": bool, "String": str}
+assert _NAME_OF[:6] == ("alpha", "alpha_dot", "h", "h_dot", "beta", "beta_dot")
+
+
+def _time_tolerance(t: float) -> float:
+    return 1e-9 * max(1.0, abs(t))
+
+
+class AeroAdapter:
+    """One FMU instance's state and behaviour (see the module docstring).
+
+    ``values`` is the list of every variable's current value, indexed by value reference (the
+    slave's getters read it directly).
+    """
+
+    def __init__(self, emit=None):
+        self.values = [v.start for v in VARIABLES]
+        self.phase = INSTANTIATED
+        self.start_time = 0.0
+        self.time = 0.0
+        self.solver = None
+        self.recorder = None
+        self.config_error: str | None = None
+        self.broken: str | None = None
+        self._stepper = None
+        self._emit = emit if emit is not None else (lambda status, message: None)
+
+    # ------------------------------------------------------------------ reporting
+    def _fail(self, status: int, message: str) -> None:
+        self.values[_LAST_ERROR] = message
+        try:
+            self._emit(status, message)
+        except Exception:  # a broken logger must not break the FMU
+            pass
+
+    def _info(self, message: str) -> None:
+        try:
+            self._emit(OK, message)
+        except Exception:
+            pass
+
+    # ------------------------------------------------------------------ getters and setters
+    def get(self, type_name: str, vrs) -> list:
+        """Values of ``vrs`` (all of type ``type_name``); a wrong or unknown reference gives a neutral
+        value (NaN, 0, false, '') and an error in the log."""
+        values = self.values
+        try:
+            if VRS_BY_TYPE[type_name].issuperset(vrs):
+                return [values[vr] for vr in vrs]
+        except TypeError:
+            pass
+        neutral = {"Real": math.nan, "Integer": 0, "Boolean": False, "String": ""}[type_name]
+        out = []
+        for vr in vrs:
+            if vr in VRS_BY_TYPE[type_name]:
+                out.append(values[vr])
+            else:
+                self._fail(ERROR, f"get{type_name}: value reference {vr!r} is not a {type_name} variable")
+                out.append(neutral)
+        return out
+
+    def set(self, type_name: str, vrs, new_values) -> None:
+        """Set ``vrs`` to ``new_values``. Inputs can be set at any time, parameters until the end of
+        initialisation mode; anything else is refused with an error in the log (and ignored)."""
+        values = self.values
+        vrs = list(vrs)
+        new_values = list(new_values)
+        if type_name == "Real" and INPUT_VRS.issuperset(vrs):  # the hot path: the body state each step
+            for vr, x in zip(vrs, new_values):
+                values[vr] = float(x)
+            return
+        convert = _CONVERT[type_name]
+        for vr, x in zip(vrs, new_values):
+            if vr not in VRS_BY_TYPE[type_name]:
+                self._fail(ERROR, f"set{type_name}: value reference {vr!r} is not a {type_name} variable; ignored")
+                continue
+            name = _NAME_OF[vr]
+            if vr in INPUT_VRS:
+                values[vr] = convert(x)
+            elif vr in PARAMETER_VRS:
+                if self.phase in (INSTANTIATED, INITIALISATION):
+                    values[vr] = convert(x)
+                else:
+                    self._fail(ERROR, f"set{type_name}: parameter {name} is fixed after initialisation; "
+                                      f"the value {x!r} is ignored (it stays {values[vr]!r})")
+            else:
+                self._fail(ERROR, f"set{type_name}: {name} is an output and cannot be set; ignored")
+
+    def parameters(self) -> dict:
+        return {v.name: self.values[i] for i, v in enumerate(VARIABLES) if v.causality == "parameter"}
+
+    def body_state(self) -> BodyState:
+        v = self.values
+        return BodyState(v[0], v[1], v[2], v[3], v[4], v[5])
+
+    # ------------------------------------------------------------------ life cycle
+    def setup_experiment(self, start_time: float) -> None:
+        self.start_time = self.time = float(start_time)
+
+    def enter_initialisation(self) -> None:
+        self.phase = INITIALISATION
+
+    def exit_initialisation(self) -> bool:
+        """Create the solver (and the recorder); False, with the reason logged, if that fails."""
+        self.phase = STEPPING
+        self._close_recorder()
+        self.solver = self._stepper = None
+        self.config_error = None
+        try:
+            config = solver_config(self.parameters())
+            recording = recording_options(self.parameters())
+            from ..solver import AeroSolver
+
+            solver = AeroSolver(config)
+            initial = self.body_state()
+            try:
+                solver.reset(initial)
+            except ValueError as exc:
+                raise ValueError(f"the inputs at initialisation (the body state at the start time): {exc}") from None
+        except Exception as exc:
+            self.config_error = f"not initialised: {_describe(exc)}"
+            if isinstance(exc, ImportError):
+                self.config_error += (" (the host's Python environment needs numpy, scipy and numba: "
+                                      "see interface/README.md)")
+            self._fail(ERROR, f"exitInitializationMode: {self.config_error}; every doStep will fail")
+            return False
+        self.solver = solver
+        self._stepper = solver.step
+        if recording.path:
+            self._open_recorder(recording)
+        return True
+
+    def _open_recorder(self, recording) -> None:
+        try:
+            try:
+                from ..recording import Recorder
+            except ImportError:
+                from ..recording.writer import Recorder
+            self.recorder = Recorder(self.solver, recording.path, snapshot_every=recording.snapshot_every)
+        except Exception as exc:
+            self.recorder = None
+            self._fail(WARNING, f"record_path = {recording.path!r}: cannot record ({_describe(exc)}); "
+                                f"running without recording")
+            return
+        self._stepper = self.recorder.step
+        self._info(f"recording every step to {recording.path!r} (wake snapshot every "
+                   f"{recording.snapshot_every} steps)")
+
+    def _close_recorder(self) -> None:
+        rec, self.recorder = self.recorder, None
+        if rec is not None:
+            if self.solver is not None:
+                self._stepper = self.solver.step
+            try:
+                rec.close()
+            except Exception as exc:
+                self._fail(WARNING, f"closing the recording failed: {_describe(exc)}")
+
+    def do_step(self, current_time: float, step_size: float) -> bool:
+        """One communication step; True on success (see the module docstring)."""
+        step = self._stepper
+        if step is None or self.broken is not None:
+            return self._refuse(current_time, step_size)
+        if abs(current_time - self.time) > _time_tolerance(self.time):
+            self._fail(DISCARD, f"doStep(t={current_time!r}, h={step_size!r}) refused: the instance is at "
+                                f"t={self.time!r}; call doStep from there, or restore an FMU state first")
+            return False
+        values = self.values
+        solver = self.solver
+        count = solver.step_count
+        try:
+            loads = step(BodyState(values[0], values[1], values[2], values[3], values[4], values[5]), step_size)
+        except Exception as exc:
+            return self._step_failed(exc, current_time, step_size, count)
+        values[_OUT_SLICE] = _READ_LOADS(loads)
+        if values[_LAST_ERROR]:
+            values[_LAST_ERROR] = ""
+        self.time = current_time + step_size
+        return True
+
+    def _refuse(self, current_time, step_size) -> bool:
+        if self.broken is not None:
+            why = self.broken
+        elif self.phase == TERMINATED:
+            why = "the instance is terminated"
+        elif self.config_error is not None:
+            why = self.config_error
+        else:
+            why = "the instance is not initialised (call exitInitializationMode first)"
+        self._fail(DISCARD, f"doStep(t={current_time!r}, h={step_size!r}) refused: {why}")
+        return False
+
+    def _step_failed(self, exc, current_time, step_size, count_before) -> bool:
+        state = self.body_state()
+        inputs = ", ".join(f"{n}={getattr(state, n)!r}" for n in _NAME_OF[:6])
+        where = f"doStep(t={current_time!r}, h={step_size!r}) failed"
+        if self.solver.step_count != count_before:
+            # the solver advanced but the step did not complete (the recorder failed after it)
+            self.broken = (f"the last step advanced the solver but did not complete ({_describe(exc)}); "
+                           f"restore an FMU state (fmi2SetFMUstate) or reset the instance")
+            self._close_recorder()
+            self._fail(ERROR, f"{where}: {self.broken}")
+            return False
+        kind = "input refused" if isinstance(exc, ValueError) else "solver failure"
+        self._fail(DISCARD, f"{where}: {kind}: {_describe(exc)} [inputs: {inputs}]; the FMU state is "
+                            f"unchanged (still at t={self.time!r}): change the input and retry, or roll back")
+        return False
+
+    def terminate(self) -> None:
+        self._close_recorder()
+        self._stepper = None
+        self.phase = TERMINATED
+
+    def close(self) -> None:
+        """Release what the instance holds (the recording); safe to call more than once."""
+        self._close_recorder()
+
+    # ------------------------------------------------------------------ FMU state
+    def get_state(self) -> FmuState:
+        blob = self.solver.get_state() if self.solver is not None else None
+        return FmuState(tuple(self.values), self.phase, self.start_time, self.time, blob,
+                        self.config_error, self.broken)
+
+    def set_state(self, state) -> bool:
+        """Restore ``state`` (from :meth:`get_state`, possibly of another instance). On failure the
+        instance is left as it was, and False is returned with the reason logged."""
+        if isinstance(state, InvalidState):
+            self._fail(ERROR, f"setFMUstate: {state.reason}")
+            return False
+        if not isinstance(state, FmuState):
+            self._fail(ERROR, f"setFMUstate: not an ldvm-cosim FMU state ({type(state).__name__})")
+            return False
+        keep = {n: self.values[_NAME_OF.index(n)] for n in ("record_path", "snapshot_every")}
+        try:
+            solver = self.solver
+            if state.solver_blob is not None:
+                params = {v.name: state.values[i] for i, v in enumerate(VARIABLES) if v.causality == "parameter"}
+                config = solver_config(params)
+                if solver is None or solver.config != config:
+                    from ..solver import AeroSolver
+
+                    solver = AeroSolver(config)
+                solver.set_state(state.solver_blob)
+        except Exception as exc:
+            self._fail(ERROR, f"setFMUstate: the state cannot be restored ({_describe(exc)}); instance unchanged")
+            return False
+        if state.solver_blob is None or solver is not self.solver:
+            if self.recorder is not None:
+                self._fail(WARNING, "setFMUstate: the restored state has another configuration; "
+                                    "the recording is closed")
+            self._close_recorder()
+        self.solver = solver if state.solver_blob is not None else None
+        if self.recorder is not None:
+            self._stepper = self.recorder.step
+        else:
+            self._stepper = self.solver.step if self.solver is not None else None
+        self.values[:] = list(state.values)
+        for n, v in keep.items():
+            self.values[_NAME_OF.index(n)] = v
+        self.phase = state.phase
+        self.start_time = state.start_time
+        self.time = state.time
+        self.config_error = state.config_error
+        self.broken = state.broken
+        return True
+
+    @staticmethod
+    def package_version() -> str:
+        return __version__
+
+
+def _describe(exc: BaseException) -> str:
+    text = str(exc)
+    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__

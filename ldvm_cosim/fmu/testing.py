@@ -1,0 +1,63 @@
+"""Shared pieces of the FMU tests and benchmarks: one build per process, the Python reference run.
+
+:func:`built_fmu` builds ``LdvmAero.fmu`` once per process into a folder of the caller's choosing
+(pytest's ``tmp_path_factory``) and returns the same path on later calls, so several test modules
+share one build. :func:`reference_run` runs the Python API over the same motion the way the FMU
+does (reset to the initial state, then one ``step`` per communication step).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..state import BodyState
+from .variables import INPUT_NAMES
+
+__all__ = ["built_fmu", "reference_run", "harmonic_motion"]
+
+_BUILT: dict[str, Path] = {}
+
+
+def built_fmu(folder, *, bundle_package: bool = True) -> Path:
+    """``LdvmAero.fmu`` built into ``folder`` (once per process and option)."""
+    from .build import build_fmu
+
+    key = f"bundle={bundle_package}"
+    path = _BUILT.get(key)
+    if path is None or not path.is_file():
+        path = build_fmu(Path(folder) / ("bundled" if bundle_package else "plain") / "LdvmAero.fmu",
+                         bundle_package=bundle_package)
+        _BUILT[key] = path
+    return path
+
+
+def harmonic_motion(t, *, alpha0=0.05, h0=0.1, beta0=0.03, omega=1.2, phase_beta=0.7):
+    """Pitch α = α0 sin ωt, heave h = h0 cos ωt, flap β = β0 sin(ωt + φ), with their exact rates,
+    as a dict of arrays at the times ``t`` (names as the FMU inputs)."""
+    import numpy as np
+
+    t = np.asarray(t, dtype=float)
+    w = omega
+    return {
+        "alpha": alpha0 * np.sin(w * t), "alpha_dot": alpha0 * w * np.cos(w * t),
+        "h": h0 * np.cos(w * t), "h_dot": -h0 * w * np.sin(w * t),
+        "beta": beta0 * np.sin(w * t + phase_beta), "beta_dot": beta0 * w * np.cos(w * t + phase_beta),
+    }
+
+
+def reference_run(config, times, signals, fields=("cl", "cd", "cm", "ch", "lesp", "n_tev")):
+    """Loads of the Python API for the motion ``signals`` at the communication points ``times``:
+    ``reset`` to the state at times[0], then ``step(state(t_{k+1}), t_{k+1} − t_k)``. Returns a
+    list of tuples of ``fields``, one per step."""
+    from ..solver import AeroSolver
+
+    def state(k):
+        return BodyState(*(float(signals[n][k]) if n in signals else 0.0 for n in INPUT_NAMES))
+
+    solver = AeroSolver(config)
+    solver.reset(state(0))
+    out = []
+    for k in range(len(times) - 1):
+        loads = solver.step(state(k + 1), times[k + 1] - times[k])
+        out.append(tuple(getattr(loads, f) for f in fields))
+    return out

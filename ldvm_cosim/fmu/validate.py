@@ -1,0 +1,64 @@
+"""Check a built FMU: fmpy's validation plus the project's own requirements on the interface.
+
+:func:`validate_fmu` returns a list of problems (empty: the FMU is fine). It runs
+``fmpy.validation.validate_fmu`` (schema, names, ModelStructure, start values, causality and
+variability, units) and then checks what issue 5 asks of the interface: the required inputs,
+outputs and parameters exist with the right causality and type, every Real has a unit, every
+variable has a description, and the state capabilities are declared.
+"""
+
+from __future__ import annotations
+
+import os
+
+__all__ = ["validate_fmu", "REQUIRED"]
+
+# name -> (causality, type): the variables that scripts outside the project rely on
+REQUIRED = {
+    **{n: ("input", "Real") for n in ("alpha", "alpha_dot", "h", "h_dot", "beta", "beta_dot")},
+    **{n: ("output", "Real") for n in ("Cl", "Cd", "Cm", "Ch", "LESP", "lift", "drag", "moment", "hinge_moment")},
+    "n_tev": ("output", "Integer"),
+    "n_lev": ("output", "Integer"),
+    **{n: ("parameter", "Real") for n in ("chord", "u_ref", "rho", "pivot", "hinge", "lesp_crit", "dt")},
+    "lev_shedding": ("parameter", "Boolean"),
+    "foil": ("parameter", "String"),
+    "n_nodes": ("parameter", "Integer"),
+    "n_fourier": ("parameter", "Integer"),
+    "record_path": ("parameter", "String"),
+    "snapshot_every": ("parameter", "Integer"),
+}
+
+
+def validate_fmu(path: str | os.PathLike) -> list[str]:
+    """All problems found in the FMU at ``path`` (a .fmu file or an extracted folder)."""
+    from fmpy import read_model_description
+    from fmpy.validation import validate_fmu as fmpy_validate
+
+    problems = list(fmpy_validate(str(path)))
+    if problems:
+        return problems
+    md = read_model_description(str(path))
+    by_name = {v.name: v for v in md.modelVariables}
+    for name, (causality, type_name) in REQUIRED.items():
+        v = by_name.get(name)
+        if v is None:
+            problems.append(f"required variable {name!r} is missing")
+        elif (v.causality, v.type) != (causality, type_name):
+            problems.append(f"{name}: causality/type {v.causality}/{v.type}, expected {causality}/{type_name}")
+    for v in md.modelVariables:
+        if not v.description:
+            problems.append(f"{v.name}: no description")
+        if v.type == "Real" and not v.unit:
+            problems.append(f"{v.name}: a Real without a unit")
+    cs = md.coSimulation
+    if cs is None:
+        problems.append("no CoSimulation element")
+    else:
+        for flag in ("canGetAndSetFMUstate", "canSerializeFMUstate", "canHandleVariableCommunicationStepSize"):
+            if not getattr(cs, flag):
+                problems.append(f"CoSimulation.{flag} is not true")
+    initial = {u.variable.name for u in md.initialUnknowns}
+    for v in md.modelVariables:
+        if v.causality == "output" and v.name not in initial:
+            problems.append(f"{v.name}: an output missing from InitialUnknowns")
+    return problems

@@ -1,0 +1,204 @@
+"""The FMU's variable table: the one source of truth for names, types, units and value references.
+
+The slave (``interface/ldvm_cosim_aero_slave.py``) registers the variables in this order, so the
+value reference of a variable is its index in :data:`VARIABLES`; the modelDescription completion
+(:mod:`ldvm_cosim.fmu.model_description`) and ``interface/VARIABLES.md`` are generated from the same
+table. Append new variables at the end; never reorder or rename (masters may hold value references).
+
+Units (FMI ``unit`` attribute, SI reading): with the default parameters chord = 1, u_ref = 1, rho = 1
+every quantity is non-dimensional (lengths in chords, time in c/U); give chord [m], u_ref [m/s] and
+rho [kg/m³] and the same variables are in metres, seconds, newtons. The master's time is the
+solver's time (plus the experiment's start time). Integer, Boolean and String variables carry no
+unit (FMI 2.0 has none for them).
+
+Signs (SPEC §2): α positive nose-up; h positive up (the heave of the pivot); β positive trailing
+edge down; lift ⟂ freestream positive up; drag positive downstream (thrust = −drag); Cm about the
+pivot positive nose-up; Ch about the hinge positive in the +β sense.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+__all__ = [
+    "FmuVariable",
+    "VARIABLES",
+    "BY_NAME",
+    "INPUT_NAMES",
+    "OUTPUT_NAMES",
+    "PARAMETER_NAMES",
+    "UNITS",
+    "DISPLAY_UNITS",
+    "vr_of",
+]
+
+
+@dataclass(frozen=True)
+class FmuVariable:
+    """One FMI scalar variable.
+
+    * ``type`` — "Real", "Integer", "Boolean" or "String".
+    * ``causality`` — "input", "output" or "parameter"; ``variability`` — "continuous", "discrete"
+      or "fixed" (parameters can be set until the end of initialisation mode only).
+    * ``start`` — the start value (inputs and parameters); for outputs the value reported between
+      initialisation and the first ``doStep`` (not written to the XML: outputs are "calculated").
+    * ``unit`` — the FMI unit of a Real (one of :data:`UNITS`); ``display_unit`` optional.
+    * ``source`` — for outputs, the :class:`ldvm_cosim.Loads` field copied after each step.
+    """
+
+    name: str
+    type: str
+    causality: str
+    variability: str
+    start: object
+    description: str
+    unit: str | None = None
+    display_unit: str | None = None
+    quantity: str | None = None
+    source: str | None = None
+
+    @property
+    def vr(self) -> int:
+        return _VR[self.name]
+
+
+# FMI unit name -> SI base-unit exponents (kg, m, s, rad) for the <UnitDefinitions> element.
+UNITS: dict[str, dict[str, int]] = {
+    "1": {},
+    "rad": {"rad": 1},
+    "rad/s": {"rad": 1, "s": -1},
+    "m": {"m": 1},
+    "m/s": {"m": 1, "s": -1},
+    "s": {"s": 1},
+    "kg/m3": {"kg": 1, "m": -3},
+    "N/m": {"kg": 1, "s": -2},             # force per unit span
+    "N": {"kg": 1, "m": 1, "s": -2},       # moment per unit span, N·m/m
+    "m2/s": {"m": 2, "s": -1},             # circulation
+}
+# unit -> {display unit: factor} (display value = factor · value)
+DISPLAY_UNITS: dict[str, dict[str, float]] = {
+    "rad": {"deg": 180.0 / math.pi},
+    "rad/s": {"deg/s": 180.0 / math.pi},
+}
+
+
+def _in(name, unit, quantity, description, display_unit=None):
+    return FmuVariable(name, "Real", "input", "continuous", 0.0, description, unit, display_unit, quantity)
+
+
+def _out(name, source, description, type="Real", unit=None, quantity=None, start=None):
+    variability = "continuous" if type == "Real" else "discrete"
+    if start is None:
+        start = {"Real": 0.0, "Integer": 0, "Boolean": False, "String": ""}[type]
+    return FmuVariable(name, type, "output", variability, start, description, unit, None, quantity, source)
+
+
+def _par(name, type, start, description, unit=None, quantity=None, display_unit=None):
+    return FmuVariable(name, type, "parameter", "fixed", start, description, unit, display_unit, quantity)
+
+
+VARIABLES: tuple[FmuVariable, ...] = (
+    # -- inputs: the body state at the END of the communication step -----------------------------
+    _in("alpha", "rad", "Angle", "Pitch angle at the end of the communication step, positive nose-up", "deg"),
+    _in("alpha_dot", "rad/s", "AngularVelocity", "Pitch rate at the end of the communication step", "deg/s"),
+    _in("h", "m", "Length", "Heave (plunge) of the pivot at the end of the communication step, positive up"),
+    _in("h_dot", "m/s", "Velocity", "Heave rate at the end of the communication step, positive up"),
+    _in("beta", "rad", "Angle",
+        "Flap deflection about the hinge at the end of the communication step, positive trailing edge down", "deg"),
+    _in("beta_dot", "rad/s", "AngularVelocity", "Flap deflection rate at the end of the communication step", "deg/s"),
+    # -- outputs: the loads at the end of the last step (zero before the first step) --------------
+    _out("Cl", "cl", "Lift coefficient, lift/(0.5 rho u_ref^2 chord), perpendicular to the freestream, positive up",
+         unit="1"),
+    _out("Cd", "cd", "Drag coefficient, drag/(0.5 rho u_ref^2 chord), positive downstream (thrust = -drag)",
+         unit="1"),
+    _out("Cm", "cm", "Pitching-moment coefficient about the pivot, moment/(0.5 rho u_ref^2 chord^2), positive nose-up",
+         unit="1"),
+    _out("Ch", "ch", "Hinge-moment coefficient about the hinge, /(0.5 rho u_ref^2 chord^2), positive trailing edge "
+         "down (the +beta sense); 0 without a flap", unit="1"),
+    _out("LESP", "lesp", "Leading-edge suction parameter A0 (signed)", unit="1"),
+    _out("lift", "lift", "Lift per unit span, positive up", unit="N/m", quantity="Force"),
+    _out("drag", "drag", "Drag per unit span, positive downstream", unit="N/m", quantity="Force"),
+    _out("moment", "moment", "Pitching moment per unit span about the pivot, positive nose-up", unit="N",
+         quantity="Torque"),
+    _out("hinge_moment", "hinge_moment", "Hinge moment per unit span about the hinge, positive trailing edge down",
+         unit="N", quantity="Torque"),
+    _out("n_tev", "n_tev", "Number of free trailing-edge vortices in the wake", type="Integer"),
+    _out("n_lev", "n_lev", "Number of free leading-edge vortices in the wake", type="Integer"),
+    _out("Cn", "cn", "Normal-force coefficient (body axes, along the upward normal)", unit="1"),
+    _out("Cs", "cs", "Leading-edge suction coefficient (body axes, towards the leading edge)", unit="1"),
+    _out("gamma_bound", "gamma_bound", "Bound circulation, clockwise positive (positive with positive lift)",
+         unit="m2/s"),
+    _out("gamma_tev", "gamma_tev", "Strength of the trailing-edge vortex shed in the last solver step", unit="m2/s"),
+    _out("gamma_lev", "gamma_lev", "Strength of the leading-edge vortex shed in the last solver step (0 if none)",
+         unit="m2/s"),
+    _out("lev_shed", "lev_shed", "True if a leading-edge vortex was shed in the last solver step", type="Boolean"),
+    _out("solver_steps", "step", "Solver time steps taken since the start (sub-steps included)", type="Integer"),
+    _out("solver_time", "time", "The solver's own clock: time since the start of the experiment", unit="s",
+         quantity="Time"),
+    _out("last_error", None, "Message of the last failed doStep or refused setting ('' when the last doStep "
+         "succeeded); the same text goes to the FMU log", type="String"),
+    # -- parameters (fixed: set them before the end of initialisation mode) -----------------------
+    _par("chord", "Real", 1.0, "Chord length c", "m", "Length"),
+    _par("u_ref", "Real", 1.0, "Reference (freestream) speed U; the foil moves in -x at this speed", "m/s", "Velocity"),
+    _par("rho", "Real", 1.0, "Fluid density", "kg/m3", "Density"),
+    _par("pivot", "Real", 0.25, "Pitch axis x_p/c from the leading edge; heave is applied and Cm taken here", "1"),
+    _par("hinge", "Real", 1.0, "Flap hinge x_b/c from the leading edge; 1.0 means no flap (rigid foil)", "1"),
+    _par("lev_shedding", "Boolean", False, "Shed leading-edge vortices when |LESP| exceeds lesp_crit"),
+    _par("lesp_crit", "Real", 0.18, "Critical leading-edge suction parameter (used when lev_shedding is true)", "1"),
+    _par("dt", "Real", 0.015, "Solver time step; longer communication steps are sub-stepped with cubic Hermite "
+         "interpolation of the inputs", "s", "Time"),
+    _par("foil", "String", "flat", "Camber line: 'flat', a NACA 4-digit code (e.g. 'NACA2412') or a path to a "
+         "coordinate file (Selig or Lednicer)"),
+    _par("n_nodes", "Integer", 70, "Chord nodes N (cosine spacing)"),
+    _par("n_fourier", "Integer", 35, "Fourier terms M (3 <= M < n_nodes)"),
+    _par("core_radius", "Real", 0.02, "Vatistas core radius for vortex-vortex induction, fraction of chord", "1"),
+    _par("scheme", "String", "converged", "Numerical scheme: 'converged' (default) or 'classic' (the published LDVM)"),
+    _par("wake_remove_beyond", "Real", 0.0, "Remove free vortices farther than this downstream of the trailing edge "
+         "[chords]; 0 = never (their circulation stays in Kelvin's balance)", "1"),
+    _par("wake_merge_beyond", "Real", 0.0, "Merge free vortices farther than this downstream of the trailing edge "
+         "[chords]; 0 = never", "1"),
+    _par("wake_merge_tolerance", "Real", 1e-4, "Merging criterion constant (Spalart); used when wake_merge_beyond > 0",
+         "1"),
+    _par("alpha_limit", "Real", math.radians(80.0), "Largest |alpha| accepted; beyond it doStep fails", "rad",
+         "Angle", "deg"),
+    _par("beta_limit", "Real", math.radians(60.0), "Largest |beta| accepted; beyond it doStep fails", "rad",
+         "Angle", "deg"),
+    _par("record_path", "String", "", "MCAP file to record every step and wake snapshots to; '' = no recording"),
+    _par("snapshot_every", "Integer", 10, "Wake snapshot every this many solver steps in the recording; 0 = only "
+         "at the end"),
+)
+
+_VR = {v.name: i for i, v in enumerate(VARIABLES)}
+BY_NAME: dict[str, FmuVariable] = {v.name: v for v in VARIABLES}
+INPUT_NAMES = tuple(v.name for v in VARIABLES if v.causality == "input")
+OUTPUT_NAMES = tuple(v.name for v in VARIABLES if v.causality == "output")
+PARAMETER_NAMES = tuple(v.name for v in VARIABLES if v.causality == "parameter")
+
+
+def vr_of(name: str) -> int:
+    """Value reference of the variable ``name`` (KeyError if there is none)."""
+    return _VR[name]
+
+
+def markdown_table() -> str:
+    """The variable table as Markdown (the generated part of ``interface/VARIABLES.md``)."""
+    rows = ["| vr | name | type | causality | variability | start | unit | description |",
+            "|---:|---|---|---|---|---|---|---|"]
+    for i, v in enumerate(VARIABLES):
+        if v.causality == "output":
+            start = "(calculated)"
+        elif v.type == "String":
+            start = f"`{v.start!r}`"
+        elif v.type == "Boolean":
+            start = str(v.start).lower()
+        elif v.type == "Real":
+            start = f"{v.start:.6g}"
+        else:
+            start = str(v.start)
+        unit = v.unit if v.unit is not None else "—"
+        if v.display_unit:
+            unit += f" (display {v.display_unit})"
+        rows.append(f"| {i} | `{v.name}` | {v.type} | {v.causality} | {v.variability} | {start} | {unit} | "
+                    f"{v.description} |")
+    return "\n".join(rows) + "\n"

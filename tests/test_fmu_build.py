@@ -1,0 +1,143 @@
+"""Building LdvmAero.fmu: validation, the completed modelDescription, the CLI, the docs table."""
+
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+import zipfile
+from pathlib import Path
+
+import pytest
+
+import pythonfmu  # noqa: F401  (a test dependency: fail, never skip, when missing)
+import fmpy  # noqa: F401  (a test dependency: fail, never skip, when missing)
+
+from ldvm_cosim.fmu.testing import built_fmu  # noqa: E402
+from ldvm_cosim.fmu.variables import BY_NAME, OUTPUT_NAMES, VARIABLES  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def fmu(tmp_path_factory):
+    return built_fmu(tmp_path_factory.mktemp("fmu"))
+
+
+def _md(fmu):
+    with zipfile.ZipFile(fmu) as z:
+        return ET.fromstring(z.read("modelDescription.xml"))
+
+
+def test_fmpy_validation_passes(fmu):
+    from fmpy.validation import validate_fmu
+
+    assert validate_fmu(str(fmu)) == []
+
+
+def test_fmpy_validate_command_line(fmu):
+    """The `fmpy validate` CLI (what a user would run) reports no problem."""
+    fmpy_cli = Path(sys.executable).with_name("fmpy")
+    cmd = [str(fmpy_cli)] if fmpy_cli.exists() else [sys.executable, "-m", "fmpy"]
+    out = subprocess.run(cmd + ["validate", str(fmu)], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "No problems found" in out.stdout
+
+
+def test_project_checks_pass(fmu):
+    from ldvm_cosim.fmu.validate import validate_fmu
+
+    assert validate_fmu(fmu) == []
+
+
+def test_model_structure_is_complete(fmu):
+    root = _md(fmu)
+    names = [sv.get("name") for sv in root.find("ModelVariables")]
+    assert names == [v.name for v in VARIABLES]
+    outputs = [int(u.get("index")) for u in root.find("ModelStructure/Outputs")]
+    initial = [int(u.get("index")) for u in root.find("ModelStructure/InitialUnknowns")]
+    expected = [names.index(n) + 1 for n in OUTPUT_NAMES]
+    assert outputs == expected and initial == expected
+    # no direct feedthrough: outputs change only in doStep
+    assert all(u.get("dependencies") == "" for u in root.find("ModelStructure/Outputs"))
+
+
+def test_every_variable_documented_with_units(fmu):
+    root = _md(fmu)
+    units = {u.get("name") for u in root.find("UnitDefinitions")}
+    for sv in root.find("ModelVariables"):
+        var = BY_NAME[sv.get("name")]
+        assert sv.get("description") and sv.get("causality") and sv.get("variability")
+        typed = sv.find(var.type)
+        if var.type == "Real":
+            assert typed.get("unit") in units, var.name
+    assert _md(fmu).find("ModelVariables/ScalarVariable[@name='alpha']/Real").get("displayUnit") == "deg"
+
+
+def test_capabilities(fmu):
+    cs = _md(fmu).find("CoSimulation")
+    for flag in ("canGetAndSetFMUstate", "canSerializeFMUstate", "canHandleVariableCommunicationStepSize"):
+        assert cs.get(flag) == "true"
+    assert cs.get("modelIdentifier") == "LdvmAero"
+
+
+def test_contents_of_the_archive(fmu):
+    with zipfile.ZipFile(fmu) as z:
+        names = set(z.namelist())
+        slave = z.read("resources/ldvm_cosim_aero_slave.py").decode()
+    assert "binaries/linux64/LdvmAero.so" in names
+    assert "resources/slavemodule.txt" in names
+    assert "resources/ldvm_cosim_aero_impl.py" in names
+    assert "resources/ldvm_cosim/solver.py" in names          # the bundled package
+    assert "resources/ldvm_cosim_fmu.json" in names
+    assert "documentation/index.html" in names
+    assert not any("__pycache__" in n for n in names)
+    assert "\nclass " not in slave  # the entry module (executed per instance) defines no class
+
+
+def test_guid_depends_on_content_only(tmp_path, fmu):
+    from ldvm_cosim.fmu.build import build_fmu
+
+    again = build_fmu(tmp_path / "again.fmu")
+    assert _md(again).get("guid") == _md(fmu).get("guid")
+    plain = build_fmu(tmp_path / "plain.fmu", bundle_package=False)
+    assert _md(plain).get("guid") != _md(fmu).get("guid")
+
+
+def test_building_leaves_no_slave_module_behind(fmu):
+    """pythonfmu's builder imports the slave; the build undoes it, so that an FMU loaded later in the
+    same process imports its own copy from resources/."""
+    assert "ldvm_cosim_aero_slave" not in sys.modules
+    assert "ldvm_cosim_aero_impl" not in sys.modules
+
+
+def test_cli_build_and_validate(tmp_path, capsys):
+    from ldvm_cosim.commands import fmu as fmu_cmd
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="ldvm-cosim")
+    fmu_cmd.register(parser.add_subparsers(dest="command"))
+    out = tmp_path / "cli" / "Aero.fmu"
+    args = parser.parse_args(["fmu", "build", "-o", str(out)])
+    assert args.func(args) == 0 and out.is_file()
+    args = parser.parse_args(["fmu", "validate", str(out)])
+    assert args.func(args) == 0
+    assert "valid" in capsys.readouterr().out
+    broken = tmp_path / "broken.fmu"
+    with zipfile.ZipFile(out) as zin, zipfile.ZipFile(broken, "w") as zout:
+        for item in zin.infolist():
+            data = zin.read(item.filename)
+            if item.filename == "modelDescription.xml":
+                data = data.replace(b"<InitialUnknowns>", b"<!--").replace(b"</InitialUnknowns>", b"-->")
+            zout.writestr(item, data)
+    args = parser.parse_args(["fmu", "validate", str(broken)])
+    assert args.func(args) == 1
+
+
+def test_variables_md_is_current():
+    from ldvm_cosim.fmu.docs import variables_md_is_current
+
+    assert variables_md_is_current(), "run: ldvm-cosim fmu variables --write"
+
+
+def test_required_variables_exist():
+    from ldvm_cosim.fmu.validate import REQUIRED
+
+    for name, (causality, type_name) in REQUIRED.items():
+        assert (BY_NAME[name].causality, BY_NAME[name].type) == (causality, type_name)
