@@ -117,6 +117,69 @@ def reference_case(record: bool, snapshot_every: int = 10):
         return time.perf_counter() - t0, h
 
 
+def fmu_overhead(tmp: Path):
+    """The reference case stepped through the FMU (fmpy FMU2Slave) and directly, in one run."""
+    from ldvm_cosim.fmu import build_fmu
+    from ldvm_cosim.fmu.drive import SlaveSession
+
+    kin = anderson(**REFERENCE, reading="pitch_amplitude")
+    motion = kin.motion()
+    period = 2 * math.pi / kin.omega
+    dt = period / 388
+    n = 5 * 388 - 1
+    fmu = build_fmu(tmp / "LdvmAero.fmu")
+    names = ("alpha", "alpha_dot", "h", "h_dot", "beta", "beta_dot")
+    states = [motion(k * dt) for k in range(n + 1)]
+
+    def via_fmu():
+        with SlaveSession(fmu, parameters=dict(pivot=1 / 3, lesp_crit=0.19, lev_shedding=True, dt=dt),
+                          logging_on=False) as s:
+            s.initialise(0.0, **{k: getattr(states[0], k) for k in names})
+            t0 = time.perf_counter()
+            for b in states[1:]:
+                s.step(dt, **{k: getattr(b, k) for k in names})
+            return time.perf_counter() - t0
+
+    def direct():
+        solver = AeroSolver(SolverConfig(pivot=1 / 3, lesp_crit=0.19, dt=dt))
+        solver.reset(states[0])
+        t0 = time.perf_counter()
+        for b in states[1:]:
+            solver.step(b, dt)
+        return time.perf_counter() - t0
+
+    direct()
+    t_direct, t_fmu = [], []
+    for _ in range(2):  # interleaved, so that both see the same machine load
+        t_direct.append(direct())
+        t_fmu.append(via_fmu())
+    return {"steps": n, "direct_s": min(t_direct), "fmu_s": min(t_fmu), "overhead": min(t_fmu) / min(t_direct) - 1.0}
+
+
+def long_managed_run(n_steps: int, compare_steps: int = 3000):
+    """A heaving and pitching foil shedding LEVs, n_steps with wake management; and its Cl over the
+    first ``compare_steps`` against the unmanaged run."""
+    from ldvm_cosim import WakeManagement
+
+    kin = anderson(0.75, math.radians(38.1), math.radians(75), 0.355, reading="pitch_amplitude")
+    motion = kin.motion()
+    wm = WakeManagement(remove_beyond=20.0, merge_beyond=6.0, merge_tolerance=1e-4)
+    cfg = SolverConfig(pivot=1 / 3, lesp_crit=0.11, dt=0.015)
+    counts = []
+    t0 = time.perf_counter()
+    h = simulate(cfg.replace(wake=wm), motion, n_steps=n_steps,
+                 callback=lambda k, b, l: counts.append(l.n_tev + l.n_lev) if k % 100 == 0 else None)
+    wall = time.perf_counter() - t0
+    ref = simulate(cfg, motion, n_steps=compare_steps)
+    d = h["cl"][:compare_steps] - ref["cl"]
+    rms = float(np.sqrt(np.mean(d**2)) / np.sqrt(np.mean(ref["cl"] ** 2)))
+    first = int(np.argmax(np.abs(d) > 1e-9)) if np.any(np.abs(d) > 1e-9) else compare_steps
+    half = len(counts) // 2
+    return {"steps": n_steps, "wall_s": wall, "max_free": int(max(counts)), "max_free_second_half": int(max(counts[half:])),
+            "max_free_first_half": int(max(counts[:half])), "cl_rms_diff": rms, "first_diff_step": first,
+            "settings": "remove_beyond=20, merge_beyond=6, merge_tolerance=1e-4"}
+
+
 def cold_start(tmp: Path):
     case = tmp / "tiny.toml"
     case.write_text(textwrap.dedent("""
@@ -138,6 +201,28 @@ def cold_start(tmp: Path):
         subprocess.run(exe, env=env, check=True, capture_output=True)
         out[label] = time.perf_counter() - t0
     return out
+
+
+def bench_fast_summation(sizes):
+    """Wake self-induction: direct (symmetric, compiled) vs FMM with the exact near-field core."""
+    from ldvm_cosim.fastsum import fmm_self_induced_velocity
+    from ldvm_cosim.kernels import self_induced_velocity
+
+    rng = np.random.default_rng(2)
+    rows = []
+    for n in sizes:
+        s = rng.random(n) * 30
+        x = s + 0.05 * rng.standard_normal(n)
+        z = 0.5 * np.sin(s) + 0.05 * rng.standard_normal(n)
+        g = 0.01 * rng.standard_normal(n)
+        fmm_self_induced_velocity(x[:100], z[:100], g[:100], 0.02)
+        ud, wd = self_induced_velocity(x, z, g, 0.02**4)
+        t_d = best_of(lambda: self_induced_velocity(x, z, g, 0.02**4), 2)
+        u, w = fmm_self_induced_velocity(x, z, g, 0.02)
+        t_f = best_of(lambda: fmm_self_induced_velocity(x, z, g, 0.02), 2)
+        err = max(np.abs(u - ud).max(), np.abs(w - wd).max()) / max(np.abs(ud).max(), np.abs(wd).max())
+        rows.append({"n": n, "direct_s": t_d, "fmm_s": t_f, "rel_err": float(err)})
+    return rows
 
 
 def peak_memory_mb(code: str) -> float:
@@ -171,6 +256,16 @@ def main(argv=None):
     print("cold start ...", flush=True)
     with tempfile.TemporaryDirectory() as d:
         results["cold_start"] = cold_start(Path(d))
+    print("FMU overhead ...", flush=True)
+    with tempfile.TemporaryDirectory() as d:
+        results["fmu"] = fmu_overhead(Path(d))
+    print("fast summation ...", flush=True)
+    results["fast"] = bench_fast_summation([5000, 50000])
+    print("long managed run ...", flush=True)
+    results["long"] = long_managed_run(5000 if args.quick else 50000)
+    results["long"]["peak_memory_mb"] = peak_memory_mb(
+        "import sys; sys.argv=['x']; exec(open('benchmarks/run.py').read().split('def main')[0]); "
+        f"long_managed_run({5000 if args.quick else 50000}, compare_steps=10)")
     print("peak memory ...", flush=True)
     results["peak_memory_mb"] = peak_memory_mb(
         "import sys; sys.argv=['x']; exec(open('benchmarks/run.py').read().split('def main')[0]); reference_case(False)")
@@ -205,6 +300,27 @@ def write(r, path: Path, quick: bool):
               f"- `ldvm-cosim run` on a 20-step case: numba cache cold {r['cold_start']['cold']:.2f} s, "
               f"warm **{r['cold_start']['warm']:.2f} s** (target ≤ 5 s)",
               f"- peak memory of the reference case (max RSS): {r['peak_memory_mb']:.0f} MB", ""]
+    f = r["fmu"]
+    lines += ["## FMU path against a direct step", "",
+              f"Reference case, {f['steps']} communication steps of one solver step each, fmpy `FMU2Slave` "
+              f"(set 6 inputs, doStep) against `AeroSolver.step`: direct {f['direct_s']:.3f} s, FMU {f['fmu_s']:.3f} s, "
+              f"overhead **{100 * f['overhead']:.1f} %** (target ≤ 5 %).", ""]
+    lines += ["## Fast summation (FMM far field, exact Vatistas near field)", "",
+              "| vortices | direct (compiled, symmetric) | FMM | max relative difference |", "|---|---|---|---|"]
+    for q in r["fast"]:
+        lines.append(f"| {q['n']} | {1e3 * q['direct_s']:.1f} ms | {1e3 * q['fmm_s']:.1f} ms | {q['rel_err']:.1e} |")
+    if len(r["fast"]) >= 2:
+        a, b = r["fast"][0], r["fast"][-1]
+        lines += ["", f"From {a['n']} to {b['n']} vortices the FMM time grows {b['fmm_s'] / a['fmm_s']:.1f}× "
+                      f"(target ≤ 15×), direct summation {b['direct_s'] / a['direct_s']:.0f}×.", ""]
+    lg = r["long"]
+    lines += ["## Long run with wake management", "",
+              f"h0/c = 0.75, θ0 = 38.1°, ψ = 75°, St = 0.355, pivot c/3, LESP_crit 0.11, dt 0.015, {lg['settings']}.", "",
+              f"- {lg['steps']} steps in **{lg['wall_s']:.0f} s** (target ≤ 180 s); free vortices at most {lg['max_free']} "
+              f"(first half {lg['max_free_first_half']}, second half {lg['max_free_second_half']}: bounded); "
+              f"peak memory {lg['peak_memory_mb']:.0f} MB (target ≤ 1024 MB)",
+              f"- Cl over the first 3,000 steps against the unmanaged run: RMS difference **{100 * lg['cl_rms_diff']:.2f} %** "
+              f"of the RMS of Cl (target ≤ 0.5 %); the runs are identical up to step {lg['first_diff_step']}.", ""]
     path.write_text("\n".join(lines))
 
 

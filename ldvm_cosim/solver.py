@@ -62,8 +62,9 @@ class _State:
     dt_prev: float               # size of the last sub-step (0 before the first)
     dt_prev2: float              # size of the one before
     n_hist: int                  # how many past Fourier vectors are valid (0, 1, 2)
-    a_prev: np.ndarray           # A_n at ``time``
-    a_prev2: np.ndarray          # A_n one sub-step earlier
+    a_now: np.ndarray            # A_n at ``time`` (as solved)
+    a_prev: np.ndarray           # A_n at ``time`` for the rates (shifted by wake-management changes)
+    a_prev2: np.ndarray          # the same one sub-step earlier
     gamma_le: float              # Γ_LE: total circulation shed through the leading edge
     gamma_le_prev: float
     gamma_le_prev2: float
@@ -126,7 +127,7 @@ class AeroSolver:
         if initial is not None:
             initial.validate(self.config.alpha_limit, self.config.beta_limit)
         m = self.config.n_fourier + 1
-        self._st = _State(0.0, 0, 0.0, initial, 0.0, 0.0, 0, np.zeros(m), np.zeros(m),
+        self._st = _State(0.0, 0, 0.0, initial, 0.0, 0.0, 0, np.zeros(m), np.zeros(m), np.zeros(m),
                           0.0, 0.0, 0.0, 0.0, False, Wake.empty())
 
     @property
@@ -148,14 +149,14 @@ class AeroSolver:
     @property
     def fourier(self) -> np.ndarray:
         """A_0…A_M at the current time (a copy)."""
-        return self._st.a_prev.copy()
+        return self._st.a_now.copy()
 
     @property
     def gamma_removed(self) -> float:
         return self._st.gamma_removed
 
     def bound_circulation(self) -> float:
-        return bound_circulation(self._st.a_prev, self.config.chord, self.config.u_ref)
+        return bound_circulation(self._st.a_now, self.config.chord, self.config.u_ref)
 
     def kelvin_residual(self) -> float:
         """Γ_b + Σ Γ_free + Γ_removed (zero to round-off after every step)."""
@@ -192,7 +193,7 @@ class AeroSolver:
                    "dt_prev": st.dt_prev, "dt_prev2": st.dt_prev2, "n_hist": st.n_hist,
                    "gamma_le": st.gamma_le, "gamma_le_prev": st.gamma_le_prev, "gamma_le_prev2": st.gamma_le_prev2,
                    "gamma_removed": st.gamma_removed, "lev_active": st.lev_active}
-        arrays = {"body": np.array(body), "a_prev": st.a_prev, "a_prev2": st.a_prev2,
+        arrays = {"body": np.array(body), "a_now": st.a_now, "a_prev": st.a_prev, "a_prev2": st.a_prev2,
                   **{f"wake_{k}": v for k, v in st.wake.arrays().items()}}
         return pack(self.config.as_dict(), scalars, arrays)
 
@@ -207,7 +208,7 @@ class AeroSolver:
             body = BodyState(*(float(x) for x in v[:6]), u=None if math.isnan(v[6]) else float(v[6]))
         wake = Wake.from_arrays({k[5:]: v for k, v in arr.items() if k.startswith("wake_")})
         self._st = _State(float(s["time"]), int(s["step"]), float(s["x_pivot"]), body, float(s["dt_prev"]),
-                          float(s["dt_prev2"]), int(s["n_hist"]), arr["a_prev"], arr["a_prev2"],
+                          float(s["dt_prev2"]), int(s["n_hist"]), arr["a_now"], arr["a_prev"], arr["a_prev2"],
                           float(s["gamma_le"]), float(s["gamma_le_prev"]), float(s["gamma_le_prev2"]),
                           float(s["gamma_removed"]), bool(s["lev_active"]), wake)
 
@@ -415,7 +416,7 @@ class AeroSolver:
 
         st_new = replace(
             st, time=t1, step=st.step + 1, x_pivot=x_piv, body=body, dt_prev=dt, dt_prev2=st.dt_prev,
-            n_hist=min(st.n_hist + 1, 2), a_prev=a_hist[0], a_prev2=a_hist[1], gamma_le=gamma_le,
+            n_hist=min(st.n_hist + 1, 2), a_now=a, a_prev=a_hist[0], a_prev2=a_hist[1], gamma_le=gamma_le,
             gamma_le_prev=st.gamma_le, gamma_le_prev2=st.gamma_le_prev, gamma_removed=gamma_removed,
             lev_active=bool(shed), wake=moved,
         )
