@@ -225,8 +225,7 @@ def test_committed_sample_recording_is_readable():
     from pathlib import Path
 
     sample = Path(__file__).resolve().parents[1] / "recordings" / "sample.mcap"
-    if not sample.exists():
-        pytest.skip("recordings/sample.mcap not present")
+    assert sample.exists(), "recordings/sample.mcap is part of the repository"
     assert sample.stat().st_size < 2 * 1024 * 1024
     rec = read_recording(sample)
     assert rec.complete and rec.steps.n_rows > 100 and len(rec.snapshots) > 10
