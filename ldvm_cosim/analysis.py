@@ -78,7 +78,8 @@ def cycle_analysis(hist, period: float, cycles: tuple[int, int] | None = None, c
     """Mean CT, CP and η over whole cycles ``cycles = (first, last)`` (1-based, inclusive; default:
     all complete cycles after the first). ``hist`` needs t, cd, cl, cm, ch and the input rates."""
     t = np.asarray(hist["t"], dtype=float)
-    n_complete = int(math.floor((t[-1] - t_start) / period + 1e-9))
+    half_step = 0.5 * (t[-1] - t[-2]) if t.size > 1 else 0.0  # a cycle that ends within half a step counts
+    n_complete = int(math.floor((t[-1] - t_start + half_step) / period))
     if n_complete < 1:
         raise ValueError(f"cycle analysis: the record ({t[-1] - t_start:.4g}) is shorter than one period ({period:.4g})")
     if cycles is None:

@@ -99,7 +99,7 @@ def garrick_case(k: float, h0: float = 0.01, cycles: int = 4, **config_kw) -> di
     Garrick's (1936) CT = 4πk²h0²(F²+G²), CP = 4πk²h0²F, η = (F²+G²)/F."""
     cfg = SolverConfig(**config_kw)
     motion = Harmonic.from_k(k, cfg.chord, cfg.u_ref, h_amp=h0 * cfg.chord)
-    hist = simulate(cfg, motion, duration=cycles * motion.period)
+    hist = simulate(cfg, motion, n_steps=math.ceil(cycles * motion.period / cfg.dt - 1e-9))
     res = cycle_analysis(hist, motion.period, cycles=(cycles, cycles), chord=cfg.chord, u_ref=cfg.u_ref)
     g = garrick_plunge(k, h0)
     return {"ct": res.ct, "cp": res.cp, "eta": res.eta, "ct_ref": g.ct, "cp_ref": g.cp, "eta_ref": g.eta,

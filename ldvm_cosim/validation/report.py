@@ -203,7 +203,7 @@ def wagner_section(out: Path, log) -> str:
 
 def garrick_section(out: Path, log) -> str:
     plt = _plt()
-    ks = [0.1, 0.2, 0.35, 0.5, 0.75, 1.0, 1.5, 2.0]
+    ks = [0.2, 0.35, 0.5, 0.75, 1.0, 1.5, 2.0]
     got = []
     for k in ks:
         log(f"Garrick k = {k}")
