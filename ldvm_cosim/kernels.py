@@ -27,7 +27,10 @@ INV_2PI = 1.0 / (2.0 * math.pi)
 _TINY = 1e-300  # keeps 0/0 at r = r_c = 0 finite; leaves every other distance unchanged
 PARALLEL_THRESHOLD = 40_000  # target × source pairs above which both cores are used
 
-_FASTMATH = {"reassoc", "contract", "arcp"}  # with error_model="numpy" the loop vectorises; NaN/Inf kept
+# No "reassoc": a vectorised reduction's grouping can depend on the arrays' alignment in memory, and
+# then two runs of the same case differ in the last bits (seen beyond ~400 vortices). Sums run in
+# index order; results depend on the inputs only.
+_FASTMATH = {"contract", "arcp"}
 
 
 @nb.njit(fastmath=_FASTMATH, error_model="numpy", cache=True)
@@ -120,11 +123,13 @@ def _self_induce(x, z, g, c4, out_u, out_w):
     n = x.shape[0]
     acc_u = np.zeros((N_CHUNKS, n))
     acc_w = np.zeros((N_CHUNKS, n))
+    scratch_z = np.empty((N_CHUNKS, n))  # one scratch row per chunk, allocated here so that no
+    scratch_x = np.empty((N_CHUNKS, n))  # allocation inside the parallel loop can be shared
     for ch in nb.prange(N_CHUNKS):
         au = acc_u[ch]
         aw = acc_w[ch]
-        qz = np.empty(n)
-        qx = np.empty(n)
+        qz = scratch_z[ch]
+        qx = scratch_x[ch]
         for i in range(ch, n, N_CHUNKS):
             u, w = _row(i, x, z, g, c4, qz, qx)
             _react(i, g[i], qz, qx, au, aw)

@@ -125,3 +125,23 @@ def test_solver_with_fast_summation_tracks_the_direct_one():
         la, lb = a.step(m(k * 0.015), 0.015), b.step(m(k * 0.015), 0.015)
     assert len(b.wake) > 50
     assert abs(la.cl - lb.cl) <= 1e-6 * max(1.0, abs(la.cl))
+
+
+def test_kernels_do_not_depend_on_memory_alignment():
+    """Same values in arrays at different addresses (offset by one element) give the same bits."""
+    x, z, g = cloud(1500, seed=11)
+
+    def shifted(a, k):
+        buf = np.empty(a.size + 8)
+        out = buf[k : k + a.size]
+        out[:] = a
+        return out
+
+    ref = self_induced_velocity(x, z, g, 0.02**4)
+    ref2 = induced_velocity(x, z, x, z, g, np.full(x.size, 0.02**4))
+    for k in (1, 2, 3):
+        xs, zs, gs = shifted(x, k), shifted(z, k), shifted(g, k)
+        got = self_induced_velocity(xs, zs, gs, 0.02**4)
+        got2 = induced_velocity(xs, zs, xs, zs, gs, shifted(np.full(x.size, 0.02**4), k))
+        assert np.array_equal(got[0], ref[0]) and np.array_equal(got[1], ref[1]), k
+        assert np.array_equal(got2[0], ref2[0]) and np.array_equal(got2[1], ref2[1]), k
