@@ -13,6 +13,8 @@ COMMAND_MODULES = (
     "ldvm_cosim.commands.view",
     "ldvm_cosim.commands.validate",
     "ldvm_cosim.commands.fmu",
+    "ldvm_cosim.commands.sweep",
+    "ldvm_cosim.commands.study",
 )
 
 

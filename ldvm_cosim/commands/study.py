@@ -1,0 +1,61 @@
+"""``ldvm-cosim study anderson|flap`` — figures and tables of the studies from sweep results."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+__all__ = ["register"]
+
+
+def register(sub) -> None:
+    p = sub.add_parser("study", help="figures and tables of the propulsion studies from sweep results",
+                       description="Make the figures and the Markdown tables of a study from the results "
+                                   "tables of its sweeps (see examples/sweeps/ and docs/studies/README.md).")
+    s = p.add_subparsers(dest="study", metavar="STUDY")
+    a = s.add_parser("anderson", help="Anderson et al. (1998) recreation")
+    a.add_argument("results", help="results of examples/sweeps/anderson.toml (CT, CP, η against St)")
+    a.add_argument("--headline", required=True, help="results of anderson_headline.toml")
+    a.add_argument("--naca", help="results of anderson_naca0012.toml")
+    a.add_argument("--convergence", help="results of anderson_convergence.toml")
+    a.add_argument("--out", default="docs/studies", help="directory for the figures and anderson.md")
+    a.set_defaults(func=_anderson)
+    f = s.add_parser("flap", help="flap amplitude, phase and hinge study")
+    f.add_argument("results", nargs="+", help="results of examples/sweeps/flap.toml (and of flap_lesp011.toml, "
+                                              "for more LEV settings)")
+    f.add_argument("--convergence", help="results of flap_convergence.toml")
+    f.add_argument("--no-wakes", action="store_true", help="skip the re-runs for the wake pictures")
+    f.add_argument("--recordings", help="keep the MCAP recordings of the wake re-runs in this directory")
+    f.add_argument("--out", default="docs/studies", help="directory for the figures and flap.md")
+    f.set_defaults(func=_flap)
+    p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
+
+
+def _read(path):
+    from ..sweep import read_results
+
+    return None if path is None else read_results(path)
+
+
+def _anderson(args) -> int:
+    from ..studies.report import anderson_report
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    text = anderson_report(_read(args.results), _read(args.headline), out, naca=_read(args.naca),
+                           convergence=_read(args.convergence))
+    (out / "anderson.md").write_text(text)
+    print(f"wrote {out / 'anderson.md'} and its figures")
+    return 0
+
+
+def _flap(args) -> int:
+    from ..studies.report import flap_report
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    tables = {Path(p).name: _read(p) for p in args.results}
+    text = flap_report(tables, out, convergence=_read(args.convergence), wakes=not args.no_wakes,
+                       recordings=args.recordings)
+    (out / "flap.md").write_text(text)
+    print(f"wrote {out / 'flap.md'} and its figures")
+    return 0

@@ -1,0 +1,82 @@
+"""``ldvm-cosim sweep SWEEP.toml`` — run a parameter grid, resumably, into a tidy results table."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+__all__ = ["register"]
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "sweep", help="run a parameter sweep (a sweep file: base case + [sweep] grid) into a results table",
+        description="Run every point of a sweep file (a case file plus a [sweep] grid; see "
+                    "ldvm_cosim.sweep.spec) that is not yet in the results table. Local processes by "
+                    "default (all cores, one thread each); a dask.distributed cluster with --scheduler.")
+    p.add_argument("sweep", help="sweep file (TOML)")
+    p.add_argument("--out", help="results table (.csv, or .parquet with pyarrow); default: "
+                                 "<sweep>.results.parquet if pyarrow is installed, else .csv, here")
+    p.add_argument("--workers", type=int, help="local worker processes (default: all cores); with "
+                                               "--scheduler local, the LocalCluster's size")
+    p.add_argument("--scheduler", help="dask scheduler address (tcp://host:8786), or 'local' for a "
+                                       "LocalCluster on this machine")
+    p.add_argument("--limit", type=int, help="run at most this many of the missing points")
+    p.add_argument("--dry-run", action="store_true", help="list the points and what is left to run, run nothing")
+    p.add_argument("--export-case", metavar="KEY",
+                   help="print the case file (TOML) of the point with this key, for `ldvm-cosim run`")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=_main)
+
+
+def _main(args) -> int:
+    from ..sweep import default_results_path, load_sweep, run_sweep
+    from ..sweep.results import ResultsWriter
+
+    if args.workers is not None and args.workers < 1:
+        raise ValueError(f"--workers = {args.workers}: must be >= 1")
+    spec = load_sweep(args.sweep)
+    out = Path(args.out) if args.out else default_results_path(spec.name)
+    if args.export_case:
+        return _export(spec, args.export_case)
+    if args.dry_run:
+        with ResultsWriter(out) as w:
+            todo = [p for p in spec.points if p.key not in w.done_keys]
+        print(f"{spec.name}: {len(spec)} points over {', '.join(spec.swept_keys)}; "
+              f"{len(spec) - len(todo)} done in {out}, {len(todo)} to run")
+        for p in todo[:20]:
+            print(f"  {p.key}  {p.label()}")
+        if len(todo) > 20:
+            print(f"  ... and {len(todo) - 20} more")
+        return 0
+    report = run_sweep(spec, out, workers=args.workers, scheduler=args.scheduler,
+                       progress=not args.no_progress, limit=args.limit)
+    print(report.summary())
+    if report.failed:
+        bad = report.table.where(status="error")
+        for key, err in list(zip(bad["key"], bad["error"]))[:5]:
+            print(f"  failed {key}: {err}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _export(spec, key: str) -> int:
+    """Print the point's case file, with the sweep's time step written in as [solver] dt."""
+    import copy
+
+    import tomli_w
+
+    from ..sweep.evaluate import build_case
+
+    for p in spec.points:
+        if p.key == key:
+            parsed, _ = build_case(p.case)
+            case = copy.deepcopy(p.case)
+            case.pop("analysis", None)
+            run = case.setdefault("run", {})
+            run.pop("steps_per_cycle", None)
+            run.pop("max_dt", None)
+            case.setdefault("solver", {})["dt"] = parsed.config.dt
+            sys.stdout.write(f"# sweep point {key}: {p.label()}\n" + tomli_w.dumps(case))
+            return 0
+    raise ValueError(f"--export-case {key!r}: no point of {spec.name} has that key")

@@ -1,0 +1,234 @@
+"""The flap study: efficiency of the Anderson pitch–heave kinematics with a flapping trailing-edge flap.
+
+The flap deflects β = β0 sin(ωt + φ) about the hinge x_b (φ relative to the heave h = h0 sin ωt,
+β positive trailing-edge down), on top of the rigid motion of the second and third Anderson cases
+at their headline Strouhal numbers. Input: the results table of ``examples/sweeps/flap.toml``;
+the rigid foil is the β0 = 0 row of each (case, LEV setting, hinge).
+
+* :func:`gain_rows` — per (case, LEV, hinge): rigid η, the best and the worst (β0, φ) and their η.
+* :func:`eta_vs_beta_figure` — η against β0 for each φ, one panel per (LEV setting, hinge).
+* :func:`eta_map_figure` — maps of η over (β0, φ), with the rigid foil's η as a contour.
+* :func:`wake_pictures` — re-run the best and the worst cases with the recorder and draw their wakes.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..sweep import ResultsTable
+from .anderson import good_runs
+from .plotting import pyplot, save
+
+__all__ = ["FlapCase", "FLAP_CASES", "flap_runs", "GainRow", "gain_rows", "eta_vs_beta_figure",
+           "eta_map_figure", "wake_pictures", "lev_settings"]
+
+
+@dataclass(frozen=True)
+class FlapCase:
+    """The rigid kinematics of a flap study case (an Anderson case at its headline St)."""
+
+    name: str
+    h0: float
+    alpha0_deg: float
+    psi_deg: float
+    strouhal: float
+
+    @property
+    def title(self) -> str:
+        return f"h0/c = {self.h0:g}, α0 = {self.alpha0_deg:g}°, ψ = {self.psi_deg:g}°, St = {self.strouhal:g}"
+
+
+FLAP_CASES = (FlapCase("case2", 0.25, 15.0, 90.0, 0.254), FlapCase("case3", 0.75, 15.0, 90.0, 0.27))
+
+
+def lev_settings(table: ResultsTable) -> list:
+    """The LESP_crit values in the table, LEV off (None) first."""
+    vals = table.unique("solver.lesp_crit") if "solver.lesp_crit" in table else [None]
+    return sorted(vals, key=lambda v: (v is not None, v or 0.0))
+
+
+def flap_runs(table: ResultsTable, case: FlapCase, lesp_crit=None, hinge: float | None = None) -> ResultsTable:
+    sel = table.where(**{"motion.h0": case.h0, "motion.strouhal": case.strouhal, "solver.lesp_crit": lesp_crit})
+    if hinge is not None:
+        sel = sel.where(**{"solver.hinge": hinge})
+    return sel
+
+
+@dataclass(frozen=True)
+class GainRow:
+    case: FlapCase
+    lesp_crit: float | None
+    hinge: float
+    eta_rigid: float
+    best: tuple          # (β0 deg, φ deg, η, CT, CP)
+    worst: tuple
+    n: int
+
+
+def _rigid(runs: ResultsTable) -> float:
+    r = runs.where(**{"motion.beta_amp_deg": 0.0})
+    return float(np.mean(r["eta"])) if len(r) else math.nan
+
+
+def gain_rows(table: ResultsTable, cases=FLAP_CASES) -> list[GainRow]:
+    good, _ = good_runs(table)
+    out = []
+    for case in cases:
+        for lc in lev_settings(good):
+            for hinge in good.unique("solver.hinge"):
+                runs = flap_runs(good, case, lc, hinge)
+                if not len(runs):
+                    continue
+                eta = runs["eta"]
+                ib, iw = int(np.nanargmax(eta)), int(np.nanargmin(eta))
+
+                def pick(i):
+                    return (float(runs["motion.beta_amp_deg"][i]), float(runs["motion.beta_phase_deg"][i]),
+                            float(eta[i]), float(runs["ct"][i]), float(runs["cp"][i]))
+
+                out.append(GainRow(case, lc, float(hinge), _rigid(runs), pick(ib), pick(iw), len(runs)))
+    return out
+
+
+def _lev_title(lc) -> str:
+    return "LEV off" if lc is None else f"LESP_crit {lc:g}"
+
+
+def eta_vs_beta_figure(table: ResultsTable, case: FlapCase, path) -> Path:
+    """η against β0 for each flap phase φ; rows: LEV settings, columns: hinges."""
+    good, _ = good_runs(table)
+    sel = flap_runs(good, case)
+    levs = lev_settings(good)
+    hinges = good.unique("solver.hinge")
+    phases = good.unique("motion.beta_phase_deg")
+    plt = pyplot()
+    fig, axes = plt.subplots(len(levs), len(hinges), figsize=(4.1 * len(hinges), 3.1 * len(levs)),
+                             sharex=True, sharey=True, squeeze=False)
+    cmap = plt.get_cmap("viridis")
+    for i, lc in enumerate(levs):
+        for j, hinge in enumerate(hinges):
+            ax = axes[i, j]
+            runs = flap_runs(good, case, lc, hinge)
+            for k, ph in enumerate(phases):
+                r = runs.where(**{"motion.beta_phase_deg": ph}).sort("motion.beta_amp_deg")
+                ax.plot(r["motion.beta_amp_deg"], r["eta"], marker="o", ms=3, color=cmap(k / max(len(phases) - 1, 1)),
+                        label=f"φ = {ph:g}°")
+            ax.axhline(_rigid(runs), color="k", lw=0.8, ls="--", label="rigid foil")
+            ax.set_title(f"hinge {hinge:g}c, {_lev_title(lc)}")
+            if i == len(levs) - 1:
+                ax.set_xlabel("flap amplitude β0 [deg]")
+            if j == 0:
+                ax.set_ylabel("efficiency η")
+    del sel
+    axes[0, -1].legend(loc="lower left", ncol=2)
+    fig.suptitle(f"Flap study, {case.title}, pivot c/3, α0 = max. angle of attack", y=1.0)
+    fig.tight_layout()
+    return save(fig, path)
+
+
+def eta_map_figure(table: ResultsTable, case: FlapCase, path) -> Path:
+    """Maps of η over (β0, φ); rows: LEV settings, columns: hinges; one colour scale per row."""
+    good, _ = good_runs(table)
+    levs = lev_settings(good)
+    hinges = good.unique("solver.hinge")
+    betas = np.array(good.unique("motion.beta_amp_deg"))
+    phases = np.array(good.unique("motion.beta_phase_deg"))
+    plt = pyplot()
+    fig, axes = plt.subplots(len(levs), len(hinges), figsize=(4.1 * len(hinges) + 0.8, 2.9 * len(levs)),
+                             squeeze=False, layout="constrained")
+    for i, lc in enumerate(levs):
+        grids = []
+        for hinge in hinges:
+            runs = flap_runs(good, case, lc, hinge)
+            grid = np.full((len(phases), len(betas)), np.nan)
+            for r in runs.rows():
+                a = int(np.argmin(np.abs(betas - r["motion.beta_amp_deg"])))
+                p = int(np.argmin(np.abs(phases - r["motion.beta_phase_deg"])))
+                grid[p, a] = r["eta"]
+            grids.append((grid, _rigid(runs)))
+        vmin = np.nanmin([g for g, _ in grids])
+        vmax = np.nanmax([g for g, _ in grids])
+        for j, (hinge, (grid, rigid)) in enumerate(zip(hinges, grids)):
+            ax = axes[i, j]
+            im = ax.pcolormesh(betas, phases, grid, shading="nearest", cmap="viridis", vmin=vmin, vmax=vmax)
+            if np.isfinite(rigid) and np.nanmin(grid) < rigid < np.nanmax(grid):
+                cs = ax.contour(betas, phases, grid, levels=[rigid], colors="w", linewidths=1.0)
+                ax.clabel(cs, fmt=lambda v: "rigid", fontsize=7)
+            ib = np.unravel_index(np.nanargmax(grid), grid.shape)
+            ax.plot(betas[ib[1]], phases[ib[0]], marker="*", color="r", ms=10)
+            ax.set_title(f"hinge {hinge:g}c, {_lev_title(lc)}: max η {np.nanmax(grid):.3f}")
+            ax.set_yticks(phases)
+            ax.grid(False)
+            if i == len(levs) - 1:
+                ax.set_xlabel("β0 [deg]")
+            if j == 0:
+                ax.set_ylabel("flap phase φ [deg]")
+        fig.colorbar(im, ax=list(axes[i, :]), label="η", shrink=0.9)
+    fig.suptitle(f"η over flap amplitude and phase, {case.title} (★ best; white line: the rigid foil's η; "
+                 "blank: a run left out)")
+    return save(fig, path)
+
+
+def wake_pictures(table: ResultsTable, out_dir, lesp_crit="auto", cycles: int = 4, steps_per_cycle: int | None = None,
+                  snapshot_every: int = 20, x_window: float = 10.0, recordings_dir=None) -> tuple[Path, list]:
+    """Re-run, with the recorder, the best and the worst flap case of each study case (LEV setting
+    ``lesp_crit``; "auto": the LEV-on setting if the table has one) and draw their last snapshots.
+
+    The re-run uses the run's own time step (``dt`` column) unless ``steps_per_cycle`` is given. The
+    MCAP recordings go to ``recordings_dir`` (kept; view with ``ldvm-cosim view``) or, by default, to a
+    temporary directory. Returns the figure's path and the chosen rows.
+    """
+    import tempfile
+
+    from ..config import SolverConfig
+    from ..sweep.evaluate import build_case
+    from .wake import record_case, wake_figure
+
+    good, _ = good_runs(table)
+    levs = lev_settings(good)
+    lc = (levs[-1] if lesp_crit == "auto" else lesp_crit)
+    out_dir = Path(out_dir)
+    tmp = None
+    if recordings_dir is None:
+        tmp = tempfile.TemporaryDirectory(prefix="ldvm-cosim-wakes-")
+        recordings_dir = tmp.name
+    chosen, recs = [], []
+    for case in FLAP_CASES:
+        runs = flap_runs(good, case, lc)
+        if not len(runs):
+            continue
+        eta = runs["eta"]
+        for label, i in (("best", int(np.nanargmax(eta))), ("worst", int(np.nanargmin(eta)))):
+            row = runs.rows()[i]
+            case_dict = _case_from_row(row)
+            parsed, _ = build_case(case_dict)
+            cfg: SolverConfig = parsed.config
+            n_steps = int(round(cycles * parsed.period / cfg.dt))
+            if steps_per_cycle is not None:
+                cfg = cfg.replace(dt=parsed.period / steps_per_cycle)
+                n_steps = cycles * steps_per_cycle
+            rec = Path(recordings_dir) / f"flap_{case.name}_{label}.mcap"
+            record_case(cfg, parsed.motion, n_steps, rec, snapshot_every=snapshot_every)
+            title = (f"{case.name} {label}: hinge {row['solver.hinge']:g}c, β0 = {row['motion.beta_amp_deg']:g}°, "
+                     f"φ = {row['motion.beta_phase_deg']:g}°, η = {row['eta']:.3f}, {_lev_title(lc)}")
+            recs.append((title, rec))
+            chosen.append((case.name, label, row))
+    try:
+        path = wake_figure(recs, out_dir / "flap_wakes.png", x_window=x_window)
+    finally:
+        if tmp is not None:
+            tmp.cleanup()
+    return path, chosen
+
+
+def _case_from_row(row: dict) -> dict:
+    """The point's resolved case (nested sections) from its results row."""
+    import json
+
+    if not row.get("case"):
+        raise ValueError(f"results row {row.get('key')}: no 'case' column (a table from an older ldvm-cosim)")
+    return json.loads(row["case"])

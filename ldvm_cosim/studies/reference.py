@@ -1,0 +1,98 @@
+"""The digitised data of Anderson et al. (1998) and the four cases with their headline points.
+
+:func:`load_reference` reads ``ldvm_cosim/data/anderson1998_digitized.csv`` (provenance in
+``ldvm_cosim/data/README.md``): CT, CP and η against St for each case, from the experiment, the paper's
+inviscid numerical model and its linear theory. :data:`CASES` are the four kinematic cases (SPEC §8),
+each with the headline point of the study (the experiment's St at which the efficiency is quoted).
+
+The first case (α0 = 5°) is labelled h0/c = 0.25 in the digitisation; linear theory reproduces its
+linear-theory curve only with h0/c = 0.75 (see :mod:`ldvm_cosim.studies.anderson`), so the comparison
+runs it at 0.75 (``h0``) and keeps the label (``h0_label``) to find its data.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass
+from importlib.resources import files
+
+import numpy as np
+
+__all__ = ["AndersonCase", "CASES", "ReferenceData", "load_reference", "SOURCES", "QUANTITIES"]
+
+SOURCES = ("experiment", "inviscid_numerical", "linear_theory")
+QUANTITIES = ("CT", "CP", "eta")
+
+
+@dataclass(frozen=True)
+class AndersonCase:
+    """One kinematic case: h0/c (as run, and as labelled in the data), α0 and ψ [deg], pivot c/3,
+    and the headline Strouhal number at which the experiment's efficiency is compared."""
+
+    name: str
+    h0: float
+    alpha0_deg: float
+    psi_deg: float
+    headline_st: float
+    h0_label: float | None = None
+
+    @property
+    def label_h0(self) -> float:
+        return self.h0 if self.h0_label is None else self.h0_label
+
+    @property
+    def title(self) -> str:
+        note = f" (labelled {self.h0_label:g} in the data)" if self.h0_label not in (None, self.h0) else ""
+        return f"h0/c = {self.h0:g}{note}, α0 = {self.alpha0_deg:g}°, ψ = {self.psi_deg:g}°"
+
+    def key(self) -> tuple[float, float, float]:
+        """(h0_c, alpha0_deg, psi_deg) of the data file."""
+        return (self.label_h0, self.alpha0_deg, self.psi_deg)
+
+
+CASES = (
+    AndersonCase("case1", 0.75, 5.0, 90.0, 0.283, h0_label=0.25),
+    AndersonCase("case2", 0.25, 15.0, 90.0, 0.254),
+    AndersonCase("case3", 0.75, 15.0, 90.0, 0.27),
+    AndersonCase("case4", 0.75, 15.0, 75.0, 0.355),
+)
+
+
+class ReferenceData:
+    """The digitised points: ``curve(case, "eta", "experiment") -> (St, value)`` sorted by St."""
+
+    def __init__(self, rows: list[dict]):
+        self.rows = rows
+
+    def curve(self, case: AndersonCase | tuple, quantity: str, source: str) -> tuple[np.ndarray, np.ndarray]:
+        if quantity not in QUANTITIES:
+            raise ValueError(f"reference: quantity = {quantity!r}: must be one of {QUANTITIES}")
+        if source not in SOURCES:
+            raise ValueError(f"reference: source = {source!r}: must be one of {SOURCES}")
+        key = case.key() if isinstance(case, AndersonCase) else tuple(float(v) for v in case)
+        pts = sorted((r["St"], r["value"]) for r in self.rows
+                     if (r["h0_c"], r["alpha0_deg"], r["psi_deg"]) == key
+                     and r["quantity"] == quantity and r["source"] == source)
+        if not pts:
+            raise ValueError(f"reference: no {source} {quantity} points for case {key}")
+        st, v = zip(*pts)
+        return np.array(st), np.array(v)
+
+    def at(self, case: AndersonCase, quantity: str, source: str, st: float) -> float:
+        """Linear interpolation of a digitised curve at ``st`` (NaN outside its range)."""
+        x, y = self.curve(case, quantity, source)
+        if st < x[0] - 1e-9 or st > x[-1] + 1e-9:
+            return math.nan
+        return float(np.interp(st, x, y))
+
+
+def load_reference() -> ReferenceData:
+    """Read the shipped digitisation of Anderson et al. (1998)."""
+    text = (files("ldvm_cosim") / "data" / "anderson1998_digitized.csv").read_text()
+    rows = []
+    for r in csv.DictReader(text.splitlines()):
+        rows.append({"h0_c": float(r["h0_c"]), "alpha0_deg": float(r["alpha0_deg"]),
+                     "psi_deg": float(r["psi_deg"]), "quantity": r["quantity"], "source": r["source"],
+                     "St": float(r["St"]), "value": float(r["value"])})
+    return ReferenceData(rows)

@@ -1,0 +1,194 @@
+"""Run one sweep point: build its case, simulate it, average the cycles, return one table row.
+
+This is the function that the local process pool and the dask workers call
+(:func:`evaluate_point`); it takes the point's resolved case (nested sections, plain data) so that it
+pickles cheaply and needs nothing but an installed ``ldvm_cosim`` on the worker. A failure inside a
+run (a solver error) is returned as a row with ``status = "error"`` and the message, so that one bad
+point does not stop a sweep; bad keys and values are caught earlier, when the sweep file is read.
+
+Row columns (a tidy table: one run per row):
+
+* ``key`` — the point's hash (:func:`ldvm_cosim.sweep.spec.case_key`); ``status``, ``error``;
+* every scalar of the resolved case as ``section.name`` (``motion.strouhal``, ``solver.lesp_crit``;
+  a key left unset is absent, i.e. empty/NaN in the table: for ``solver.lesp_crit`` that means no LEV),
+  and ``case``, the whole resolved case as JSON (to rebuild or re-run the point exactly);
+* ``period``, ``dt``, ``n_steps`` [time units, steps]; for harmonic motions ``omega`` [rad/time],
+  ``k`` (ωc/2U), ``alpha_amp_deg``, ``h_amp``, ``beta_amp_deg`` (the resolved amplitudes: for the
+  Anderson kinematics ``alpha_amp_deg`` is the pitch amplitude θ0 of the chosen reading);
+* the propulsion over the chosen cycles (:mod:`ldvm_cosim.studies.cycles`): ``ct``, ``cp``, ``eta``,
+  ``cp_heave``, ``cp_pitch``, ``cp_flap``, ``first_cycle``, ``last_cycle``, ``n_cycles``,
+  ``cycle_change``, ``cycle_spread``, ``periodic``;
+* ``n_tev``, ``n_lev`` (free vortices at the end), ``lev_steps`` (fraction of steps that shed an
+  LEV), ``max_abs_cl``, ``max_abs_cd`` over the averaged cycles, ``load_spike`` (max |Cl| over the
+  median |Cl| there: about 1.4 for a harmonic Cl, a few with LEV bursts; above ``SPIKE_LIMIT`` the
+  run had a singular step and its means are not to be trusted);
+* ``wall_s`` (simulation), ``cpu_s`` (this process's CPU time for the point: on a shared machine the
+  honest measure of cost), ``steps_per_s``, ``version``, ``worker`` (host:pid), ``threads`` (numba
+  threads the run could use: 1 in a sweep), ``code`` (hash of the solver's sources,
+  :func:`solver_code_hash`), ``t_start``, ``t_end`` (Unix time [s]: the span of a
+  sweep's rows is its wall time).
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+import os
+import socket
+import time
+
+import numpy as np
+
+__all__ = ["build_case", "evaluate_point", "RESULT_COLUMNS", "SPIKE_LIMIT"]
+
+RESULT_COLUMNS = ("ct", "cp", "eta", "cp_heave", "cp_pitch", "cp_flap")
+SPIKE_LIMIT = 20.0
+
+
+def _analysis_options(d: dict) -> dict:
+    cycles = d.get("cycles", "auto")
+    if cycles != "auto":
+        if not (isinstance(cycles, list) and len(cycles) == 2 and all(isinstance(c, int) for c in cycles)):
+            raise ValueError(f"[analysis] cycles = {cycles!r}: must be \"auto\" or [first, last] (integers)")
+        cycles = tuple(cycles)
+    else:
+        cycles = None
+    skip = d.get("skip", 1)
+    if not (isinstance(skip, int) and not isinstance(skip, bool) and skip >= 0):
+        raise ValueError(f"[analysis] skip = {skip!r}: must be an integer >= 0")
+    tol = d.get("tol", 0.01)
+    if not (isinstance(tol, (int, float)) and not isinstance(tol, bool) and tol > 0):
+        raise ValueError(f"[analysis] tol = {tol!r}: must be a number > 0")
+    return {"cycles": cycles, "skip": skip, "tol": float(tol)}
+
+
+def build_case(case: dict):
+    """The point's :class:`ldvm_cosim.case.Case` and its analysis options.
+
+    ``case`` holds the case-file sections (``solver``, ``motion``, ``run``) plus the sweep-only
+    ``[analysis]`` and ``[run] steps_per_cycle`` (dt = period / steps_per_cycle, the count raised
+    so that dt <= ``[run] max_dt`` when that is given); the case-file part goes through
+    :func:`ldvm_cosim.case.parse_case`, so it is checked exactly as a case file is.
+    """
+    import tomli_w
+
+    from ..case import parse_case
+
+    case = copy.deepcopy(case)
+    options = _analysis_options(case.pop("analysis", {}))
+    run = case.setdefault("run", {})
+    spc = run.pop("steps_per_cycle", None)
+    max_dt = run.pop("max_dt", None)
+    parsed = parse_case(tomli_w.dumps(case), name="point")
+    if max_dt is not None and spc is None:
+        raise ValueError("[run] max_dt needs [run] steps_per_cycle")
+    if spc is not None:
+        if isinstance(spc, bool) or not isinstance(spc, int) or spc < 4:
+            raise ValueError(f"[run] steps_per_cycle = {spc!r}: must be an integer >= 4")
+        if parsed.period is None:
+            raise ValueError("[run] steps_per_cycle needs a periodic motion (harmonic or anderson)")
+        if "cycles" not in run:
+            raise ValueError("[run] steps_per_cycle needs [run] cycles (the run's length in cycles)")
+        if max_dt is not None:
+            if isinstance(max_dt, bool) or not isinstance(max_dt, (int, float)) or not max_dt > 0:
+                raise ValueError(f"[run] max_dt = {max_dt!r}: must be a time step > 0")
+            spc = max(spc, int(math.ceil(parsed.period / max_dt - 1e-9)))
+        parsed.config = parsed.config.replace(dt=parsed.period / spc)
+        parsed.n_steps = int(round(float(run["cycles"]) * spc))
+    if parsed.period is None:
+        raise ValueError("a sweep point needs a periodic motion (harmonic or anderson): the analysis averages cycles")
+    return parsed, options
+
+
+def _flat_scalars(case: dict, prefix: str = "") -> dict:
+    out = {}
+    for k, v in case.items():
+        if isinstance(v, dict):
+            out.update(_flat_scalars(v, f"{prefix}{k}."))
+        elif isinstance(v, list):
+            out[f"{prefix}{k}"] = str(v)
+        else:
+            out[f"{prefix}{k}"] = v
+    return out
+
+
+_SOLVER_SOURCES = ("solver.py", "kernels.py", "loads.py", "lesp.py", "wake.py", "wake_management.py", "config.py",
+                   "chord.py", "camber.py", "deformation.py", "kinematics.py", "motion.py", "simulate.py",
+                   "analysis.py", "fastsum.py")
+_code_hash = None
+
+
+def solver_code_hash() -> str:
+    """Hash (12 hex digits) of the solver's source files: rows with different values came from
+    different solver code (a resumed sweep may mix them; the reports say so)."""
+    global _code_hash
+    if _code_hash is None:
+        import hashlib
+        from pathlib import Path
+
+        root = Path(__file__).resolve().parent.parent
+        h = hashlib.sha256()
+        for name in _SOLVER_SOURCES:
+            f = root / name
+            if f.exists():
+                h.update(name.encode() + b"\0" + f.read_bytes())
+        _code_hash = h.hexdigest()[:12]
+    return _code_hash
+
+
+def _single_thread(threads: int | None) -> int:
+    """Keep numba to ``threads`` threads in this worker (two parallel runs on 2 cores slow each other);
+    returns the number of threads numba's parallel kernels will use."""
+    import numba
+
+    if threads is not None:
+        numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
+    return int(numba.get_num_threads())
+
+
+def evaluate_point(case: dict, threads: int | None = 1) -> dict:
+    """Simulate one resolved case and return its results row (see the module docstring)."""
+    from .. import __version__
+    from ..simulate import simulate
+    from ..studies.cycles import periodic_analysis
+    from .spec import case_key
+
+    n_threads = _single_thread(threads)
+    row = {"key": case_key(case), "status": "ok", "error": ""}
+    row.update(_flat_scalars(case))
+    row["case"] = json.dumps(case, sort_keys=True)
+    row.update({"version": __version__, "worker": f"{socket.gethostname()}:{os.getpid()}", "threads": n_threads,
+                "code": solver_code_hash()})
+    t0, c0 = time.perf_counter(), time.process_time()
+    row["t_start"] = time.time()
+    try:
+        parsed, options = build_case(case)
+        cfg, motion = parsed.config, parsed.motion
+        row.update(period=parsed.period, dt=cfg.dt, n_steps=parsed.n_steps)
+        omega = getattr(motion, "omega", None)
+        if omega is not None:
+            row.update(omega=omega, k=omega * cfg.chord / (2.0 * cfg.u_ref),
+                       alpha_amp_deg=math.degrees(getattr(motion, "alpha_amp", 0.0)),
+                       h_amp=getattr(motion, "h_amp", 0.0),
+                       beta_amp_deg=math.degrees(getattr(motion, "beta_amp", 0.0)))
+        hist = simulate(cfg, motion, n_steps=parsed.n_steps)
+        wall = time.perf_counter() - t0
+        pa = periodic_analysis(hist, parsed.period, skip=options["skip"], tol=options["tol"],
+                               cycles=options["cycles"], chord=cfg.chord, u_ref=cfg.u_ref)
+        row.update(pa.as_row())
+        t = np.asarray(hist["t"])
+        first, last = pa.cycles
+        window = (t > (first - 1) * parsed.period + 1e-9) & (t <= last * parsed.period + 1e-9)
+        cl = np.abs(np.asarray(hist["cl"])[window])
+        row.update(n_tev=int(hist["n_tev"][-1]), n_lev=int(hist["n_lev"][-1]),
+                   lev_steps=float(np.mean(np.asarray(hist["lev_shed"], dtype=float))),
+                   max_abs_cl=float(np.max(cl)),
+                   max_abs_cd=float(np.max(np.abs(np.asarray(hist["cd"])[window]))),
+                   load_spike=float(np.max(cl) / max(float(np.median(cl)), 1e-12)),
+                   wall_s=wall, cpu_s=time.process_time() - c0,
+                   steps_per_s=parsed.n_steps / wall if wall > 0 else math.inf)
+    except Exception as exc:  # one failed run must not stop the sweep: report it in its row
+        row.update(status="error", error=f"{type(exc).__name__}: {exc}", wall_s=time.perf_counter() - t0)
+    row["t_end"] = time.time()
+    return row

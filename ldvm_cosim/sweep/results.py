@@ -1,0 +1,344 @@
+"""The sweep's results: a tidy table (one run per row, one quantity per column), CSV or Parquet.
+
+* :class:`ResultsTable` — named numpy columns (float64 for numbers, with NaN for missing values;
+  bool; object for text), with ``where`` filters and ``unique`` for the plotting.
+* :func:`read_results` — read a table (``.csv``, or ``.parquet`` with pyarrow), including the
+  journal of an unfinished Parquet sweep.
+* :class:`ResultsWriter` — append rows as runs finish. A ``.csv`` table is appended to and flushed
+  after every row, so a killed sweep loses nothing that had finished; a ``.parquet`` table is
+  journalled to ``<name>.parquet.journal.csv`` during the run and written whole when it closes.
+  The set of finished keys (``done_keys``) is what makes a sweep resumable.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["ResultsTable", "ResultsWriter", "read_results", "parquet_available", "journal_path",
+           "default_results_path"]
+
+FIRST_COLUMNS = ("key", "status", "error")
+
+
+def parquet_available() -> bool:
+    try:
+        import pyarrow  # noqa: F401
+        import pyarrow.parquet  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def default_results_path(sweep_name: str, directory: str | Path = ".") -> Path:
+    """``<sweep>.results.parquet`` if pyarrow is installed, else ``<sweep>.results.csv``."""
+    suffix = ".parquet" if parquet_available() else ".csv"
+    return Path(directory) / f"{sweep_name}.results{suffix}"
+
+
+def journal_path(path: Path) -> Path:
+    return path.with_name(path.name + ".journal.csv")
+
+
+def _kind(path: Path) -> str:
+    suffix = path.suffix.lower()
+    if suffix == ".csv":
+        return "csv"
+    if suffix in (".parquet", ".pq"):
+        return "parquet"
+    raise ValueError(f"results table {str(path)!r}: the suffix must be .csv or .parquet")
+
+
+def _is_bool(v) -> bool:
+    return isinstance(v, (bool, np.bool_))
+
+
+def _column(values: list) -> np.ndarray:
+    """One column from Python values (None for missing): float64 (NaN for missing), bool, or object
+    (text, or booleans with gaps: None for missing)."""
+    present = [v for v in values if v is not None]
+    if present and all(_is_bool(v) for v in present):
+        if len(present) == len(values):
+            return np.array(values, dtype=bool)
+        out = np.empty(len(values), dtype=object)
+        out[:] = [None if v is None else bool(v) for v in values]
+        return out
+    if all(isinstance(v, (int, float, np.integer, np.floating)) and not _is_bool(v) for v in present):
+        return np.array([math.nan if v is None else float(v) for v in values], dtype=float)
+    out = np.empty(len(values), dtype=object)
+    out[:] = [v if (v is None or isinstance(v, str)) else str(v) for v in values]
+    return out
+
+
+class ResultsTable:
+    """A tidy table of sweep results: ``table["eta"]`` is a numpy column; ``len(table)`` rows."""
+
+    def __init__(self, columns: dict[str, np.ndarray] | None = None):
+        self.columns = dict(columns or {})
+        lengths = {len(v) for v in self.columns.values()}
+        if len(lengths) > 1:
+            raise ValueError(f"ResultsTable: columns of unequal lengths {sorted(lengths)}")
+
+    @classmethod
+    def from_rows(cls, rows: list[dict]) -> "ResultsTable":
+        names = _union_names(rows)
+        return cls({n: _column([r.get(n) for r in rows]) for n in names})
+
+    def __len__(self) -> int:
+        return len(next(iter(self.columns.values()))) if self.columns else 0
+
+    def __contains__(self, name) -> bool:
+        return name in self.columns
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        try:
+            return self.columns[name]
+        except KeyError:
+            raise KeyError(f"results table: no column {name!r}; columns: {sorted(self.columns)}") from None
+
+    def names(self) -> list[str]:
+        return list(self.columns)
+
+    def rows(self) -> list[dict]:
+        names = self.names()
+        return [{n: _py(self.columns[n][i]) for n in names} for i in range(len(self))]
+
+    def mask(self, **equal) -> np.ndarray:
+        """Rows where every ``column == value`` (``None`` matches a missing value; floats compare
+        within 1e-9 relative)."""
+        m = np.ones(len(self), dtype=bool)
+        for name, value in equal.items():
+            col = self.columns.get(name.replace("__", "."))
+            if col is None:
+                m &= value is None
+                continue
+            m &= _equal(col, value)
+        return m
+
+    def where(self, mask=None, **equal) -> "ResultsTable":
+        """The rows selected by a boolean ``mask`` and/or ``column=value`` filters; in keyword
+        filters a ``__`` in the name stands for the dot of ``section.name`` columns."""
+        m = self.mask(**equal)
+        if mask is not None:
+            m &= np.asarray(mask, dtype=bool)
+        return ResultsTable({n: c[m] for n, c in self.columns.items()})
+
+    def unique(self, name: str) -> list:
+        col = self[name]
+        if col.dtype == float:
+            vals = sorted({float(v) for v in col if not math.isnan(v)})
+            return vals + ([None] if np.isnan(col).any() else [])
+        return sorted({_py(v) for v in col}, key=lambda v: (v is None, str(v)))
+
+    def sort(self, *names: str) -> "ResultsTable":
+        order = np.lexsort([self[n] for n in reversed(names)])
+        return ResultsTable({n: c[order] for n, c in self.columns.items()})
+
+    def write(self, path: str | Path) -> Path:
+        """Write the whole table (``.csv`` or ``.parquet``)."""
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        if _kind(path) == "csv":
+            _write_csv(path, self.names(), self.rows())
+        else:
+            _write_parquet(path, self)
+        return path
+
+
+def _py(v):
+    if isinstance(v, np.bool_):
+        return bool(v)
+    if isinstance(v, (float, np.floating)):
+        return None if math.isnan(v) else float(v)
+    return v
+
+
+def _equal(col: np.ndarray, value) -> np.ndarray:
+    if value is None:
+        if col.dtype == float:
+            return np.isnan(col)
+        return np.array([v is None for v in col], dtype=bool)
+    if col.dtype == float and isinstance(value, (int, float)) and not isinstance(value, bool):
+        return np.abs(col - value) <= 1e-9 * max(abs(value), 1.0)
+    return np.array([v == value for v in col], dtype=bool)
+
+
+def _union_names(rows: list[dict]) -> list[str]:
+    names = list(FIRST_COLUMNS)
+    seen = set(names)
+    for r in rows:
+        for n in r:
+            if n not in seen:
+                seen.add(n)
+                names.append(n)
+    return names
+
+
+def _cell(v) -> str:
+    if v is None:
+        return ""
+    if isinstance(v, (bool, np.bool_)):
+        return str(bool(v))
+    if isinstance(v, (float, np.floating)):
+        return "" if math.isnan(v) else repr(float(v))
+    if isinstance(v, np.integer):
+        return str(int(v))
+    return str(v)
+
+
+def _write_csv(path: Path, names: list[str], rows: list[dict]) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    with tmp.open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(names)
+        for r in rows:
+            w.writerow([_cell(r.get(n)) for n in names])
+    os.replace(tmp, path)
+
+
+def _float_or_none(text: str):
+    try:
+        return float(text)
+    except ValueError:
+        return None
+
+
+def _read_csv_rows(path: Path) -> list[dict]:
+    """Rows of a CSV table, typed by column: all True/False → bool, all numbers → float, else text
+    (so that a text column of digits, e.g. foil "0012", stays text); an empty cell is missing."""
+    with path.open(newline="") as fh:
+        reader = csv.reader(fh)
+        try:
+            names = next(reader)
+        except StopIteration:
+            return []
+        raw = [cells for cells in reader if len(cells) == len(names)]  # a row cut short by a kill: dropped
+    converters = []
+    for j in range(len(names)):
+        cells = [r[j] for r in raw if r[j] != ""]
+        if cells and all(c in ("True", "False") for c in cells):
+            converters.append(lambda c: c == "True")
+        elif all(_float_or_none(c) is not None for c in cells):
+            converters.append(float)
+        else:
+            converters.append(str)
+    return [{n: (None if c == "" else conv(c)) for n, c, conv in zip(names, r, converters)} for r in raw]
+
+
+def _write_parquet(path: Path, table: ResultsTable) -> None:
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    arrays = {}
+    for n, c in table.columns.items():
+        if c.dtype != object:
+            arrays[n] = pa.array(c)
+        elif all(v is None or _is_bool(v) for v in c):
+            arrays[n] = pa.array([None if v is None else bool(v) for v in c], type=pa.bool_())
+        else:
+            arrays[n] = pa.array([None if v is None else str(v) for v in c], type=pa.string())
+    tmp = path.with_name(path.name + ".tmp")
+    pq.write_table(pa.table(arrays), tmp)
+    os.replace(tmp, path)
+
+
+def _read_parquet_rows(path: Path) -> list[dict]:
+    import pyarrow.parquet as pq
+
+    return pq.read_table(path).to_pylist()
+
+
+def _read_rows(path: Path) -> list[dict]:
+    rows = []
+    if path.exists():
+        rows = _read_csv_rows(path) if _kind(path) == "csv" else _read_parquet_rows(path)
+    if _kind(path) == "parquet" and journal_path(path).exists():
+        rows += _read_csv_rows(journal_path(path))
+    return rows
+
+
+def read_results(path: str | Path) -> ResultsTable:
+    """Read a results table (``.csv`` or ``.parquet``, plus an unfinished sweep's journal)."""
+    path = Path(path)
+    if not path.exists() and not (path.suffix.lower() in (".parquet", ".pq") and journal_path(path).exists()):
+        raise FileNotFoundError(f"results table {str(path)!r}: no such file")
+    if _kind(path) == "parquet" and not parquet_available():
+        raise ValueError(f"results table {str(path)!r}: reading Parquet needs pyarrow (pip install pyarrow)")
+    return ResultsTable.from_rows(_latest(_read_rows(path)))
+
+
+def _latest(rows: list[dict]) -> list[dict]:
+    """One row per key: a later row (a rerun) replaces an earlier one."""
+    by_key = {}
+    for r in rows:
+        by_key[r.get("key")] = r
+    return list(by_key.values())
+
+
+class ResultsWriter:
+    """Appends finished runs to a results table; see the module docstring.
+
+    ``done_keys`` are the keys already in the table with ``status == "ok"`` (failed runs are
+    retried on the next resume). Use as a context manager, or call :meth:`close`.
+    """
+
+    def __init__(self, path: str | Path):
+        self.path = Path(path)
+        self.kind = _kind(self.path)
+        if self.kind == "parquet" and not parquet_available():
+            raise ValueError(f"results table {str(self.path)!r}: writing Parquet needs pyarrow; give a .csv path")
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._rows = _latest(_read_rows(self.path))
+        self.done_keys = {r["key"] for r in self._rows if r.get("status") == "ok"}
+        self._journal = self.path if self.kind == "csv" else journal_path(self.path)
+        self._names = _union_names(self._rows)
+        if self.kind == "csv" and self._rows:
+            _write_csv(self.path, self._names, self._rows)  # normalised: one row per key
+        self._fh = None
+
+    def _open(self, names: list[str]) -> None:
+        """(Re)open the journal for appending with header ``names``, rewriting it if the columns grew."""
+        if self._fh is not None:
+            self._fh.close()
+        existing = _read_csv_rows(self._journal) if self._journal.exists() else []
+        _write_csv(self._journal, names, existing)
+        self._fh = self._journal.open("a", newline="")
+        self._writer = csv.writer(self._fh)
+        self._names = names
+
+    def add(self, row: dict) -> None:
+        """Record one finished run (flushed to disk at once)."""
+        self._rows = [r for r in self._rows if r.get("key") != row.get("key")] + [row]
+        if row.get("status") == "ok":
+            self.done_keys.add(row["key"])
+        new = [n for n in row if n not in self._names]
+        if self._fh is None or new:
+            self._open(self._names + new)
+        self._writer.writerow([_cell(row.get(n)) for n in self._names])
+        self._fh.flush()
+
+    def table(self) -> ResultsTable:
+        return ResultsTable.from_rows(self._rows)
+
+    def close(self) -> None:
+        if self._fh is not None:
+            self._fh.close()
+            self._fh = None
+        if self.kind == "csv":
+            if self._rows:
+                _write_csv(self.path, _union_names(self._rows), self._rows)
+        elif self._rows:
+            _write_parquet(self.path, self.table())
+            if journal_path(self.path).exists():
+                journal_path(self.path).unlink()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False

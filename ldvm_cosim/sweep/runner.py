@@ -1,0 +1,88 @@
+"""Run a sweep: skip the points already in the results table, run the rest, record each as it ends.
+
+    from ldvm_cosim.sweep import load_sweep, run_sweep
+    report = run_sweep(load_sweep("flap.toml"), "flap.results.csv", workers=2)
+    report.table["eta"]
+
+Local worker processes by default; a dask.distributed cluster when ``scheduler`` is an address
+(or "local" for a LocalCluster on this machine).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from .results import ResultsTable, ResultsWriter
+from .spec import SweepSpec
+
+__all__ = ["SweepReport", "run_sweep"]
+
+
+@dataclass
+class SweepReport:
+    """What a sweep did: points in the file, already done before, run now, failed; wall time [s]."""
+
+    total: int
+    skipped: int
+    ran: int
+    failed: int
+    wall_s: float
+    path: Path
+    table: ResultsTable
+    runner: str
+
+    def summary(self) -> str:
+        return (f"{self.total} points: {self.skipped} already in {self.path}, {self.ran} run "
+                f"({self.failed} failed) in {self.wall_s:.1f} s with the {self.runner} runner")
+
+
+def run_sweep(spec: SweepSpec, out: str | Path, workers: int | None = None, scheduler: str | None = None,
+              progress: bool = True, limit: int | None = None) -> SweepReport:
+    """Run the points of ``spec`` not yet in the table ``out`` (``.csv`` or ``.parquet``).
+
+    ``workers`` local processes (default: all cores) or, with ``scheduler``, the dask cluster at that
+    address. ``limit`` runs at most that many of the missing points (a trial run). Finished rows are
+    on disk as soon as they end, so an interrupted sweep resumes where it stopped.
+    """
+    out = Path(out)
+    t0 = time.perf_counter()
+    with ResultsWriter(out) as writer:
+        todo = [p for p in spec.points if p.key not in writer.done_keys]
+        skipped = len(spec.points) - len(todo)
+        if limit is not None:
+            todo = todo[: max(0, int(limit))]
+        failed = 0
+        bar = None
+        if progress and todo:
+            from tqdm import tqdm
+
+            bar = tqdm(total=len(todo), unit="run", desc=spec.name, dynamic_ncols=True)
+
+        def on_result(row: dict) -> None:
+            nonlocal failed
+            writer.add(row)
+            if row.get("status") != "ok":
+                failed += 1
+            if bar is not None:
+                bar.update(1)
+                if failed:
+                    bar.set_postfix(failed=failed)
+
+        try:
+            if scheduler:
+                from .distributed import run_dask
+
+                run_dask([p.case for p in todo], [p.key for p in todo], on_result, scheduler, workers)
+                runner = f"dask ({scheduler})"
+            else:
+                from .local import run_local
+
+                run_local([p.case for p in todo], on_result, workers)
+                runner = "local process"
+        finally:
+            if bar is not None:
+                bar.close()
+        table = writer.table()
+    return SweepReport(len(spec.points), skipped, len(todo), failed, time.perf_counter() - t0, out, table, runner)
