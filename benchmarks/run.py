@@ -231,96 +231,122 @@ def peak_memory_mb(code: str) -> float:
     return int(r.stdout.strip().splitlines()[-1]) / 1024.0
 
 
+SECTIONS = ("kernel", "steps", "reference", "cold_start", "fmu", "fast", "long")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--only", help=f"comma-separated sections to run (of {', '.join(SECTIONS)}); default all")
     ap.add_argument("--out", default=str(HERE / "RESULTS.md"))
     args = ap.parse_args(argv)
     import numba
 
+    only = set(SECTIONS if not args.only else args.only.split(","))
+    bad = only - set(SECTIONS)
+    if bad:
+        raise SystemExit(f"--only: unknown sections {sorted(bad)}; choose from {', '.join(SECTIONS)}")
     sizes = [100, 1000, 5000, 20000] if args.quick else [100, 1000, 5000, 20000, 50000]
     results = {"machine": f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
-                          f"numba {numba.__version__}, {numba.get_num_threads()} threads"}
-    print("kernel ...", flush=True)
-    results["kernel"] = bench_kernel([1000, 5000, 20000] if args.quick else [1000, 5000, 20000, 50000], 3)
-    print("step vs wake size ...", flush=True)
-    results["steps"] = bench_step_vs_wake(sizes, 5 if args.quick else 10)
-    print("reference case ...", flush=True)
-    reference_case(False)  # warm-up
-    t_plain, h = reference_case(False)
-    t_rec, _ = reference_case(True)
-    t_plain2, _ = reference_case(False)
-    results["reference"] = {"steps": int(len(h)), "n_free_end": int(h["n_tev"][-1] + h["n_lev"][-1]),
-                            "wall_s": min(t_plain, t_plain2), "recorded_wall_s": t_rec,
-                            "recording_overhead": t_rec / min(t_plain, t_plain2) - 1.0}
-    print("cold start ...", flush=True)
-    with tempfile.TemporaryDirectory() as d:
-        results["cold_start"] = cold_start(Path(d))
-    print("FMU overhead ...", flush=True)
-    with tempfile.TemporaryDirectory() as d:
-        results["fmu"] = fmu_overhead(Path(d))
-    print("fast summation ...", flush=True)
-    results["fast"] = bench_fast_summation([5000, 50000])
-    print("long managed run ...", flush=True)
-    results["long"] = long_managed_run(5000 if args.quick else 50000)
-    results["long"]["peak_memory_mb"] = peak_memory_mb(
-        "import sys; sys.argv=['x']; exec(open('benchmarks/run.py').read().split('def main')[0]); "
-        f"long_managed_run({5000 if args.quick else 50000}, compare_steps=10)")
-    print("peak memory ...", flush=True)
-    results["peak_memory_mb"] = peak_memory_mb(
-        "import sys; sys.argv=['x']; exec(open('benchmarks/run.py').read().split('def main')[0]); reference_case(False)")
-    write(results, Path(args.out), quick=args.quick)
+                          f"numba {numba.__version__}, {numba.get_num_threads()} threads",
+               "load": os.getloadavg()[0]}
+    if "kernel" in only:
+        print("kernel ...", flush=True)
+        results["kernel"] = bench_kernel([1000, 5000, 20000] if args.quick else [1000, 5000, 20000, 50000], 3)
+    if "steps" in only:
+        print("step vs wake size ...", flush=True)
+        results["steps"] = bench_step_vs_wake(sizes, 5 if args.quick else 10)
+    if "reference" in only:
+        print("reference case ...", flush=True)
+        reference_case(False)  # warm-up
+        t_plain, h = reference_case(False)
+        t_rec, _ = reference_case(True)
+        t_plain2, _ = reference_case(False)
+        results["reference"] = {"steps": int(len(h)), "n_free_end": int(h["n_tev"][-1] + h["n_lev"][-1]),
+                                "wall_s": min(t_plain, t_plain2), "recorded_wall_s": t_rec,
+                                "recording_overhead": t_rec / min(t_plain, t_plain2) - 1.0}
+        results["peak_memory_mb"] = peak_memory_mb(
+            "import sys; sys.argv=['x']; exec(open('benchmarks/run.py').read().split('def main')[0]); reference_case(False)")
+    if "cold_start" in only:
+        print("cold start ...", flush=True)
+        with tempfile.TemporaryDirectory() as d:
+            results["cold_start"] = cold_start(Path(d))
+    if "fmu" in only:
+        print("FMU overhead ...", flush=True)
+        with tempfile.TemporaryDirectory() as d:
+            results["fmu"] = fmu_overhead(Path(d))
+    if "fast" in only:
+        print("fast summation ...", flush=True)
+        results["fast"] = bench_fast_summation([5000, 50000])
+    if "long" in only:
+        print("long managed run ...", flush=True)
+        n_long = 5000 if args.quick else 50000
+        results["long"] = long_managed_run(n_long)
+        results["long"]["peak_memory_mb"] = peak_memory_mb(
+            "import sys; sys.argv=['x']; exec(open('benchmarks/run.py').read().split('def main')[0]); "
+            f"long_managed_run({n_long}, compare_steps=10)")
+    write(results, Path(args.out), quick=args.quick, only=args.only)
     print(Path(args.out).read_text())
 
 
-def write(r, path: Path, quick: bool):
+def write(r, path: Path, quick: bool, only: str | None = None):
+    cmd = "python benchmarks/run.py" + (" --quick" if quick else "") + (f" --only {only}" if only else "")
     lines = ["# Benchmark results", "",
-             f"Produced by `python benchmarks/run.py{' --quick' if quick else ''}` on {r['machine']}. "
-             "Timings on this shared machine are noisy; the ratios measured in one run are the figures that count.", "",
-             "## Induction kernel (vortex–vortex, Vatistas core), all pairs", "",
-             "| vortices | pairs | numba time | numba rate (pairs/s) | numpy rate (pairs/s) | numba / numpy |",
-             "|---|---|---|---|---|---|"]
-    for k in r["kernel"]:
-        lines.append(f"| {k['n']} | {k['pairs']:.2e} | {1e3 * k['numba_s']:.2f} ms | {k['numba_rate']:.3e} | "
-                     f"{k['numpy_rate']:.3e} | {k['ratio']:.1f} |")
-    lines += ["", "## Time per step against the number of free vortices", "",
-              "Heaving and pitching foil (reference kinematics) with a synthetic wake of the given size.", "",
-              "| free vortices | ms per step |", "|---|---|"]
-    for s in r["steps"]:
-        lines.append(f"| {s['n']} | {s['step_ms']:.3f} |")
-    ref = r["reference"]
-    lines += ["", "## Reference case", "",
-              "h0/c = 0.75, pitch amplitude 15°, ψ = 90°, St = 0.27, pivot c/3, flat plate, LESP_crit = 0.19, "
-              "5 cycles at 388 steps per cycle.", "",
-              f"- steps: {ref['steps']}, free vortices at the end: {ref['n_free_end']}",
-              f"- wall time after warm-up, recording off: **{ref['wall_s']:.3f} s** (target ≤ 0.5 s)",
-              f"- recorded, snapshot every 10 steps: {ref['recorded_wall_s']:.3f} s, overhead "
-              f"**{100 * ref['recording_overhead']:.1f} %** (target ≤ 10 %)",
-              "", "## Start-up and memory", "",
-              f"- `ldvm-cosim run` on a 20-step case: numba cache cold {r['cold_start']['cold']:.2f} s, "
-              f"warm **{r['cold_start']['warm']:.2f} s** (target ≤ 5 s)",
-              f"- peak memory of the reference case (max RSS): {r['peak_memory_mb']:.0f} MB", ""]
-    f = r["fmu"]
-    lines += ["## FMU path against a direct step", "",
-              f"Reference case, {f['steps']} communication steps of one solver step each, fmpy `FMU2Slave` "
-              f"(set 6 inputs, doStep) against `AeroSolver.step`: direct {f['direct_s']:.3f} s, FMU {f['fmu_s']:.3f} s, "
-              f"overhead **{100 * f['overhead']:.1f} %** (target ≤ 5 %).", ""]
-    lines += ["## Fast summation (FMM far field, exact Vatistas near field)", "",
-              "| vortices | direct (compiled, symmetric) | FMM | max relative difference |", "|---|---|---|---|"]
-    for q in r["fast"]:
-        lines.append(f"| {q['n']} | {1e3 * q['direct_s']:.1f} ms | {1e3 * q['fmm_s']:.1f} ms | {q['rel_err']:.1e} |")
-    if len(r["fast"]) >= 2:
-        a, b = r["fast"][0], r["fast"][-1]
-        lines += ["", f"From {a['n']} to {b['n']} vortices the FMM time grows {b['fmm_s'] / a['fmm_s']:.1f}× "
-                      f"(target ≤ 15×), direct summation {b['direct_s'] / a['direct_s']:.0f}×.", ""]
-    lg = r["long"]
-    lines += ["## Long run with wake management", "",
-              f"h0/c = 0.75, θ0 = 38.1°, ψ = 75°, St = 0.355, pivot c/3, LESP_crit 0.11, dt 0.015, {lg['settings']}.", "",
-              f"- {lg['steps']} steps in **{lg['wall_s']:.0f} s** (target ≤ 180 s); free vortices at most {lg['max_free']} "
-              f"(first half {lg['max_free_first_half']}, second half {lg['max_free_second_half']}: bounded); "
-              f"peak memory {lg['peak_memory_mb']:.0f} MB (target ≤ 1024 MB)",
-              f"- Cl over the first 3,000 steps against the unmanaged run: RMS difference **{100 * lg['cl_rms_diff']:.2f} %** "
-              f"of the RMS of Cl (target ≤ 0.5 %); the runs are identical up to step {lg['first_diff_step']}.", ""]
+             f"Produced by `{cmd}` on {r['machine']} (1-minute load average at the start: {r['load']:.1f}). "
+             "Timings on this shared machine are noisy; the ratios measured in one run are the figures that count.", ""]
+    if "kernel" in r:
+        lines += ["## Induction kernel (vortex–vortex, Vatistas core), all pairs", "",
+                  "| vortices | pairs | numba time | numba rate (pairs/s) | numpy rate (pairs/s) | numba / numpy |",
+                  "|---|---|---|---|---|---|"]
+        for k in r["kernel"]:
+            lines.append(f"| {k['n']} | {k['pairs']:.2e} | {1e3 * k['numba_s']:.2f} ms | {k['numba_rate']:.3e} | "
+                         f"{k['numpy_rate']:.3e} | {k['ratio']:.1f} |")
+        lines.append("")
+    if "steps" in r:
+        lines += ["## Time per step against the number of free vortices", "",
+                  "Heaving and pitching foil (reference kinematics) with a synthetic wake of the given size.", "",
+                  "| free vortices | ms per step |", "|---|---|"]
+        for s in r["steps"]:
+            lines.append(f"| {s['n']} | {s['step_ms']:.3f} |")
+        lines.append("")
+    if "reference" in r:
+        ref = r["reference"]
+        lines += ["## Reference case", "",
+                  "h0/c = 0.75, pitch amplitude 15°, ψ = 90°, St = 0.27, pivot c/3, flat plate, LESP_crit = 0.19, "
+                  "5 cycles at 388 steps per cycle.", "",
+                  f"- steps: {ref['steps']}, free vortices at the end: {ref['n_free_end']}",
+                  f"- wall time after warm-up, recording off: **{ref['wall_s']:.3f} s** (target ≤ 0.5 s)",
+                  f"- recorded, snapshot every 10 steps: {ref['recorded_wall_s']:.3f} s, overhead "
+                  f"**{100 * ref['recording_overhead']:.1f} %** (target ≤ 10 %)",
+                  f"- peak memory of the reference case (max RSS): {r['peak_memory_mb']:.0f} MB", ""]
+    if "cold_start" in r:
+        lines += ["## Start-up", "",
+                  f"- `ldvm-cosim run` on a 20-step case: numba cache cold {r['cold_start']['cold']:.2f} s, "
+                  f"warm **{r['cold_start']['warm']:.2f} s** (target ≤ 5 s)", ""]
+    if "fmu" in r:
+        f = r["fmu"]
+        lines += ["## FMU path against a direct step", "",
+                  f"Reference case, {f['steps']} communication steps of one solver step each, fmpy `FMU2Slave` "
+                  f"(set 6 inputs, doStep) against `AeroSolver.step`: direct {f['direct_s']:.3f} s, FMU {f['fmu_s']:.3f} s, "
+                  f"overhead **{100 * f['overhead']:.1f} %** (target ≤ 5 %).", ""]
+    if "fast" in r:
+        lines += ["## Fast summation (FMM far field, exact Vatistas near field)", "",
+                  "| vortices | direct (compiled, symmetric) | FMM | max relative difference |", "|---|---|---|---|"]
+        for q in r["fast"]:
+            lines.append(f"| {q['n']} | {1e3 * q['direct_s']:.1f} ms | {1e3 * q['fmm_s']:.1f} ms | {q['rel_err']:.1e} |")
+        if len(r["fast"]) >= 2:
+            a, b = r["fast"][0], r["fast"][-1]
+            lines += ["", f"From {a['n']} to {b['n']} vortices the FMM time grows {b['fmm_s'] / a['fmm_s']:.1f}× "
+                          f"(target ≤ 15×), direct summation {b['direct_s'] / a['direct_s']:.0f}×.", ""]
+    if "long" in r:
+        lg = r["long"]
+        lines += ["## Long run with wake management", "",
+                  f"h0/c = 0.75, θ0 = 38.1°, ψ = 75°, St = 0.355, pivot c/3, LESP_crit 0.11, dt 0.015, {lg['settings']}.", "",
+                  f"- {lg['steps']} steps in **{lg['wall_s']:.0f} s** (target ≤ 180 s); free vortices at most {lg['max_free']} "
+                  f"(first half {lg['max_free_first_half']}, second half {lg['max_free_second_half']}); "
+                  f"peak memory {lg['peak_memory_mb']:.0f} MB (target ≤ 1024 MB)",
+                  f"- Cl over the first 3,000 steps against the unmanaged run: RMS difference **{100 * lg['cl_rms_diff']:.2f} %** "
+                  f"of the RMS of Cl (target ≤ 0.5 %); the runs are identical up to step {lg['first_diff_step']}.", ""]
     path.write_text("\n".join(lines))
 
 
