@@ -266,7 +266,7 @@ def main(argv=None):
                                 "wall_s": min(t_plain, t_plain2), "recorded_wall_s": t_rec,
                                 "recording_overhead": t_rec / min(t_plain, t_plain2) - 1.0}
         results["peak_memory_mb"] = peak_memory_mb(
-            "import sys; sys.argv=['x']; exec(open('benchmarks/run.py').read().split('def main')[0]); reference_case(False)")
+            "import runpy; runpy.run_path('benchmarks/run.py', run_name='bench')['reference_case'](False)")
     if "cold_start" in only:
         print("cold start ...", flush=True)
         with tempfile.TemporaryDirectory() as d:
@@ -283,8 +283,8 @@ def main(argv=None):
         n_long = 5000 if args.quick else 50000
         results["long"] = long_managed_run(n_long)
         results["long"]["peak_memory_mb"] = peak_memory_mb(
-            "import sys; sys.argv=['x']; exec(open('benchmarks/run.py').read().split('def main')[0]); "
-            f"long_managed_run({n_long}, compare_steps=10)")
+            "import runpy; runpy.run_path('benchmarks/run.py', run_name='bench')['long_managed_run']"
+            f"({n_long}, compare_steps=10)")
     write(results, Path(args.out), quick=args.quick, only=args.only)
     print(Path(args.out).read_text())
 
