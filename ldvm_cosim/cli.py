@@ -15,6 +15,7 @@ COMMAND_MODULES = (
     "ldvm_cosim.commands.fmu",
     "ldvm_cosim.commands.sweep",
     "ldvm_cosim.commands.study",
+    "ldvm_cosim.commands.flutter",
 )
 
 

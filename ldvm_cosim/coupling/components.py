@@ -1,0 +1,147 @@
+"""What the masters need of the components, and the base of the masters.
+
+Aerofoil (:class:`AeroComponent`): ``step(body, dt) -> loads`` with ``body`` the
+:class:`~ldvm_cosim.BodyState` at the **end** of the step; ``loads`` is loads-like (``lift``,
+``moment``, ``hinge_moment``, dimensional; the coefficients ``cl``, ``cm``, ``ch``, ... are recorded
+when present). The implicit master also needs ``get_state()`` and ``set_state(state)`` (any opaque
+snapshot: bytes for ``AeroSolver``); ``reset(body)`` is used, when present, to give the aerofoil the
+initial state.
+
+Structure (:class:`StructureComponent`): ``step(loads, dt) -> BodyState`` with the loads acting at
+the end of the step, ``set_loads(loads)``, ``body_state()``, ``generalised_force(loads) -> array``,
+``load_scale`` (the array that makes the force non-dimensional), ``get_state()`` / ``set_state()``
+and ``reset(body, loads=None)``; optional ``semichord`` (motion convergence measures h/b).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Protocol, runtime_checkable
+
+import numpy as np
+
+from ..state import BodyState
+from .history import CouplingHistory, HistoryCollector
+
+__all__ = ["AeroComponent", "StructureComponent", "CouplingDiverged", "Master"]
+
+
+@runtime_checkable
+class AeroComponent(Protocol):
+    def step(self, body: BodyState, dt: float) -> Any: ...
+
+
+@runtime_checkable
+class StructureComponent(Protocol):
+    load_scale: np.ndarray
+
+    def step(self, loads, dt: float) -> BodyState: ...
+
+    def set_loads(self, loads) -> None: ...
+
+    def body_state(self) -> BodyState: ...
+
+    def generalised_force(self, loads) -> np.ndarray: ...
+
+    def get_state(self) -> Any: ...
+
+    def set_state(self, state) -> None: ...
+
+
+class CouplingDiverged(RuntimeError):
+    """A coupled run stopped: a component refused a step or the motion blew up.
+
+    ``history`` holds the steps completed before the failure; ``step`` is the failing step (1-based).
+    """
+
+    def __init__(self, message: str, history: CouplingHistory, step: int):
+        super().__init__(message)
+        self.history = history
+        self.step = step
+
+
+def motion_vector(body: BodyState, semichord: float) -> np.ndarray:
+    """[h/b, α, β]: the displacements, non-dimensional."""
+    return np.array([body.h / semichord, body.alpha, body.beta])
+
+
+class Master:
+    """Common machinery: initialisation, the run loop, the history, progress and failures.
+
+    With ``reset`` (default), both components are reset to ``initial`` (default: the structure's
+    current state) at t = 0; the structure starts with no aerodynamic force acting (the aerofoil
+    has computed none yet: an impulsive start), so its first acceleration is the structural one.
+    With ``reset=False`` the components are used as they are (e.g. to continue a run).
+    """
+
+    name = "master"
+
+    def __init__(self, aero, structure, initial: BodyState | None = None, reset: bool = True):
+        for attr in ("step",):
+            if not callable(getattr(aero, attr, None)):
+                raise ValueError(f"{self.name}: the aerofoil component has no {attr}() method")
+        for attr in ("step", "set_loads", "body_state", "generalised_force"):
+            if not callable(getattr(structure, attr, None)):
+                raise ValueError(f"{self.name}: the structural component has no {attr}() method")
+        self.aero, self.structure = aero, structure
+        if reset:
+            body = initial if initial is not None else structure.body_state()
+            structure.reset(body)
+            if callable(getattr(aero, "reset", None)):
+                aero.reset(body)
+        elif initial is not None:
+            raise ValueError(f"{self.name}: initial given with reset=False")
+        self.initial = structure.body_state()
+        self.semichord = float(getattr(structure, "semichord", 1.0))
+        self.scale = np.asarray(structure.load_scale, dtype=float)
+        self.time = float(getattr(structure, "time", 0.0))
+        self.steps_done = 0
+
+    def advance(self, dt: float):
+        """One coupled step; returns (body, loads, info dict with iterations/residuals)."""
+        raise NotImplementedError
+
+    def run(self, n_steps: int, dt: float, progress: bool = False, callback=None,
+            description: str | None = None, stop=None) -> CouplingHistory:
+        """``n_steps`` coupled steps of ``dt`` (the communication step, in the aerofoil's time unit).
+
+        ``callback(k, body, loads, info)`` after each step; ``stop(k, body, loads)``: end the run
+        (normally, with the steps so far) after a step where it returns True. Raises
+        :class:`CouplingDiverged` (with the partial history) if a component refuses a step or the
+        motion becomes non-finite.
+        """
+        n_steps = int(n_steps)
+        if n_steps < 1:
+            raise ValueError(f"{self.name}.run: n_steps = {n_steps!r}: must be >= 1")
+        dt = float(dt)
+        if not (math.isfinite(dt) and dt > 0):
+            raise ValueError(f"{self.name}.run: dt = {dt!r}: must be finite and > 0")
+        out = HistoryCollector(n_steps, self.structure.body_state(), self.name, dt, self.time)
+        bar = None
+        if progress:
+            from tqdm import tqdm
+
+            bar = tqdm(total=n_steps, unit="step", leave=False, dynamic_ncols=True, desc=description or self.name)
+        try:
+            for k in range(1, n_steps + 1):
+                try:
+                    body, loads, info = self.advance(dt)
+                except (ValueError, FloatingPointError, RuntimeError) as exc:
+                    hist = out.history()
+                    raise CouplingDiverged(f"{self.name}: step {k} (t = {self.time + dt:.6g}) failed: {exc}",
+                                           hist, k) from exc
+                out.add(self.time, body, loads, info)
+                if callback is not None:
+                    callback(k, body, loads, info)
+                if bar is not None and (k % 25 == 0 or k == n_steps):
+                    bar.update(k - bar.n)
+                if stop is not None and stop(k, body, loads):
+                    break
+        finally:
+            if bar is not None:
+                bar.close()
+        return out.history()
+
+    def _commit(self, dt: float) -> None:
+        self.time += dt
+        self.steps_done += 1

@@ -1,0 +1,58 @@
+"""The explicit staggered master (conventional serial staggered scheme).
+
+One step from t to t + dt:
+
+1. the structure steps with a prediction of the loads at t + dt (by default the last loads the
+   aerofoil gave, Q_n; see :class:`~.predictors.LoadPredictor`) and returns the motion at t + dt;
+2. the aerofoil steps to that motion and answers with the loads at t + dt;
+3. the structure is given those loads as the force acting at t + dt (``set_loads``), so its next
+   step starts from the aerofoil's actual answer.
+
+Each component steps once per coupled step, and nothing is iterated or rolled back (except the
+structure, when the aerofoil refuses the motion it predicted, so that both stay at t). The loads
+lag the motion (by about half a step with the "last" predictor), which is inaccurate, and for light
+sections (small mass ratio μ: the aerofoil's apparent mass comparable with the structure's)
+unstable; see :class:`~.implicit.ImplicitIterative`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..state import BodyState
+from .components import Master
+from .predictors import LoadPredictor
+
+__all__ = ["ExplicitStaggered"]
+
+
+class ExplicitStaggered(Master):
+    """Explicit staggered coupling of ``aero`` and ``structure`` (see the module docstring).
+
+    ``initial``: the body state at the start (both components are reset to it when ``reset``;
+    default the structure's current state); ``predictor``: "last", "linear" or "quadratic".
+    """
+
+    name = "explicit"
+
+    def __init__(self, aero, structure, initial: BodyState | None = None, predictor: str = "last",
+                 reset: bool = True):
+        super().__init__(aero, structure, initial, reset)
+        self.predictor = LoadPredictor(predictor)
+
+    def advance(self, dt: float):
+        s = self.structure
+        q_pred = self.predictor.predict(getattr(s, "force", np.zeros_like(self.scale)))
+        saved = s.get_state() if callable(getattr(s, "get_state", None)) else None
+        body = s.step(q_pred, dt)
+        try:
+            loads = self.aero.step(body, dt)
+        except BaseException:
+            if saved is not None:   # the aerofoil refused the motion: the structure goes back too
+                s.set_state(saved)
+            raise
+        s.set_loads(loads)
+        self.predictor.push(s.generalised_force(loads))
+        self._commit(dt)
+        return body, loads, {"iterations": 1, "residual": float("nan"), "motion_residual": float("nan"),
+                             "converged": 1.0}

@@ -1,0 +1,101 @@
+"""Time histories of a coupled run: numpy arrays, one row per coupled step."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..state import BodyState
+
+__all__ = ["CouplingHistory", "HistoryCollector", "MOTION_FIELDS", "LOAD_FIELDS", "INFO_FIELDS"]
+
+MOTION_FIELDS = ("alpha", "alpha_dot", "h", "h_dot", "beta", "beta_dot")
+LOAD_FIELDS = ("cl", "cd", "cm", "ch", "lesp", "lift", "moment", "hinge_moment", "n_tev", "n_lev", "lev_shed")
+INFO_FIELDS = ("iterations", "residual", "motion_residual", "converged")
+
+
+@dataclass
+class CouplingHistory:
+    """Coupled time histories. ``columns[name]`` is a float64 array (length: the number of steps).
+
+    Columns: ``t`` (end of each step, aerofoil time unit); the motion (alpha, alpha_dot, h, h_dot,
+    beta, beta_dot; signs and units of :class:`~ldvm_cosim.BodyState`); the loads (cl, cd, cm, ch,
+    lesp, lift, moment, hinge_moment, n_tev, n_lev, lev_shed (1.0 in a step that shed an LEV); NaN when
+    the aerofoil does not give one); and the
+    coupling: ``iterations`` per step, ``residual`` (the last loads residual, ∞-norm of the change of
+    the coefficients), ``motion_residual`` (of [h/b, α, β]) and ``converged`` (1.0 / 0.0).
+    ``initial`` is the body state at the start time ``t0``, ``master`` the master's name, ``dt`` its
+    step.
+    Access as ``hist["alpha"]`` or ``hist.alpha``; ``with_initial(name)`` prepends the initial value.
+    """
+
+    columns: dict[str, np.ndarray]
+    initial: BodyState
+    master: str
+    dt: float
+    t0: float = 0.0
+    meta: dict = field(default_factory=dict)
+
+    def __getitem__(self, name):
+        return self.columns[name]
+
+    def __getattr__(self, name):
+        cols = self.__dict__.get("columns", {})
+        if name in cols:
+            return cols[name]
+        raise AttributeError(name)
+
+    def __len__(self):
+        return len(self.columns["t"])
+
+    def names(self):
+        return tuple(self.columns)
+
+    def with_initial(self, name: str) -> np.ndarray:
+        """``t`` or a motion column with the value at the start prepended."""
+        first = self.t0 if name == "t" else float(getattr(self.initial, name))
+        return np.concatenate([[first], self.columns[name]])
+
+    @property
+    def max_iterations(self) -> int:
+        it = self.columns["iterations"]
+        return int(it.max()) if it.size else 0
+
+    @property
+    def mean_iterations(self) -> float:
+        it = self.columns["iterations"]
+        return float(it.mean()) if it.size else 0.0
+
+    @property
+    def unconverged_steps(self) -> int:
+        return int(np.sum(self.columns["converged"] == 0.0))
+
+    def save(self, path) -> None:
+        """NumPy ``.npz`` of every column."""
+        np.savez(path, **self.columns)
+
+
+class HistoryCollector:
+    def __init__(self, n: int, initial: BodyState, master: str, dt: float, t0: float = 0.0):
+        self.t0 = t0
+        self.cols = {name: np.full(n, np.nan) for name in ("t", *MOTION_FIELDS, *LOAD_FIELDS, *INFO_FIELDS)}
+        self.k = 0
+        self.initial, self.master, self.dt = initial, master, dt
+
+    def add(self, t: float, body: BodyState, loads, info: dict) -> None:
+        k, c = self.k, self.cols
+        c["t"][k] = t
+        for name in MOTION_FIELDS:
+            c[name][k] = getattr(body, name)
+        for name in LOAD_FIELDS:
+            v = getattr(loads, name, None)
+            if v is not None:
+                c[name][k] = float(v)
+        for name in INFO_FIELDS:
+            c[name][k] = float(info.get(name, np.nan))
+        self.k += 1
+
+    def history(self) -> CouplingHistory:
+        return CouplingHistory({k: v[: self.k].copy() for k, v in self.cols.items()}, self.initial,
+                               self.master, self.dt, self.t0)
