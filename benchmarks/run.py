@@ -11,11 +11,9 @@ No unit test asserts a timing.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import os
 import platform
-import resource
 import subprocess
 import sys
 import tempfile
@@ -84,7 +82,6 @@ def bench_step_vs_wake(sizes, n_steps):
         solver.step(motion(0.015), 0.015)
         solver._st = replace(solver._st, wake=synthetic_wake(n, rng))  # benchmark only: inject a wake
         blob = solver.get_state()
-        k = [1]
 
         def run():
             solver.set_state(blob)
@@ -97,11 +94,18 @@ def bench_step_vs_wake(sizes, n_steps):
     return rows
 
 
-def reference_case(record: bool, snapshot_every: int = 10):
+REFERENCE_WAKE = dict(remove_beyond=10.0, merge_beyond=3.0, merge_tolerance=1e-3)
+
+
+def reference_case(record: bool, snapshot_every: int = 10, wake=None):
     kin = anderson(**REFERENCE, reading="pitch_amplitude")
     motion = kin.motion()
     period = 2 * math.pi / kin.omega
     cfg = SolverConfig(pivot=1 / 3, lesp_crit=0.19, dt=period / 388)
+    if wake is not None:
+        from ldvm_cosim import WakeManagement
+
+        cfg = cfg.replace(wake=WakeManagement(**wake))
     n = 5 * 388 - 1
     if not record:
         t0 = time.perf_counter()
@@ -115,6 +119,14 @@ def reference_case(record: bool, snapshot_every: int = 10):
         with Recorder(solver, Path(d) / "ref.mcap", snapshot_every=snapshot_every) as rec:
             h = simulate(None, motion, n_steps=n, solver=solver, stepper=rec)
         return time.perf_counter() - t0, h
+
+
+def _reference_means(h):
+    from ldvm_cosim.analysis import cycle_analysis
+
+    kin = anderson(**REFERENCE, reading="pitch_amplitude")
+    c = cycle_analysis(h, 2 * math.pi / kin.omega, cycles=(2, 4))
+    return {"ct": c.ct, "cp": c.cp, "eta": c.eta}
 
 
 def fmu_overhead(tmp: Path):
@@ -158,11 +170,21 @@ def fmu_overhead(tmp: Path):
 
 def long_managed_run(n_steps: int, compare_steps: int = 3000):
     """A heaving and pitching foil shedding LEVs, n_steps with wake management; and its Cl over the
-    first ``compare_steps`` against the unmanaged run."""
+    first ``compare_steps`` against the unmanaged run.
+
+    The yardstick for the comparison: the unmanaged run again with the pitch angle perturbed by
+    1e-12 rad at every step. LEV shedding makes the step-by-step Cl sensitive to round-off (the
+    discrete LEV sheet is unstable at its own spacing), so the managed run cannot be compared
+    with a tolerance below that floor; the cycle means (CT, CP) are the quantities that can.
+    """
+    from dataclasses import replace as dc_replace
+
     from ldvm_cosim import WakeManagement
+    from ldvm_cosim.analysis import cycle_analysis
 
     kin = anderson(0.75, math.radians(38.1), math.radians(75), 0.355, reading="pitch_amplitude")
     motion = kin.motion()
+    period = 2 * math.pi / kin.omega
     wm = WakeManagement(remove_beyond=20.0, merge_beyond=6.0, merge_tolerance=1e-4)
     cfg = SolverConfig(pivot=1 / 3, lesp_crit=0.11, dt=0.015)
     counts = []
@@ -171,13 +193,29 @@ def long_managed_run(n_steps: int, compare_steps: int = 3000):
                  callback=lambda k, b, l: counts.append(l.n_tev + l.n_lev) if k % 100 == 0 else None)
     wall = time.perf_counter() - t0
     ref = simulate(cfg, motion, n_steps=compare_steps)
-    d = h["cl"][:compare_steps] - ref["cl"]
-    rms = float(np.sqrt(np.mean(d**2)) / np.sqrt(np.mean(ref["cl"] ** 2)))
-    first = int(np.argmax(np.abs(d) > 1e-9)) if np.any(np.abs(d) > 1e-9) else compare_steps
-    half = len(counts) // 2
-    return {"steps": n_steps, "wall_s": wall, "max_free": int(max(counts)), "max_free_second_half": int(max(counts[half:])),
-            "max_free_first_half": int(max(counts[:half])), "cl_rms_diff": rms, "first_diff_step": first,
-            "settings": "remove_beyond=20, merge_beyond=6, merge_tolerance=1e-4"}
+    out = {"steps": n_steps, "wall_s": wall, "max_free": int(max(counts)),
+           "max_free_second_half": int(max(counts[len(counts) // 2:])),
+           "max_free_first_half": int(max(counts[:len(counts) // 2])),
+           "settings": "remove_beyond=20, merge_beyond=6, merge_tolerance=1e-4"}
+    if compare_steps < 2 * period / 0.015:
+        return out
+    perturbed = simulate(cfg, lambda t: dc_replace(motion(t), alpha=motion(t).alpha + 1e-12), n_steps=compare_steps)
+
+    def rms_diff(a):
+        d = np.asarray(a["cl"][:compare_steps]) - np.asarray(ref["cl"])
+        return float(np.sqrt(np.mean(d**2)) / np.sqrt(np.mean(np.asarray(ref["cl"]) ** 2))), d
+
+    def means(hist):
+        n_cyc = int(compare_steps * 0.015 / period)
+        sub = {k: np.asarray(hist[k][:compare_steps]) for k in hist.names()}
+        c = cycle_analysis(sub, period, cycles=(2, n_cyc))
+        return c.ct, c.cp
+
+    out["cl_rms_diff"], d = rms_diff(h)
+    out["first_diff_step"] = int(np.argmax(np.abs(d) > 1e-9)) if np.any(np.abs(d) > 1e-9) else compare_steps
+    out["cl_rms_diff_perturbed"], _ = rms_diff(perturbed)
+    out["ct_cp"] = {"unmanaged": means(ref), "managed": means(h), "perturbed": means(perturbed)}
+    return out
 
 
 def cold_start(tmp: Path):
@@ -262,9 +300,17 @@ def main(argv=None):
         t_plain, h = reference_case(False)
         t_rec, _ = reference_case(True)
         t_plain2, _ = reference_case(False)
-        results["reference"] = {"steps": int(len(h)), "n_free_end": int(h["n_tev"][-1] + h["n_lev"][-1]),
+        n_free = np.asarray(h["n_tev"]) + np.asarray(h["n_lev"])
+        pairs = float(np.sum(n_free**2) + 3 * 70 * np.sum(n_free))  # wake–wake + plate passes
+        rate = max(k["numba_rate"] for k in results["kernel"]) if "kernel" in results else math.nan
+        t_man, h_man = reference_case(False, wake=REFERENCE_WAKE)
+        results["reference"] = {"steps": int(len(h)), "n_free_end": int(n_free[-1]),
                                 "wall_s": min(t_plain, t_plain2), "recorded_wall_s": t_rec,
-                                "recording_overhead": t_rec / min(t_plain, t_plain2) - 1.0}
+                                "recording_overhead": t_rec / min(t_plain, t_plain2) - 1.0,
+                                "pairs": pairs, "kernel_floor_s": pairs / rate,
+                                "managed_wall_s": t_man,
+                                "managed_n_free_end": int(h_man["n_tev"][-1] + h_man["n_lev"][-1]),
+                                "managed_means": _reference_means(h_man), "exact_means": _reference_means(h)}
         results["peak_memory_mb"] = peak_memory_mb(
             "import runpy; runpy.run_path('benchmarks/run.py', run_name='bench')['reference_case'](False)")
     if "cold_start" in only:
@@ -318,7 +364,17 @@ def write(r, path: Path, quick: bool, only: str | None = None):
                   f"- wall time after warm-up, recording off: **{ref['wall_s']:.3f} s** (target ≤ 0.5 s)",
                   f"- recorded, snapshot every 10 steps: {ref['recorded_wall_s']:.3f} s, overhead "
                   f"**{100 * ref['recording_overhead']:.1f} %** (target ≤ 10 %)",
-                  f"- peak memory of the reference case (max RSS): {r['peak_memory_mb']:.0f} MB", ""]
+                  f"- peak memory of the reference case (max RSS): {r['peak_memory_mb']:.0f} MB",
+                  f"- why it misses 0.5 s: the run needs {ref['pairs']:.2e} pair evaluations (Σ N² of the wake–wake "
+                  f"pass plus the plate passes, N growing to {ref['n_free_end']}); at the kernel's measured rate that alone "
+                  f"is {ref['kernel_floor_s']:.2f} s. One TEV is shed per step, so 1,939 steps leave ≥ 1,939 free "
+                  "vortices, not the several hundred the target assumed; with every vortex kept, 0.5 s would need "
+                  "1e10 pairs/s.",
+                  f"- with wake management ({', '.join(f'{k}={v:g}' for k, v in REFERENCE_WAKE.items())}): "
+                  f"**{ref['managed_wall_s']:.3f} s**, {ref['managed_n_free_end']} free vortices at the end. Cycle means "
+                  "over cycles 2–4, exact → managed: "
+                  + ", ".join(f"{q.upper() if q != 'eta' else 'η'} {ref['exact_means'][q]:.4f} → {ref['managed_means'][q]:.4f}"
+                              for q in ("ct", "cp", "eta")) + ".", ""]
     if "cold_start" in r:
         lines += ["## Start-up", "",
                   f"- `ldvm-cosim run` on a 20-step case: numba cache cold {r['cold_start']['cold']:.2f} s, "
@@ -346,7 +402,17 @@ def write(r, path: Path, quick: bool, only: str | None = None):
                   f"(first half {lg['max_free_first_half']}, second half {lg['max_free_second_half']}); "
                   f"peak memory {lg['peak_memory_mb']:.0f} MB (target ≤ 1024 MB)",
                   f"- Cl over the first 3,000 steps against the unmanaged run: RMS difference **{100 * lg['cl_rms_diff']:.2f} %** "
-                  f"of the RMS of Cl (target ≤ 0.5 %); the runs are identical up to step {lg['first_diff_step']}.", ""]
+                  f"of the RMS of Cl (target ≤ 0.5 %); the runs are identical up to step {lg['first_diff_step']}.",
+                  f"- The floor of that comparison: the unmanaged run with the pitch angle perturbed by 1e-12 rad differs "
+                  f"from itself by **{100 * lg['cl_rms_diff_perturbed']:.2f} %** RMS over the same steps. With LEV shedding the "
+                  "step-by-step Cl amplifies round-off (the discrete LEV sheet is unstable at its own spacing), so no "
+                  "change to the far wake can stay below that floor.",
+                  "- Cycle means over cycles 2 to the last complete one within the 3,000 steps (the quantities that do "
+                  "not depend on round-off):", "",
+                  "| run | CT | CP |", "|---|---|---|"]
+        for k, (ct, cp) in lg["ct_cp"].items():
+            lines.append(f"| {k} | {ct:.4f} | {cp:.4f} |")
+        lines.append("")
     path.write_text("\n".join(lines))
 
 

@@ -78,7 +78,7 @@ def parse_case(text: str, base: Path | None = None, name: str = "case") -> Case:
     if "motion" not in raw:
         raise ValueError("case file: a [motion] section is required")
     config = _solver_config(raw.get("solver", {}))
-    motion = motion_from_dict(raw["motion"], config.chord, config.u_ref)
+    motion = motion_from_dict(raw["motion"], config.chord, config.u_ref, config.pivot)
     run = raw.get("run", {})
     bad = sorted(set(run) - _RUN_KEYS)
     if bad:

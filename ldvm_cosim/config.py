@@ -38,6 +38,9 @@ class Scheme:
       leading-edge shear layer carries away (see ``ldvm_cosim.loads``).
     * ``pressure_loads`` — loads from the pressure integral (True) or from the flat-plate closed forms
       (False, classic; only meaningful for a rigid flat plate).
+    * ``keep_sides`` — a free vortex that passed through the aerofoil during a step is mirrored back
+      about the camber line (True; see ``ldvm_cosim.penetration``), or left where it is (False,
+      classic: the published codes let vortices cross the plate).
     """
 
     name: str = "converged"
@@ -53,6 +56,7 @@ class Scheme:
     convection: str = "ab2"
     lev_pressure_correction: bool = True
     pressure_loads: bool = True
+    keep_sides: bool = True
 
     def validate(self) -> None:
         if not (self.tev_first_offset > 0 and math.isfinite(self.tev_first_offset)):
@@ -83,6 +87,7 @@ CLASSIC = Scheme(
     convection="euler",
     lev_pressure_correction=False,
     pressure_loads=False,
+    keep_sides=False,
 )
 _SCHEMES = {"converged": CONVERGED, "classic": CLASSIC}
 

@@ -9,9 +9,17 @@ r_c = 0 gives the point vortex. Each source carries its own r_c⁴, so one pass 
 different kinds (TEV, LEV, bound panel vortices). A source on top of a target (self-induction)
 contributes exactly zero.
 
-The sum for each target runs over the sources in their given order in one thread, so the result
-does not depend on the number of threads (bitwise). Small problems use the serial kernel; the
-choice depends on the problem size only, never on the thread count.
+**How it is fast.** The targets are dealt into fixed blocks of ``BLOCK`` points; a block's running
+sums stay in the L1 cache while every source passes over it once. The inner loop runs over the
+targets of a block, which are independent of each other, so the compiler vectorises it (8 doubles
+per AVX-512 instruction, 4 with AVX2) without regrouping any sum. 1/√q is computed by Newton's
+iteration from a bit-level first guess (:func:`_rsqrt`, all multiplications and additions, within
+2 ulp of the correctly rounded value) rather than by a square root and a division, the two slowest
+instructions of the loop. The blocks are shared among the threads.
+
+**Deterministic.** Each target's sum runs over the sources in their given order, whatever block it
+falls in and whichever thread runs the block, so the result is bitwise independent of the number
+of threads and of the arrays' alignment in memory. There is no "reassoc" fast-math flag.
 """
 
 from __future__ import annotations
@@ -20,52 +28,110 @@ import math
 
 import numba as nb
 import numpy as np
+from llvmlite import ir
+from numba import types
+from numba.extending import intrinsic
 
-__all__ = ["induced_velocity", "self_induced_velocity", "PARALLEL_THRESHOLD"]
+__all__ = ["induced_velocity", "self_induced_velocity", "induced_velocity_numpy", "BLOCK",
+           "PARALLEL_THRESHOLD"]
 
 INV_2PI = 1.0 / (2.0 * math.pi)
-_TINY = 1e-300  # keeps 0/0 at r = r_c = 0 finite; leaves every other distance unchanged
+_TINY = 1e-300  # keeps q = r⁴ + r_c⁴ a normal number at r = r_c = 0; leaves every other q unchanged
+BLOCK = 64  # targets per block: 2 × 64 running sums and 2 × 64 coordinates, 2 KiB of L1
 PARALLEL_THRESHOLD = 40_000  # target × source pairs above which both cores are used
 
-# No "reassoc": a vectorised reduction's grouping can depend on the arrays' alignment in memory, and
-# then two runs of the same case differ in the last bits (seen beyond ~400 vortices). Sums run in
-# index order; results depend on the inputs only.
+# "contract" lets the compiler fuse a·b + c into one FMA (the same choice in the vector and the
+# scalar code, checked by the tests); "arcp" allows x/y → x·(1/y). No "reassoc": a sum regrouped
+# by the vectoriser would depend on the memory alignment and differ in the last bits between runs.
 _FASTMATH = {"contract", "arcp"}
+
+# First guess of 1/√q from the bits of q (the 64-bit analogue of the well-known single-precision
+# constant); its relative error is below 3.5 %, and four Newton steps take it below 2 ulp.
+_RSQRT_MAGIC = 0x5FE6EB50C7B537A9
+
+
+@intrinsic
+def _bits_of(typingctx, x):
+    """The IEEE-754 bits of a float64 as an int64 (a reinterpretation, no conversion)."""
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], ir.IntType(64))
+    return types.int64(types.float64), codegen
+
+
+@intrinsic
+def _float_of(typingctx, i):
+    """The float64 whose IEEE-754 bits are the int64 ``i``."""
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], ir.DoubleType())
+    return types.float64(types.int64), codegen
+
+
+@nb.njit(fastmath=_FASTMATH, error_model="numpy", inline="always", cache=True)
+def _rsqrt(q):
+    """1/√q for a normal, positive float64 q, to within 2 ulp (measured over 10⁻³⁰⁰ ≤ q ≤ 10³⁰⁸)."""
+    y = _float_of(_RSQRT_MAGIC - (_bits_of(q) >> 1))
+    h = 0.5 * q
+    y = y * (1.5 - h * y * y)  # each Newton step squares the relative error: 3.5e-2 → 1.8e-3
+    y = y * (1.5 - h * y * y)  # → 4.7e-6
+    y = y * (1.5 - h * y * y)  # → 3.3e-11
+    y = y * (1.5 - h * y * y)  # → rounding
+    return y
 
 
 @nb.njit(fastmath=_FASTMATH, error_model="numpy", cache=True)
-def _target_sum(xi, zi, sx, sz, sg, sc4):
-    """Σ over the sources for one target (a function of its own, so that LLVM vectorises it)."""
-    u = 0.0
-    w = 0.0
+def _block(tx, tz, sx, sz, sg, sc4, out_u, out_w):
+    """All sources on one block of targets; the inner loop (over the targets) is vectorised."""
+    n = tx.shape[0]
+    for i in range(n):
+        out_u[i] = 0.0
+        out_w[i] = 0.0
     for j in range(sx.shape[0]):
-        dx = xi - sx[j]
-        dz = zi - sz[j]
-        r2 = dx * dx + dz * dz
-        f = sg[j] / (math.sqrt(r2 * r2 + sc4[j]) + _TINY)
-        u += f * dz
-        w -= f * dx
-    return u * INV_2PI, w * INV_2PI
+        xj = sx[j]
+        zj = sz[j]
+        gj = sg[j]
+        cj = sc4[j] + _TINY
+        for i in range(n):
+            dx = tx[i] - xj
+            dz = tz[i] - zj
+            r2 = dx * dx + dz * dz
+            f = gj * _rsqrt(r2 * r2 + cj)
+            out_u[i] += f * dz
+            out_w[i] -= f * dx
+    for i in range(n):
+        out_u[i] *= INV_2PI
+        out_w[i] *= INV_2PI
 
 
 @nb.njit(cache=True)
 def _induce_serial(tx, tz, sx, sz, sg, sc4, out_u, out_w):
-    for i in range(tx.shape[0]):
-        out_u[i], out_w[i] = _target_sum(tx[i], tz[i], sx, sz, sg, sc4)
+    n = tx.shape[0]
+    for b in range((n + BLOCK - 1) // BLOCK):
+        a = b * BLOCK
+        e = min(n, a + BLOCK)
+        _block(tx[a:e], tz[a:e], sx, sz, sg, sc4, out_u[a:e], out_w[a:e])
 
 
 @nb.njit(parallel=True, cache=True)
 def _induce_parallel(tx, tz, sx, sz, sg, sc4, out_u, out_w):
-    for i in nb.prange(tx.shape[0]):
-        out_u[i], out_w[i] = _target_sum(tx[i], tz[i], sx, sz, sg, sc4)
+    n = tx.shape[0]
+    for b in nb.prange((n + BLOCK - 1) // BLOCK):
+        a = b * BLOCK
+        e = min(n, a + BLOCK)
+        _block(tx[a:e], tz[a:e], sx, sz, sg, sc4, out_u[a:e], out_w[a:e])
+
+
+def _f64(a):
+    return np.ascontiguousarray(a, dtype=np.float64)
 
 
 def induced_velocity(tx, tz, sx, sz, sg, sc4):
     """Velocity (u, w) induced at targets (tx, tz) by sources (sx, sz, Γ = sg, r_c⁴ = sc4).
 
     All inputs are 1-D float64 arrays (sources of equal length). Returns two new float64 arrays
-    of the targets' length, in the inertial x (downstream) and z (up) directions.
+    of the targets' length, in the inertial x (downstream) and z (up) directions. The serial and
+    the parallel paths give the same bits; which one runs depends on the problem size only.
     """
+    tx, tz, sx, sz, sg, sc4 = (_f64(a) for a in (tx, tz, sx, sz, sg, sc4))
     n_t = tx.shape[0]
     out_u = np.empty(n_t)
     out_w = np.empty(n_t)
@@ -75,86 +141,22 @@ def induced_velocity(tx, tz, sx, sz, sg, sc4):
         out_u[:] = 0.0
         out_w[:] = 0.0
         return out_u, out_w
-    if n_t * sx.shape[0] >= PARALLEL_THRESHOLD:
+    if n_t * sx.shape[0] >= PARALLEL_THRESHOLD and n_t > BLOCK:
         _induce_parallel(tx, tz, sx, sz, sg, sc4, out_u, out_w)
     else:
         _induce_serial(tx, tz, sx, sz, sg, sc4, out_u, out_w)
     return out_u, out_w
 
 
-# Self-induction of one set of vortices with one core radius: each pair once (Newton's third law),
-# half the work of the general kernel. The rows are dealt to a fixed number of chunks, each with its
-# own accumulators, and the chunks are summed in a fixed order: the result depends on N_CHUNKS (a
-# constant), never on the number of threads.
-N_CHUNKS = 16
-
-
-@nb.njit(fastmath=_FASTMATH, error_model="numpy", cache=True)
-def _row(i, x, z, g, c4, qz, qx):
-    """Row i of the pair sum (j > i): its own velocity, and the kernel values kept in qz, qx."""
-    xi = x[i]
-    zi = z[i]
-    u = 0.0
-    w = 0.0
-    for j in range(i + 1, x.shape[0]):
-        dx = xi - x[j]
-        dz = zi - z[j]
-        r2 = dx * dx + dz * dz
-        q = 1.0 / (math.sqrt(r2 * r2 + c4) + _TINY)
-        a = q * dz
-        b = q * dx
-        qz[j] = a
-        qx[j] = b
-        u += g[j] * a
-        w -= g[j] * b
-    return u, w
-
-
-@nb.njit(fastmath=_FASTMATH, error_model="numpy", cache=True)
-def _react(i, gi, qz, qx, au, aw):
-    """The reaction of row i on the vortices j > i (Newton's third law)."""
-    for j in range(i + 1, au.shape[0]):
-        au[j] -= gi * qz[j]
-        aw[j] += gi * qx[j]
-
-
-@nb.njit(parallel=True, cache=True)
-def _self_induce(x, z, g, c4, out_u, out_w):
-    n = x.shape[0]
-    acc_u = np.zeros((N_CHUNKS, n))
-    acc_w = np.zeros((N_CHUNKS, n))
-    scratch_z = np.empty((N_CHUNKS, n))  # one scratch row per chunk, allocated here so that no
-    scratch_x = np.empty((N_CHUNKS, n))  # allocation inside the parallel loop can be shared
-    for ch in nb.prange(N_CHUNKS):
-        au = acc_u[ch]
-        aw = acc_w[ch]
-        qz = scratch_z[ch]
-        qx = scratch_x[ch]
-        for i in range(ch, n, N_CHUNKS):
-            u, w = _row(i, x, z, g, c4, qz, qx)
-            _react(i, g[i], qz, qx, au, aw)
-            au[i] += u
-            aw[i] += w
-    for i in nb.prange(n):
-        su = 0.0
-        sw = 0.0
-        for ch in range(N_CHUNKS):
-            su += acc_u[ch, i]
-            sw += acc_w[ch, i]
-        out_u[i] = su * INV_2PI
-        out_w[i] = sw * INV_2PI
-
-
 def self_induced_velocity(x, z, g, core4: float):
     """Velocity (u, w) that vortices (x, z, Γ = g) with one Vatistas core r_c⁴ = ``core4`` induce on
-    each other (each pair computed once). For small sets the general kernel is used."""
-    n = x.shape[0]
-    if n * n < 4 * PARALLEL_THRESHOLD:
-        return induced_velocity(x, z, x, z, g, np.full(n, core4))
-    out_u = np.empty(n)
-    out_w = np.empty(n)
-    _self_induce(x, z, g, float(core4), out_u, out_w)
-    return out_u, out_w
+    each other (a vortex on itself contributes zero).
+
+    Every ordered pair is evaluated: the vectorised all-pairs pass is faster here than visiting
+    each pair once with Newton's third law, whose scattered reactions do not vectorise.
+    """
+    x = _f64(x)
+    return induced_velocity(x, _f64(z), x, _f64(z), g, np.full(x.shape[0], float(core4)))
 
 
 def induced_velocity_numpy(tx, tz, sx, sz, sg, sc4):
@@ -162,5 +164,5 @@ def induced_velocity_numpy(tx, tz, sx, sz, sg, sc4):
     dx = tx[:, None] - sx[None, :]
     dz = tz[:, None] - sz[None, :]
     r2 = dx * dx + dz * dz
-    f = sg[None, :] / (np.sqrt(r2 * r2 + sc4[None, :]) + _TINY)
+    f = sg[None, :] / np.sqrt(r2 * r2 + sc4[None, :] + _TINY)
     return (f * dz).sum(axis=1) * INV_2PI, -(f * dx).sum(axis=1) * INV_2PI

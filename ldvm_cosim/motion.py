@@ -25,7 +25,7 @@ from scipy.interpolate import CubicSpline
 
 from .state import BodyState
 
-__all__ = ["Motion", "Constant", "Harmonic", "Eldredge", "Tabulated", "anderson", "AndersonKinematics",
+__all__ = ["Motion", "Constant", "Harmonic", "Eldredge", "Tabulated", "anderson", "AndersonKinematics", "trailing_edge_excursion", "STROUHAL_BASES",
            "READINGS", "motion_from_dict"]
 
 
@@ -207,6 +207,7 @@ class AndersonKinematics:
     strouhal: float
     alpha0: float
     reading: str
+    strouhal_basis: str = "heave"
 
     def motion(self, beta_amp: float = 0.0, beta_phase: float = 0.0, beta_mean: float = 0.0) -> Harmonic:
         """h = h0 sin ωt, θ = θ0 sin(ωt + ψ); an optional flap β = β0 sin(ωt + φ) (φ relative to heave)."""
@@ -215,38 +216,84 @@ class AndersonKinematics:
                         beta_mean=beta_mean, beta_amp=beta_amp, beta_phase=beta_phase - math.pi / 2)
 
 
+STROUHAL_BASES = ("heave", "trailing_edge")
+
+
+def _resolve(h0, alpha0, psi, omega, reading, chord, u_ref):
+    """θ0 [rad] of the Anderson kinematics at ω for the α0 ``reading`` (see :func:`anderson`)."""
+    if reading == "pitch_amplitude":
+        return alpha0
+    a = math.atan(omega * h0 * chord / u_ref)
+    phi = psi - math.pi / 2
+    disc = alpha0**2 - (a * math.sin(phi)) ** 2
+    if disc < 0:
+        raise ValueError(
+            f"anderson: α0 = {math.degrees(alpha0):.2f}° is below a|sin φ| = {math.degrees(a * abs(math.sin(phi))):.2f}°: "
+            f"no pitch amplitude gives that maximum angle of attack at ωh0/U = {omega * h0 * chord / u_ref:.4g}")
+    return a * math.cos(phi) - math.sqrt(disc)
+
+
+def trailing_edge_excursion(h0: float, theta0: float, psi: float, pivot: float, chord: float = 1.0) -> float:
+    """Peak-to-peak vertical excursion [length] of the trailing edge under h = h0 sin ωt,
+    θ = θ0 sin(ωt + ψ) about the pivot at ``pivot`` (fraction of the chord from the LE):
+    z_TE = h − (1 − pivot) c sin θ, sampled at 4096 phases of one period."""
+    phase = np.linspace(0.0, 2.0 * math.pi, 4096, endpoint=False)
+    z = h0 * chord * np.sin(phase) - (1.0 - pivot) * chord * np.sin(theta0 * np.sin(phase + psi))
+    return float(z.max() - z.min())
+
+
 def anderson(h0: float, alpha0: float, psi: float, strouhal: float, reading: str = "max_aoa",
-             chord: float = 1.0, u_ref: float = 1.0) -> AndersonKinematics:
-    """Kinematics of Anderson et al. (1998) from h0/c, α0 [rad], ψ [rad] and St = 2 f h0 / U.
+             chord: float = 1.0, u_ref: float = 1.0, strouhal_basis: str = "heave",
+             pivot: float = 1.0 / 3.0) -> AndersonKinematics:
+    """Kinematics of Anderson et al. (1998) from h0/c, α0 [rad], ψ [rad] and St = f A / U.
+
+    ``strouhal_basis`` — what the width A of the Strouhal number is:
+    * ``"heave"``: A = 2 h0, the heave's peak-to-peak amplitude (the nominal reading of the case
+      table, and of the 2016 flap study);
+    * ``"trailing_edge"``: A = the trailing edge's peak-to-peak excursion, heave and pitch together
+      (:func:`trailing_edge_excursion`, about the pivot at ``pivot``), the wake width that St stands
+      for. The frequency f is then solved for (with the ``max_aoa`` reading θ0 depends on f). For
+      h0/c = 0.75 the two bases differ by a few per cent; for h0/c = 0.25 by 20–30 %.
 
     ``reading="max_aoa"``: α0 is the amplitude of the harmonic angle of attack
-    α(t) ≈ θ0 sin(ωt + ψ) − arctan(πSt) cos ωt, so θ0 = a cos φ − √(α0² − a² sin² φ), a = arctan(πSt),
-    φ = ψ − 90° (for ψ = 90°, θ0 = arctan(πSt) − α0; negative at low St).
+    α(t) ≈ θ0 sin(ωt + ψ) − arctan(ωh0/U) cos ωt, so θ0 = a cos φ − √(α0² − a² sin² φ), a = arctan(ωh0/U)
+    (= arctan(πSt) on the heave basis), φ = ψ − 90° (for ψ = 90°, θ0 = a − α0; negative at low St).
     ``reading="pitch_amplitude"``: θ0 = α0.
     """
     if reading not in READINGS:
         raise ValueError(f"anderson: reading = {reading!r}: must be one of {sorted(READINGS)}")
+    if strouhal_basis not in STROUHAL_BASES:
+        raise ValueError(f"anderson: strouhal_basis = {strouhal_basis!r}: must be one of {list(STROUHAL_BASES)}")
     for name, v in (("h0", h0), ("strouhal", strouhal)):
         if not (math.isfinite(v) and v > 0):
             raise ValueError(f"anderson: {name} = {v!r}: must be finite and > 0")
-    f = strouhal * u_ref / (2.0 * h0 * chord)
-    omega = 2.0 * math.pi * f
-    if reading == "pitch_amplitude":
-        theta0 = alpha0
-    else:
-        a = math.atan(math.pi * strouhal)
-        phi = psi - math.pi / 2
-        disc = alpha0**2 - (a * math.sin(phi)) ** 2
-        if disc < 0:
-            raise ValueError(
-                f"anderson: α0 = {math.degrees(alpha0):.2f}° is below a|sin φ| = {math.degrees(a * abs(math.sin(phi))):.2f}°: "
-                f"no pitch amplitude gives that maximum angle of attack at St = {strouhal}")
-        theta0 = a * math.cos(phi) - math.sqrt(disc)
-    return AndersonKinematics(h0 * chord, theta0, psi, omega, strouhal, alpha0, reading)
+    if not 0.0 <= pivot <= 1.0:
+        raise ValueError(f"anderson: pivot = {pivot!r}: must be a fraction of the chord in [0, 1]")
+    omega = 2.0 * math.pi * strouhal * u_ref / (2.0 * h0 * chord)  # heave basis: A = 2 h0
+    if strouhal_basis == "trailing_edge":
+        from scipy.optimize import brentq
+
+        def mismatch(om):
+            th = _resolve(h0, alpha0, psi, om, reading, chord, u_ref)
+            return om / (2.0 * math.pi) * trailing_edge_excursion(h0, th, psi, pivot, chord) / u_ref - strouhal
+
+        lo, hi = 0.05 * omega, 5.0 * omega
+        s_phi = abs(math.sin(psi - math.pi / 2))
+        if reading == "max_aoa" and s_phi > 0 and alpha0 / s_phi < math.pi / 2:
+            # above this frequency no pitch amplitude gives the maximum angle of attack α0
+            hi = min(hi, math.tan(alpha0 / s_phi) * u_ref / (h0 * chord) * (1.0 - 1e-12))
+        try:
+            omega = brentq(mismatch, lo, hi, xtol=1e-14, rtol=1e-13)
+        except ValueError:
+            raise ValueError(f"anderson: no frequency gives St = {strouhal} on the trailing-edge basis "
+                             f"(h0 = {h0}, α0 = {math.degrees(alpha0):.2f}°, reading {reading})") from None
+    theta0 = _resolve(h0, alpha0, psi, omega, reading, chord, u_ref)
+    return AndersonKinematics(h0 * chord, theta0, psi, omega, strouhal, alpha0, reading, strouhal_basis)
 
 
-def motion_from_dict(d: dict, chord: float = 1.0, u_ref: float = 1.0) -> Motion:
-    """Build a motion from a case-file table (angles in degrees where the key ends in ``_deg``)."""
+def motion_from_dict(d: dict, chord: float = 1.0, u_ref: float = 1.0, pivot: float = 1.0 / 3.0) -> Motion:
+    """Build a motion from a case-file table (angles in degrees where the key ends in ``_deg``).
+    ``pivot`` (fraction of the chord) is the aerofoil's, for the Anderson trailing-edge Strouhal basis."""
     d = dict(d)
     kind = d.pop("kind", None)
     if kind is None:
@@ -282,7 +329,8 @@ def motion_from_dict(d: dict, chord: float = 1.0, u_ref: float = 1.0) -> Motion:
             if key not in d:
                 raise ValueError(f"motion (anderson): missing {key!r}")
         kin = anderson(float(d.pop("h0")), ang("alpha0"), ang("psi", math.pi / 2), float(d.pop("strouhal")),
-                       reading=d.pop("reading", "max_aoa"), chord=chord, u_ref=u_ref)
+                       reading=d.pop("reading", "max_aoa"), chord=chord, u_ref=u_ref,
+                       strouhal_basis=d.pop("strouhal_basis", "heave"), pivot=pivot)
         m = kin.motion(beta_amp=ang("beta_amp"), beta_phase=ang("beta_phase"), beta_mean=ang("beta_mean"))
     else:
         raise ValueError(f"motion: kind = {kind!r}: must be one of constant, harmonic, eldredge, tabulated, anderson")

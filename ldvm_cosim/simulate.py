@@ -7,16 +7,15 @@ method can be driven (the solver itself, or a wrapper such as the MCAP ``Recorde
 
 from __future__ import annotations
 
-import csv
 import math
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Callable
 
 import numpy as np
 
 from .config import SolverConfig
 from .state import BodyState, Loads
+from .timeseries import TimeSeries
 
 __all__ = ["History", "simulate", "INPUT_FIELDS", "LOAD_FIELDS"]
 
@@ -25,55 +24,15 @@ LOAD_FIELDS = tuple(f for f in Loads.field_names() if f not in ("time", "step"))
 
 
 @dataclass
-class History:
+class History(TimeSeries):
     """Time histories of a run: ``columns[name]`` is a float64 array per step (``t`` first).
 
     Columns: t, the inputs (alpha, alpha_dot, h, h_dot, beta, beta_dot) and every field of
     :class:`~ldvm_cosim.state.Loads`. Access as ``hist["cl"]`` or ``hist.cl``.
     """
 
-    columns: dict[str, np.ndarray]
     config: SolverConfig | None = None
     meta: dict = field(default_factory=dict)
-
-    def __getitem__(self, name):
-        return self.columns[name]
-
-    def __getattr__(self, name):
-        cols = self.__dict__.get("columns", {})
-        if name in cols:
-            return cols[name]
-        raise AttributeError(name)
-
-    def __len__(self):
-        return len(self.columns["t"])
-
-    def names(self):
-        return tuple(self.columns)
-
-    def to_csv(self, path: str | Path) -> Path:
-        path = Path(path)
-        names = self.names()
-        with path.open("w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(names)
-            for row in zip(*(self.columns[n] for n in names)):
-                w.writerow([repr(float(v)) for v in row])
-        return path
-
-    def to_npz(self, path: str | Path) -> Path:
-        path = Path(path)
-        np.savez(path, **self.columns)
-        return path
-
-    def save(self, path: str | Path) -> Path:
-        """Write CSV (``.csv``) or NumPy ``.npz`` by the file's suffix."""
-        path = Path(path)
-        if path.suffix.lower() == ".npz":
-            return self.to_npz(path)
-        if path.suffix.lower() == ".csv":
-            return self.to_csv(path)
-        raise ValueError(f"history output {str(path)!r}: the suffix must be .csv or .npz")
 
 
 class _Collector:

@@ -37,7 +37,8 @@ from .chord import ChordGrid
 from .config import SolverConfig
 from .deformation import Flap, Rigid
 from .fastsum import fmm_self_induced_velocity
-from .kernels import induced_velocity, self_induced_velocity
+from .kernels import induced_velocity
+from .penetration import PlatePose, keep_sides
 from .kinematics import extrapolated_start, hermite_states, to_body, to_inertial
 from .lesp import bound_circulation, solve_tev, solve_tev_lev
 from .loads import closed_form_loads, pressure_loads
@@ -324,11 +325,17 @@ class AeroSolver:
 
         # new TEV: placement, then Kelvin (1×1)
         i_t = wake.last_of(TEV)
-        if i_t < 0:
-            pt = (x_te + scheme.tev_first_offset * uf1 * dt, z_te)
-        else:
+        pt = None
+        if i_t >= 0:
             f = scheme.tev_fraction
             pt = (x_te + f * (wake.x[i_t] - x_te), z_te + f * (wake.z[i_t] - z_te))
+            if scheme.keep_sides and (pt[0] - x_te) * ca - (pt[1] - z_te) * sa <= 0.0:
+                # The last TEV was swept back over the aerofoil: a TEV placed towards it would sit on
+                # the plate, where the bound circulation cancels it (the Kelvin row's coefficient
+                # 1 + dΓ_b/dΓ_t → 0, and Γ_t blows up). Start again behind the trailing edge.
+                pt = None
+        if pt is None:
+            pt = (x_te + scheme.tev_first_offset * uf1 * dt, z_te)
         ub_t, a_t = unit_influence(pt[0], pt[1], TEV)
         s_free = wake.total_circulation() + st.gamma_removed
         sol = solve_tev(a_base, a_t, s_free, c, U)
@@ -388,11 +395,13 @@ class AeroSolver:
         g_ind = self._inducing(new, x_te)
         if cfg.fast_summation is not None and len(new) > cfg.fast_summation:
             vx, vz = fmm_self_induced_velocity(new.x, new.z, g_ind, cfg.core_radius * c)
-        else:
-            vx, vz = self_induced_velocity(new.x, new.z, g_ind, self._core4)
-        bx, bz = induced_velocity(new.x, new.z, xp, zp, gp, self._panel_core4)
-        vx += bx
-        vz += bz
+            bx, bz = induced_velocity(new.x, new.z, xp, zp, gp, self._panel_core4)
+            vx += bx
+            vz += bz
+        else:  # one pass over all sources: the free vortices, then the bound sheet's panels
+            vx, vz = induced_velocity(new.x, new.z, np.concatenate((new.x, xp)), np.concatenate((new.z, zp)),
+                                      np.concatenate((g_ind, gp)),
+                                      np.concatenate((np.full(len(new), self._core4), self._panel_core4)))
         if scheme.convection == "ab2":
             r = dt / st.dt_prev if st.dt_prev > 0 else 0.0
             have = np.isfinite(new.vx)
@@ -400,7 +409,19 @@ class AeroSolver:
             ez = np.where(have, (1.0 + 0.5 * r) * vz - 0.5 * r * np.where(have, new.vz, 0.0), vz)
         else:
             ex, ez = vx, vz
-        moved = new.moved(new.x + dt * ex, new.z + dt * ez, vx, vz)
+        x1, z1 = new.x + dt * ex, new.z + dt * ez
+        if scheme.keep_sides and st.body is not None and len(wake) > 0:
+            # the vortices that existed before this step: none may have passed through the aerofoil
+            m = len(wake)
+            eta_d0, _, _ = self.deformation.shape(g.xc, st.body)
+            before = PlatePose(self._x_rel_nodes, self._eta_af_nodes + c * eta_d0, st.body.alpha, st.x_pivot,
+                               st.body.h)
+            after = PlatePose(self._x_rel_nodes, eta_n, alpha, x_piv, body.h)
+            xk, zk, n_crossed = keep_sides(wake.x, wake.z, before, x1[:m], z1[:m], after)
+            if n_crossed:
+                x1 = np.concatenate((xk, x1[m:]))
+                z1 = np.concatenate((zk, z1[m:]))
+        moved = new.moved(x1, z1, vx, vz)
         gamma_removed = st.gamma_removed
         a_hist = (a, st.a_prev)
         if cfg.wake.active:

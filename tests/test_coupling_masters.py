@@ -196,3 +196,33 @@ def test_a_refused_step_leaves_both_components_at_the_start_of_the_step(cls):
         master.run(50, 0.1, callback=keep)
     assert len(info.value.history) == info.value.step - 1 == len(saved) - 1
     assert section.get_state() == saved[-1][0] and aero.get_state() == saved[-1][1]
+
+
+class _RecordingAero(ApparentMassAero):
+    """Also keeps the body state each step was given."""
+
+    def __init__(self, added_mass):
+        super().__init__(added_mass)
+        self.seen = []
+
+    def step(self, body, dt):
+        self.seen.append(body)
+        return super().step(body, dt)
+
+
+def test_jacobi_scheme_gives_the_aerofoil_the_motion_at_the_start_of_the_step():
+    """scheme="jacobi" (a parallel master such as libcosim's): the aerofoil sees the structure's
+    motion at t as its end-of-step state; the default serial scheme gives it the motion at t + dt."""
+    runs = {}
+    for scheme in ("gauss-seidel", "jacobi"):
+        aero = _RecordingAero(0.2 * MASS)
+        master = ExplicitStaggered(aero, TypicalSection(PARAMS, 2.0), initial=BodyState(h=0.01), scheme=scheme)
+        hist = master.run(50, 0.05)
+        runs[scheme] = (hist, [b.h for b in aero.seen])
+    hist, seen = runs["gauss-seidel"]
+    np.testing.assert_array_equal(seen, hist["h"])
+    hist, seen = runs["jacobi"]
+    np.testing.assert_array_equal(seen, hist.with_initial("h")[:-1])
+    assert np.max(np.abs(runs["jacobi"][0]["h"] - runs["gauss-seidel"][0]["h"])) > 1e-6
+    with pytest.raises(ValueError, match="scheme"):
+        ExplicitStaggered(ApparentMassAero(1.0), TypicalSection(PARAMS, 2.0), scheme="parallel")

@@ -208,3 +208,37 @@ def test_bad_parameters_are_refused(bad):
     base.update(bad)
     with pytest.raises(ValueError):
         SectionParameters(**base)
+
+
+# --------------------------------------------------------------------------------------------------
+# Light sections and static divergence
+# --------------------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("mu", [3.0, 10.0])
+def test_exact_solver_on_light_sections_agrees_with_jones(mu):
+    """μ = 3 and 10 used to fail (a pole of g = Im λ/Re λ taken for a root); the exact and the Jones
+    flutter speeds of one section differ by the approximation of C(k) only (≈ 1–2 % here)."""
+    p = SectionParameters(mu=mu, a=-0.5, x_alpha=0.25, r_alpha2=0.25, omega_h=0.2)
+    ex, jo = flutter_exact(p), flutter_jones(p)
+    assert math.isfinite(ex.flutter_speed) and ex.reduced_frequency > 0
+    assert ex.flutter_speed == pytest.approx(jo.flutter_speed, rel=0.03)
+    assert ex.reduced_frequency == pytest.approx(jo.reduced_frequency, rel=0.03)
+
+
+def test_static_divergence_is_reported():
+    """κ = 1 (μ = 1), a = −0.4, r_α² = 0.25: no flutter, divergence at U*_D² = μ r_α²/(1 + 2a) = 1.25."""
+    from ldvm_cosim.flutter import divergence_speed
+    from ldvm_cosim.flutter.workflow import _linear
+
+    p = SectionParameters.from_kappa(1.0, a=-0.4, x_alpha=0.2, r_alpha2=0.25, omega_h=0.25)
+    assert divergence_speed(p) == pytest.approx(math.sqrt(1.25), rel=1e-12)
+    with pytest.raises(RuntimeError, match="diverges statically at U\\* = 1.11803"):
+        flutter_exact(p)
+    jo = flutter_jones(p)  # Jones' real eigenvalue crosses at the same speed
+    assert jo.reduced_frequency == 0.0 and jo.flutter_speed == pytest.approx(math.sqrt(1.25), rel=1e-9)
+    out = _linear(p, "exact")
+    assert out["flutter_speed"] is None and out["instability"] == "divergence"
+    assert _linear(p, "jones")["instability"] == "divergence"
+    assert divergence_speed(LPW) is None  # a = −1/2: the pivot at the aerodynamic centre never diverges
+    assert _linear(LPW, "exact")["instability"] == "flutter"

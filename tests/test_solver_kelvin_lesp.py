@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from ldvm_cosim import AeroSolver, BodyState, SolverConfig
+from ldvm_cosim import AeroSolver, SolverConfig
 from ldvm_cosim.motion import Harmonic, anderson
 
 LESP = 0.11

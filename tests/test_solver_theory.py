@@ -6,7 +6,6 @@ harmonic of the last of >= 4 cycles; the error measure of ``ldvm_cosim.validatio
 
 import math
 
-import numpy as np
 import pytest
 
 from ldvm_cosim.validation.cases import WAGNER_S, garrick_case, harmonic_case, wagner_at, wagner_case

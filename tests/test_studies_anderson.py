@@ -84,3 +84,36 @@ def test_headline_case3_quick():
     kin16 = anderson(0.75, math.radians(15), math.radians(90), 0.27, reading="pitch_amplitude")
     h16 = simulate(SolverConfig(pivot=1 / 3, dt=period / 100, lesp_crit=0.19), kin16.motion(), n_steps=300)
     assert periodic_analysis(h16, period).eta < res.eta - 0.1
+
+
+def test_trailing_edge_excursion_and_the_strouhal_basis():
+    from ldvm_cosim.motion import trailing_edge_excursion
+
+    assert trailing_edge_excursion(0.25, 0.0, math.pi / 2, 1 / 3) == pytest.approx(0.5, rel=1e-6)
+    assert trailing_edge_excursion(0.0, 0.3, 0.0, 1 / 3) == pytest.approx(2 * (2 / 3) * math.sin(0.3), rel=1e-6)
+    for psi in (90.0, 75.0):
+        kin = anderson(0.25, math.radians(15), math.radians(psi), 0.254, strouhal_basis="trailing_edge")
+        f = kin.omega / (2 * math.pi)
+        assert f * trailing_edge_excursion(0.25, kin.theta0, kin.psi, 1 / 3) == pytest.approx(0.254, rel=1e-10)
+        assert kin.omega < anderson(0.25, math.radians(15), math.radians(psi), 0.254).omega  # A_TE > 2 h0
+    with pytest.raises(ValueError, match="strouhal_basis"):
+        anderson(0.25, 0.2, 1.5, 0.25, strouhal_basis="wake")
+
+
+def test_second_case_matches_the_paper_on_the_trailing_edge_basis():
+    """Case 2 (0.25, 15°, 90°) at St 0.254, α0 the maximum angle of attack, LEV off, coarse (100 steps
+    a cycle): with St on the trailing edge's excursion, CT, CP and η agree with the experiment
+    (0.273, 0.466, 0.583); with St on 2 h0, CT and CP come out about twice as large."""
+    ref = load_reference()
+    case = next(c for c in CASES if c.name == "case2")
+    exp = {q: ref.at(case, Q, "experiment", 0.254) for q, Q in (("ct", "CT"), ("cp", "CP"), ("eta", "eta"))}
+    res = {}
+    for basis in ("trailing_edge", "heave"):
+        kin = anderson(0.25, math.radians(15), math.radians(90), 0.254, strouhal_basis=basis)
+        period = 2 * math.pi / kin.omega
+        hist = simulate(SolverConfig(pivot=1 / 3, dt=period / 100), kin.motion(), n_steps=400)
+        res[basis] = periodic_analysis(hist, period)
+    te = res["trailing_edge"]
+    assert te.ct == pytest.approx(exp["ct"], rel=0.1) and te.cp == pytest.approx(exp["cp"], rel=0.1)
+    assert abs(te.eta - exp["eta"]) < 0.08
+    assert res["heave"].ct > 1.6 * exp["ct"] and res["heave"].cp > 1.8 * exp["cp"]

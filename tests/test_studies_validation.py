@@ -18,9 +18,11 @@ pytestmark = pytest.mark.validation
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples" / "sweeps"
 
 
-def headline_eta(case, lesp_crit, reading="max_aoa", steps_per_cycle=200, cycles=6):
-    """η at the case's headline St (the settings of anderson_headline.toml); fails on a load spike."""
-    kin = anderson(case.h0, math.radians(case.alpha0_deg), math.radians(case.psi_deg), case.headline_st, reading=reading)
+def headline_eta(case, lesp_crit, reading="max_aoa", steps_per_cycle=200, cycles=6, basis="heave"):
+    """η at the case's headline St (the settings of anderson_headline.toml, or of
+    anderson_te_headline.toml with ``basis="trailing_edge"``); fails on a load spike."""
+    kin = anderson(case.h0, math.radians(case.alpha0_deg), math.radians(case.psi_deg), case.headline_st, reading=reading,
+                   strouhal_basis=basis)
     period = 2 * math.pi / kin.omega
     spc = max(steps_per_cycle, math.ceil(period / 0.03))
     cfg = SolverConfig(pivot=1 / 3, lesp_crit=lesp_crit, dt=period / spc, wake=WakeManagement(remove_beyond=15.0))
@@ -32,13 +34,21 @@ def headline_eta(case, lesp_crit, reading="max_aoa", steps_per_cycle=200, cycles
 
 @pytest.mark.parametrize("name", ["case3", "case4",
                                   pytest.param("case2", marks=pytest.mark.xfail(
-                                      strict=True, reason="LDVM η 0.49 against the experiment's 0.58: see "
-                                                          "docs/studies/README.md"))])
+                                      strict=True, reason="on the 2 h0 basis LDVM η is 0.49 against the experiment's "
+                                                          "0.58; St on the trailing edge's excursion fixes it (below)"))])
 def test_anderson_headline_within_008_of_experiment(name):
-    """α0 as the maximum angle of attack, LESP_crit 0.19 (the study's choice): |η − η_exp| ≤ 0.08."""
+    """α0 as the maximum angle of attack, LESP_crit 0.19 (the study's choice), St on 2 h0: |η − η_exp| ≤ 0.08."""
     case = next(c for c in CASES if c.name == name)
     exp = load_reference().at(case, "eta", "experiment", case.headline_st)
     assert abs(headline_eta(case, 0.19) - exp) <= 0.08
+
+
+@pytest.mark.parametrize("name", ["case2", "case3", "case4"])
+def test_anderson_headline_on_the_trailing_edge_basis_within_008(name):
+    """The same with St = f A/U on the trailing edge's peak-to-peak excursion: all three α0 = 15° cases."""
+    case = next(c for c in CASES if c.name == name)
+    exp = load_reference().at(case, "eta", "experiment", case.headline_st)
+    assert abs(headline_eta(case, 0.19, basis="trailing_edge") - exp) <= 0.08
 
 
 def test_pitch_amplitude_reading_underestimates_the_experiment():

@@ -1,12 +1,16 @@
-"""``ldvm-cosim fmu`` — build, check and document the FMI 2.0 co-simulation FMU ``LdvmAero.fmu``.
+"""``ldvm-cosim fmu`` — build, check and document the FMI 2.0 co-simulation FMUs.
 
-* ``ldvm-cosim fmu build [-o PATH] [--no-bundle] [--no-validate]`` builds the FMU (default
-  ``interface/build/LdvmAero.fmu``) with pythonfmu 0.7.0, completes its modelDescription and runs
-  the validation; exit code 0 when it validates, 1 when it does not;
-* ``ldvm-cosim fmu validate [PATH]`` runs fmpy's validation and the project's own checks;
-  exit code 1 and one line per problem if any;
-* ``ldvm-cosim fmu variables [--write]`` prints the variable table (Markdown), or rewrites the
-  generated part of ``interface/VARIABLES.md``.
+Two FMUs: ``LdvmAero.fmu`` (the LDVM aerofoil, ``--model aero``, the default) and
+``LdvmSection.fmu`` (the typical section, ``--model section``); ``--model all`` builds both.
+
+* ``ldvm-cosim fmu build [--model aero|section|all] [-o PATH] [--no-bundle] [--no-validate]`` builds
+  the FMU (default ``interface/build/<identifier>.fmu``) with pythonfmu 0.7.0, completes its
+  modelDescription and runs the validation; exit code 0 when it validates, 1 when it does not
+  (with ``--model all``, ``-o`` is a folder);
+* ``ldvm-cosim fmu validate [PATH]`` runs fmpy's validation and the project's own checks (for the
+  model the FMU says it is); exit code 1 and one line per problem if any;
+* ``ldvm-cosim fmu variables [--model aero|section] [--write]`` prints a variable table (Markdown),
+  or rewrites the generated parts of ``interface/VARIABLES.md`` (both tables).
 
 Needs the ``fmu`` extra (``pip install 'ldvm-cosim[fmu]'``: pythonfmu 0.7.0 and fmpy).
 """
@@ -22,15 +26,20 @@ __all__ = ["register", "build", "validate", "variables"]
 def register(subparsers) -> None:
     p = subparsers.add_parser(
         "fmu",
-        help="build and check the FMI 2.0 co-simulation FMU (LdvmAero.fmu)",
-        description="Build, validate and document the LdvmAero FMU (FMI 2.0 co-simulation, pythonfmu 0.7.0).",
+        help="build and check the FMI 2.0 co-simulation FMUs (LdvmAero.fmu, LdvmSection.fmu)",
+        description="Build, validate and document the LdvmAero (aerofoil) and LdvmSection (typical section) "
+                    "FMUs (FMI 2.0 co-simulation, pythonfmu 0.7.0).",
     )
     sub = p.add_subparsers(dest="fmu_command", metavar="ACTION")
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
 
-    b = sub.add_parser("build", help="build the FMU", description="Build LdvmAero.fmu and validate it.")
+    b = sub.add_parser("build", help="build an FMU",
+                       description="Build LdvmAero.fmu (default), LdvmSection.fmu or both, and validate them.")
+    b.add_argument("--model", choices=("aero", "section", "all"), default="aero",
+                   help="which FMU: the aerofoil (default), the typical section, or both")
     b.add_argument("-o", "--output", metavar="PATH", default=None,
-                   help="the .fmu file (or a folder) to write; default interface/build/LdvmAero.fmu")
+                   help="the .fmu file (or a folder; a folder with --model all) to write; default "
+                        "interface/build/<LdvmAero|LdvmSection>.fmu")
     b.add_argument("--no-bundle", action="store_true",
                    help="do not bundle the ldvm_cosim source into the FMU (the host's installed package is used)")
     b.add_argument("--no-validate", action="store_true", help="skip the validation")
@@ -43,18 +52,28 @@ def register(subparsers) -> None:
 
     t = sub.add_parser("variables", help="print the variable table",
                        description="Print the FMU's variable table as Markdown.")
-    t.add_argument("--write", action="store_true", help="rewrite the table in interface/VARIABLES.md")
+    t.add_argument("--model", choices=("aero", "section"), default="aero", help="which FMU's table to print")
+    t.add_argument("--write", action="store_true", help="rewrite both tables in interface/VARIABLES.md")
     t.set_defaults(func=variables)
 
 
 def build(args) -> int:
     from ..fmu.build import build_fmu
 
-    path = build_fmu(args.output, bundle_package=not args.no_bundle)
-    print(f"built {path} ({path.stat().st_size / 1024:.0f} KiB)")
-    if args.no_validate:
-        return 0
-    return _report(path)
+    models = ("aero", "section") if getattr(args, "model", "aero") == "all" else (getattr(args, "model", "aero"),)
+    output = args.output
+    if len(models) > 1 and output is not None:
+        output = Path(output)
+        if output.suffix == ".fmu":
+            raise ValueError(f"--model all: -o {output} must be a folder (both FMUs are written there)")
+        output.mkdir(parents=True, exist_ok=True)
+    status = 0
+    for model in models:
+        path = build_fmu(output, model=model, bundle_package=not args.no_bundle)
+        print(f"built {path} ({path.stat().st_size / 1024:.0f} KiB)")
+        if not args.no_validate:
+            status = max(status, _report(path))
+    return status
 
 
 def validate(args) -> int:
@@ -86,6 +105,10 @@ def variables(args) -> int:
     if args.write:
         path = write_variables_md()
         print(f"updated {path}")
+    elif getattr(args, "model", "aero") == "section":
+        from ..fmu.section_variables import VARIABLES
+
+        sys.stdout.write(markdown_table(VARIABLES))
     else:
         sys.stdout.write(markdown_table())
     return 0

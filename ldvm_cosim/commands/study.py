@@ -17,6 +17,8 @@ def register(sub) -> None:
     a.add_argument("--headline", required=True, help="results of anderson_headline.toml")
     a.add_argument("--naca", help="results of anderson_naca0012.toml")
     a.add_argument("--convergence", help="results of anderson_convergence.toml")
+    a.add_argument("--te", help="results of anderson_te.toml (St on the trailing edge's excursion)")
+    a.add_argument("--te-headline", help="results of anderson_te_headline.toml")
     a.add_argument("--out", default="docs/studies", help="directory for the figures and anderson.md")
     a.set_defaults(func=_anderson)
     f = s.add_parser("flap", help="flap amplitude, phase and hinge study")
@@ -42,7 +44,8 @@ def _anderson(args) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     text = anderson_report(_read(args.results), _read(args.headline), out, naca=_read(args.naca),
-                           convergence=_read(args.convergence))
+                           convergence=_read(args.convergence), te=_read(args.te),
+                           te_headline=_read(args.te_headline))
     (out / "anderson.md").write_text(text)
     print(f"wrote {out / 'anderson.md'} and its figures")
     return 0

@@ -10,7 +10,9 @@
 The components are duck-typed (:mod:`.components`): the aerofoil is anything with
 ``step(BodyState, dt) -> loads`` (an ``AeroSolver``, a ``Recorder`` around one, an FMU adapter) and,
 for the implicit master, ``get_state()`` / ``set_state(state)``; the structure is anything with the
-step interface of :class:`~ldvm_cosim.structure.TypicalSection`.
+step interface of :class:`~ldvm_cosim.structure.TypicalSection`. The same masters drive the FMUs
+(``LdvmAero.fmu``, ``LdvmSection.fmu``) through fmpy with the components of
+:mod:`ldvm_cosim.coupling.fmu_components` (``AeroFmu``, ``SectionFmu``; imported on demand).
 """
 
 from .components import AeroComponent, CouplingDiverged, StructureComponent

@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..state import BodyState
+from ..timeseries import TimeSeries
 
 __all__ = ["CouplingHistory", "HistoryCollector", "MOTION_FIELDS", "LOAD_FIELDS", "INFO_FIELDS"]
 
@@ -16,7 +17,7 @@ INFO_FIELDS = ("iterations", "residual", "motion_residual", "converged")
 
 
 @dataclass
-class CouplingHistory:
+class CouplingHistory(TimeSeries):
     """Coupled time histories. ``columns[name]`` is a float64 array (length: the number of steps).
 
     Columns: ``t`` (end of each step, aerofoil time unit); the motion (alpha, alpha_dot, h, h_dot,
@@ -27,30 +28,15 @@ class CouplingHistory:
     the coefficients), ``motion_residual`` (of [h/b, α, β]) and ``converged`` (1.0 / 0.0).
     ``initial`` is the body state at the start time ``t0``, ``master`` the master's name, ``dt`` its
     step.
-    Access as ``hist["alpha"]`` or ``hist.alpha``; ``with_initial(name)`` prepends the initial value.
+    Access as ``hist["alpha"]`` or ``hist.alpha``; ``with_initial(name)`` prepends the initial value;
+    ``save(path)`` writes CSV or ``.npz`` (:class:`~ldvm_cosim.timeseries.TimeSeries`).
     """
 
-    columns: dict[str, np.ndarray]
     initial: BodyState
     master: str
     dt: float
     t0: float = 0.0
     meta: dict = field(default_factory=dict)
-
-    def __getitem__(self, name):
-        return self.columns[name]
-
-    def __getattr__(self, name):
-        cols = self.__dict__.get("columns", {})
-        if name in cols:
-            return cols[name]
-        raise AttributeError(name)
-
-    def __len__(self):
-        return len(self.columns["t"])
-
-    def names(self):
-        return tuple(self.columns)
 
     def with_initial(self, name: str) -> np.ndarray:
         """``t`` or a motion column with the value at the start prepended."""
@@ -70,10 +56,6 @@ class CouplingHistory:
     @property
     def unconverged_steps(self) -> int:
         return int(np.sum(self.columns["converged"] == 0.0))
-
-    def save(self, path) -> None:
-        """NumPy ``.npz`` of every column."""
-        np.savez(path, **self.columns)
 
 
 class HistoryCollector:

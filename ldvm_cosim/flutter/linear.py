@@ -48,6 +48,7 @@ __all__ = [
     "aero_operators",
     "vg_curves",
     "flutter_exact",
+    "divergence_speed",
     "jones_state_matrix",
     "jones_root_locus",
     "flutter_jones",
@@ -96,7 +97,8 @@ class FlutterResult:
     ``flutter_speed`` U*_F = U/(bω_α); ``reduced_frequency`` k = ωb/U; ``frequency_ratio`` ω/ω_α;
     ``mode`` the complex flutter mode q̂ = [h/b (down), α(, β)], normalised to α̂ = 1; ``method``
     "theodorsen" or "jones"; ``curves`` the V–g data (:class:`VgCurves`) or the root locus
-    (:class:`RootLocus`) when requested, else None.
+    (:class:`RootLocus`) when requested, else None; ``divergence_speed`` the static divergence
+    speed U*_D (:func:`divergence_speed`; None if the section does not diverge).
     """
 
     flutter_speed: float
@@ -105,6 +107,7 @@ class FlutterResult:
     mode: np.ndarray
     method: str
     curves: VgCurves | RootLocus | None = None
+    divergence_speed: float | None = None
 
 
 def aero_operators(params: SectionParameters) -> AeroOperators:
@@ -134,7 +137,9 @@ def _lam_to_vgw(lam: np.ndarray, k: float):
     re = lam.real
     with np.errstate(invalid="ignore", divide="ignore"):
         omega = np.where(re > 0, 1.0 / np.sqrt(np.abs(re)), np.nan)
-        g = lam.imag / re
+        # Re λ ≤ 0 has no real frequency: no point of a V–g curve (and g = Im/Re changes sign there
+        # through a pole, which is not a crossing of g = 0)
+        g = np.where(re > 0, lam.imag / re, np.nan)
     return omega / k, g, omega
 
 
@@ -194,6 +199,24 @@ def _flutter_matrix(speed, k, params, ops, lift_deficiency=None):
     )
 
 
+def divergence_speed(params: SectionParameters) -> float | None:
+    """Static divergence speed U*_D = U/(bω_α) of the section, or None if it never diverges.
+
+    At zero frequency the lag is complete (C(0) = 1) and the flutter matrix reduces to
+    K − (U*²/(πμ)) A(0), with A(0) the real steady aerodynamic stiffness; divergence is the lowest
+    U* at which it is singular: U*² = πμ/λ for the largest real positive eigenvalue λ of K⁻¹A(0).
+    For the two-degree-of-freedom section this is U*_D² = μ r_α²/(1 + 2a) (a > −½), the classical
+    result. Structural damping plays no part.
+    """
+    ops = aero_operators(params)
+    a0 = aero_matrix(0.0, ops, 1.0)[0].real
+    lam = np.linalg.eigvals(np.linalg.solve(params.stiffness_matrix(), a0))
+    real = lam[(np.abs(lam.imag) <= 1e-12 * np.max(np.abs(lam))) & (lam.real > 0)].real
+    if real.size == 0:
+        return None
+    return float(math.sqrt(math.pi * params.mu / real.max()))
+
+
 def _has_viscous_damping(params: SectionParameters) -> bool:
     return bool(np.any(params.damping_matrix() != 0.0))
 
@@ -234,10 +257,16 @@ def flutter_exact(
                     k_f = brentq(fun, kb, ka, xtol=1e-13, rtol=1e-13)
                 except ValueError:
                     continue
-                _, lam, vec = _branch_g(k_f, params, ops, target, lift_deficiency)
+                g_f, lam, vec = _branch_g(k_f, params, ops, target, lift_deficiency)
+                if not (lam.real > 0 and abs(g_f) <= 1e-8):  # a pole of g or another branch, not a root
+                    continue
                 omega = 1.0 / math.sqrt(lam.real)
                 candidates.append((omega / k_f, k_f, omega, vec))
+    u_div = divergence_speed(params)
     if not candidates:
+        if u_div is not None:
+            raise RuntimeError(f"no flutter crossing found in the k range swept; the section diverges statically "
+                               f"at U* = {u_div:.6g} (divergence_speed)")
         raise RuntimeError("no flutter crossing found in the k range swept; widen k")
     if _has_viscous_damping(params):
         damped = []
@@ -260,6 +289,7 @@ def flutter_exact(
         mode=mode,
         method="theodorsen",
         curves=curves if return_curves else None,
+        divergence_speed=u_div,
     )
 
 
@@ -427,4 +457,5 @@ def flutter_jones(
         mode=mode,
         method="jones",
         curves=curves,
+        divergence_speed=divergence_speed(params),
     )

@@ -272,15 +272,30 @@ def study_from_dict(raw: dict, base: Path | None = None, section_overrides: dict
 
 
 def _linear(params, method):
-    from .linear import flutter_exact, flutter_jones
+    """Flutter by the linear ``method`` ("exact" or "jones"), with the static divergence speed and
+    which of the two instabilities comes first (``instability``)."""
+    from .linear import divergence_speed, flutter_exact, flutter_jones
 
-    if method == "exact":
-        r = flutter_exact(params)
+    u_div = divergence_speed(params)
+    try:
+        if method == "exact":
+            r = flutter_exact(params)
+        else:
+            lin = flutter_exact(params)
+            r = flutter_jones(params, u_max=max(20.0, 3.0 * lin.flutter_speed))
+    except RuntimeError:
+        if u_div is None:
+            raise
+        # no dynamic instability in range, but the section diverges: report that
+        return {"flutter_speed": None, "reduced_frequency": None, "frequency_ratio": None, "method": method,
+                "divergence_speed": u_div, "instability": "divergence"}
+    if r.reduced_frequency == 0.0 and u_div is not None and abs(r.flutter_speed - u_div) <= 1e-6 * u_div:
+        first = "divergence"  # Jones' eigenvalue crossing was a real one: divergence, not flutter
     else:
-        lin = flutter_exact(params)
-        r = flutter_jones(params, u_max=max(20.0, 3.0 * lin.flutter_speed))
+        first = "divergence" if u_div is not None and u_div < r.flutter_speed else "flutter"
     return {"flutter_speed": r.flutter_speed, "reduced_frequency": r.reduced_frequency,
-            "frequency_ratio": r.frequency_ratio, "method": method}
+            "frequency_ratio": r.frequency_ratio, "method": method, "divergence_speed": u_div,
+            "instability": first}
 
 
 def _wake(merge_beyond, remove_beyond, tol):
@@ -300,14 +315,20 @@ def run_study(study: FlutterStudy, progress: bool = True, log=None) -> dict:
     figures: list[str] = []
     if study.method in ("exact", "jones"):
         out.update(_linear(params, study.method))
-        if study.lesp_crit is not None:
+        if study.lesp_crit is not None and out["flutter_speed"] is not None:
             out["limit_cycles"] = _limit_cycles(study, out["flutter_speed"], progress, say, figures)
         if figures:
             out["figures"] = figures
         return out
 
+    from .linear import divergence_speed
     from .time_domain import find_flutter_speed
 
+    u_div = divergence_speed(params)
+    if _linear(params, "exact")["flutter_speed"] is None:
+        raise ValueError(f"the section has no flutter point (it diverges statically at U* = {u_div:.6g}); "
+                         "the time-domain search brackets a flutter speed: use --method exact")
+    out["divergence_speed"] = u_div
     say(f"time-domain flutter search ({study.master} coupling)")
     td = find_flutter_speed(params, dt=study.dt, k_dt=study.k_dt, periods=study.periods, bracket=study.bracket,
                             rtol=study.rtol, max_runs=study.max_runs, initial=BodyState(alpha=study.alpha0),
@@ -471,6 +492,9 @@ def format_report(result: dict) -> str:
     lines.append(f"{'method':<28}{'U*_F = U/(b w_a)':>18}{'k = wb/U':>12}{'w/w_a':>10}")
 
     def row(name, d, extra=""):
+        if d["flutter_speed"] is None:
+            lines.append(f"{name:<28}{'no flutter':>18}")
+            return
         lines.append(f"{name:<28}{d['flutter_speed']:>18.5f}{d['reduced_frequency']:>12.5f}"
                      f"{d['frequency_ratio']:>10.5f}{extra}")
 
@@ -486,6 +510,11 @@ def format_report(result: dict) -> str:
                          f"(log decrement {e['log_decrement_sigma']:+.5f}), w/w_a = {e['frequency_ratio']:.4f}")
     else:
         row("exact (Theodorsen)" if result["method"] == "exact" else "Jones state space", result)
+    u_div = result.get("divergence_speed")
+    if u_div is not None:
+        first = result.get("instability")
+        note = " (before flutter: the section diverges first)" if first == "divergence" else ""
+        lines.append(f"static divergence at U*_D = {u_div:.5f}{note}")
     for lc in result.get("limit_cycles", []):
         lines.append(f"limit cycle at U* = {lc['speed_index']:.5g} ({lc['flutter_speed_ratio']:.3f} U*_F): pitch "
                      f"amplitude {lc['alpha_amplitude_deg']:.3f} deg, heave amplitude {lc['h_amplitude']:.4f} c, "

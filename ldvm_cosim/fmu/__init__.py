@@ -1,4 +1,5 @@
-"""The LDVM aerofoil as an FMI 2.0 co-simulation FMU (``LdvmAero.fmu``, built with pythonfmu 0.7.0).
+"""The LDVM aerofoil (``LdvmAero.fmu``) and the typical section (``LdvmSection.fmu``) as FMI 2.0
+co-simulation FMUs, built with pythonfmu 0.7.0.
 
 * :mod:`.variables` — the variable table (names, types, units, value references);
 * :mod:`.adapter` — the FMU's behaviour in plain Python (the slave in ``interface/`` delegates to it);
@@ -6,7 +7,9 @@
 * :mod:`.fmustate` — the FMU state and its byte form;
 * :mod:`.model_description` — completion of pythonfmu's modelDescription.xml;
 * :mod:`.build` — :func:`build_fmu`; :mod:`.validate` — :func:`validate_fmu`;
-* :mod:`.drive` — helpers to run the FMU with fmpy (input tables, a logging slave).
+* :mod:`.drive` — helpers to run the FMU with fmpy (input tables, a logging slave);
+* the section FMU: :mod:`.section_variables` (its table), :mod:`.section_parameters` (parameters
+  to a ``TypicalSection``), :mod:`.section_adapter` (its behaviour).
 
 Nothing here imports pythonfmu or fmpy until it is used (the slave imports this package inside the
 FMU, where only pythonfmu's runtime part is present).

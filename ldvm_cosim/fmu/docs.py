@@ -1,8 +1,10 @@
-"""Keep the generated part of ``interface/VARIABLES.md`` in step with the variable table.
+"""Keep the generated parts of ``interface/VARIABLES.md`` in step with the variable tables.
 
-The file has hand-written prose around a table between two marker lines; :func:`write_variables_md`
-replaces what lies between them by :func:`ldvm_cosim.fmu.variables.markdown_table`, and
-:func:`variables_md_is_current` tells whether the file already holds it (a test checks this).
+The file has hand-written prose around two tables, each between two marker lines: the aerofoil's
+(:data:`BEGIN` … :data:`END`) and the typical section's (:data:`SECTION_BEGIN` … :data:`SECTION_END`).
+:func:`write_variables_md` replaces what lies between each pair by
+:func:`ldvm_cosim.fmu.variables.markdown_table` of that table, and :func:`variables_md_is_current`
+tells whether the file already holds both (a test checks this).
 """
 
 from __future__ import annotations
@@ -11,10 +13,19 @@ from pathlib import Path
 
 from .variables import markdown_table
 
-__all__ = ["BEGIN", "END", "write_variables_md", "variables_md_is_current", "variables_md_path"]
+__all__ = ["BEGIN", "END", "SECTION_BEGIN", "SECTION_END", "write_variables_md", "variables_md_is_current",
+           "variables_md_path"]
 
 BEGIN = "<!-- BEGIN GENERATED TABLE (ldvm-cosim fmu variables --write) -->"
 END = "<!-- END GENERATED TABLE -->"
+SECTION_BEGIN = "<!-- BEGIN GENERATED SECTION TABLE (ldvm-cosim fmu variables --write) -->"
+SECTION_END = "<!-- END GENERATED SECTION TABLE -->"
+
+
+def _tables():
+    from .section_variables import VARIABLES as SECTION_VARIABLES
+
+    return ((BEGIN, END, markdown_table()), (SECTION_BEGIN, SECTION_END, markdown_table(SECTION_VARIABLES)))
 
 
 def variables_md_path() -> Path:
@@ -23,23 +34,28 @@ def variables_md_path() -> Path:
     return interface_dir() / "VARIABLES.md"
 
 
-def _split(text: str) -> tuple[str, str, str]:
+def _split(text: str, begin: str = BEGIN, end: str = END) -> tuple[str, str, str]:
     try:
-        head, rest = text.split(BEGIN + "\n", 1)
-        table, tail = rest.split(END, 1)
+        head, rest = text.split(begin + "\n", 1)
+        table, tail = rest.split(end, 1)
     except ValueError:
-        raise ValueError(f"VARIABLES.md: the markers {BEGIN!r} and {END!r} are missing") from None
+        raise ValueError(f"VARIABLES.md: the markers {begin!r} and {end!r} are missing") from None
     return head, table, tail
 
 
 def write_variables_md(path: Path | None = None) -> Path:
+    """Rewrite both generated tables of ``path`` (default ``interface/VARIABLES.md``)."""
     path = Path(path) if path is not None else variables_md_path()
-    head, _, tail = _split(path.read_text(encoding="utf-8"))
-    path.write_text(head + BEGIN + "\n" + markdown_table() + END + tail, encoding="utf-8")
+    text = path.read_text(encoding="utf-8")
+    for begin, end, table in _tables():
+        head, _, tail = _split(text, begin, end)
+        text = head + begin + "\n" + table + end + tail
+    path.write_text(text, encoding="utf-8")
     return path
 
 
 def variables_md_is_current(path: Path | None = None) -> bool:
+    """True if both generated tables of ``path`` match the variable tables."""
     path = Path(path) if path is not None else variables_md_path()
-    _, table, _ = _split(path.read_text(encoding="utf-8"))
-    return table == markdown_table()
+    text = path.read_text(encoding="utf-8")
+    return all(_split(text, begin, end)[1] == table for begin, end, table in _tables())

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .variables import BY_NAME, INPUT_NAMES
+from .variables import INPUT_NAMES
 
 __all__ = ["end_of_step_inputs", "start_of_step_inputs", "SlaveSession", "communication_times"]
 
@@ -84,7 +84,8 @@ class SlaveSession:
             s.messages                      # [(status, category, text), ...]
 
     ``unzip_dir`` reuses an extracted FMU (fast when instantiating many times); otherwise the FMU
-    is extracted to a temporary folder that is removed on :meth:`close`.
+    is extracted to a temporary folder that is removed on :meth:`close`. Variables are looked up by
+    name in the FMU's modelDescription, so any FMU works (``LdvmAero``, ``LdvmSection``, ...).
     """
 
     def __init__(self, fmu, *, unzip_dir=None, instance_name: str = "aero", parameters: dict | None = None,
@@ -100,6 +101,7 @@ class SlaveSession:
         self.fmu = FMU2Slave(guid=self.model_description.guid, unzipDirectory=str(self.unzip_dir),
                              modelIdentifier=self.model_description.coSimulation.modelIdentifier,
                              instanceName=instance_name)
+        self._vars = {v.name: (v.valueReference, v.type) for v in self.model_description.modelVariables}
         self.fmu.instantiate(callbacks=self._callbacks, loggingOn=logging_on)
         self.time = 0.0
         self._closed = False
@@ -107,15 +109,22 @@ class SlaveSession:
             self.set(**parameters)
 
     # -- values by name ----------------------------------------------------------------------------
+    def vr(self, name: str) -> int:
+        """Value reference of ``name`` (KeyError naming the FMU if it has no such variable)."""
+        try:
+            return self._vars[name][0]
+        except KeyError:
+            raise KeyError(f"{self.model_description.modelName}: no variable {name!r}") from None
+
     def set(self, **values) -> None:
         for name, value in values.items():
-            var = BY_NAME[name]
-            vr = [var.vr]
-            if var.type == "Real":
+            vr = [self.vr(name)]
+            type_name = self._vars[name][1]
+            if type_name == "Real":
                 self.fmu.setReal(vr, [float(value)])
-            elif var.type == "Integer":
+            elif type_name == "Integer":
                 self.fmu.setInteger(vr, [int(value)])
-            elif var.type == "Boolean":
+            elif type_name == "Boolean":
                 self.fmu.setBoolean(vr, [bool(value)])
             else:
                 self.fmu.setString(vr, [str(value)])
@@ -123,10 +132,10 @@ class SlaveSession:
     def get(self, *names):
         out = []
         for name in names:
-            var = BY_NAME[name]
+            vr = self.vr(name)
             getter = {"Real": self.fmu.getReal, "Integer": self.fmu.getInteger,
-                      "Boolean": self.fmu.getBoolean, "String": self.fmu.getString}[var.type]
-            value = getter([var.vr])[0]
+                      "Boolean": self.fmu.getBoolean, "String": self.fmu.getString}[self._vars[name][1]]
+            value = getter([vr])[0]
             out.append(value.decode() if isinstance(value, bytes) else value)
         return out[0] if len(out) == 1 else out
 

@@ -46,13 +46,15 @@ class InvalidState:
     reason: str
 
 
-def to_bytes(state: FmuState, package_version: str = "") -> bytes:
-    """The byte form of ``state`` (see the module docstring)."""
+def to_bytes(state: FmuState, package_version: str = "", *, variables=None, magic: bytes = MAGIC) -> bytes:
+    """The byte form of ``state`` (see the module docstring). ``variables``: the FMU's variable
+    table (default the aerofoil's); ``magic``: the 8-byte tag of the FMU's states."""
+    variables = VARIABLES if variables is None else variables
     header = {
         "format": FORMAT,
         "ldvm_cosim": package_version,
-        "names": [v.name for v in VARIABLES],
-        "values": [_coerce(v, x) for v, x in zip(VARIABLES, state.values)],
+        "names": [v.name for v in variables],
+        "values": [_coerce(v, x) for v, x in zip(variables, state.values)],
         "phase": state.phase,
         "start_time": state.start_time,
         "time": state.time,
@@ -62,17 +64,20 @@ def to_bytes(state: FmuState, package_version: str = "") -> bytes:
         "has_solver": state.solver_blob is not None,
     }
     head = json.dumps(header, allow_nan=True).encode("utf-8")
-    return MAGIC + struct.pack("<I", len(head)) + head + (state.solver_blob or b"")
+    return magic + struct.pack("<I", len(head)) + head + (state.solver_blob or b"")
 
 
-def from_bytes(blob) -> FmuState:
-    """Read bytes made by :func:`to_bytes`; raises ``ValueError`` saying what is wrong."""
+def from_bytes(blob, *, variables=None, magic: bytes = MAGIC) -> FmuState:
+    """Read bytes made by :func:`to_bytes` (with the same ``variables`` and ``magic``); raises
+    ``ValueError`` saying what is wrong."""
+    variables = VARIABLES if variables is None else variables
     try:
         blob = bytes(blob)
     except TypeError:
         raise ValueError(f"FMU state: expected bytes, got {type(blob).__name__}") from None
-    if len(blob) < 12 or blob[:8] != MAGIC:
-        raise ValueError("FMU state: not a serialized ldvm-cosim FMU state (bad magic)")
+    if len(blob) < 12 or blob[:8] != magic:
+        raise ValueError(f"FMU state: not a serialized ldvm-cosim FMU state of this model (bad magic, "
+                         f"expected {magic!r})")
     (n,) = struct.unpack("<I", blob[8:12])
     if 12 + n > len(blob):
         raise ValueError("FMU state: truncated header")
@@ -86,7 +91,7 @@ def from_bytes(blob) -> FmuState:
     if len(solver_blob) != header["solver_bytes"]:
         raise ValueError(f"FMU state: solver state is {len(solver_blob)} bytes, header says {header['solver_bytes']}")
     stored = dict(zip(header["names"], header["values"]))
-    values = tuple(_coerce(v, stored[v.name]) if v.name in stored else v.start for v in VARIABLES)
+    values = tuple(_coerce(v, stored[v.name]) if v.name in stored else v.start for v in variables)
     return FmuState(
         values=values,
         phase=str(header["phase"]),

@@ -44,12 +44,16 @@ _ORDER = ("ModelExchange", "CoSimulation", "UnitDefinitions", "TypeDefinitions",
           "DefaultExperiment", "VendorAnnotations", "ModelVariables", "ModelStructure")
 
 
-def complete(xml_bytes: bytes, *, content_digest: str = "", version: str | None = None) -> bytes:
+def complete(xml_bytes: bytes, *, content_digest: str = "", version: str | None = None,
+             variables=None, initial_dependencies: dict | None = None) -> bytes:
     """The completed modelDescription.xml (UTF-8 bytes) for pythonfmu's ``xml_bytes``.
 
     ``content_digest`` (e.g. a hash of the FMU's resources) enters the GUID, so that FMUs that
-    differ in what they run differ in GUID.
+    differ in what they run differ in GUID. ``variables``: the variable table (default the
+    aerofoil's). ``initial_dependencies``: output name -> names of the parameters its initial
+    value depends on (default none: every initial value is fixed, ``dependencies=""``).
     """
+    variables = VARIABLES if variables is None else tuple(variables)
     root = ET.fromstring(xml_bytes)
     for element in root.iter():  # drop pythonfmu's pretty-printing whitespace
         if element.text is not None and not element.text.strip():
@@ -66,9 +70,9 @@ def complete(xml_bytes: bytes, *, content_digest: str = "", version: str | None 
     for key, value in CAPABILITIES.items():
         cs.set(key, value)
 
-    _complete_variables(root)
-    _replace(root, "UnitDefinitions", _unit_definitions())
-    _replace(root, "ModelStructure", _model_structure())
+    _complete_variables(root, variables)
+    _replace(root, "UnitDefinitions", _unit_definitions(variables))
+    _replace(root, "ModelStructure", _model_structure(variables, initial_dependencies or {}))
     _reorder(root)
     # deterministic GUID: the table, the digest, and the XML without the GUID and the date
     date = root.get("generationDateAndTime")
@@ -82,14 +86,14 @@ def complete(xml_bytes: bytes, *, content_digest: str = "", version: str | None 
     return parseString(text).toprettyxml(indent="  ", encoding="UTF-8")
 
 
-def _complete_variables(root: ET.Element) -> None:
+def _complete_variables(root: ET.Element, variables) -> None:
     mv = root.find("ModelVariables")
     svs = [] if mv is None else list(mv.findall("ScalarVariable"))
     names = [sv.get("name") for sv in svs]
-    expected = [v.name for v in VARIABLES]
+    expected = [v.name for v in variables]
     if names != expected:
         raise ValueError(f"complete: the slave's variables {names} are not the table's {expected}")
-    for vr, (sv, var) in enumerate(zip(svs, VARIABLES)):
+    for vr, (sv, var) in enumerate(zip(svs, variables)):
         if sv.get("valueReference") != str(vr):
             raise ValueError(f"complete: {var.name} has valueReference {sv.get('valueReference')}, expected {vr}")
         sv.set("causality", var.causality)
@@ -125,8 +129,8 @@ def _start_text(var) -> str:
     return str(var.start)
 
 
-def _unit_definitions() -> ET.Element:
-    used = {v.unit for v in VARIABLES if v.unit}
+def _unit_definitions(variables) -> ET.Element:
+    used = {v.unit for v in variables if v.unit}
     unknown = used - set(UNITS)
     if unknown:
         raise ValueError(f"complete: units {sorted(unknown)} are not in UNITS")
@@ -139,15 +143,20 @@ def _unit_definitions() -> ET.Element:
     return defs
 
 
-def _model_structure() -> ET.Element:
+def _model_structure(variables, initial_dependencies: dict) -> ET.Element:
     ms = ET.Element("ModelStructure")
     outputs = ET.SubElement(ms, "Outputs")
     initial = ET.SubElement(ms, "InitialUnknowns")
-    for vr, var in enumerate(VARIABLES):
+    position = {v.name: str(i + 1) for i, v in enumerate(variables)}  # 1-based position in ModelVariables
+    unknown = sorted(set(initial_dependencies) - {v.name for v in variables if v.causality == "output"})
+    if unknown:
+        raise ValueError(f"complete: initial_dependencies names {unknown}, which are not outputs")
+    for var in variables:
         if var.causality == "output":
-            index = str(vr + 1)  # 1-based position in ModelVariables
+            index = position[var.name]
             ET.SubElement(outputs, "Unknown", index=index, dependencies="")
-            ET.SubElement(initial, "Unknown", index=index, dependencies="")
+            on = " ".join(position[n] for n in initial_dependencies.get(var.name, ()))
+            ET.SubElement(initial, "Unknown", index=index, dependencies=on)
     return ms
 
 

@@ -1,9 +1,9 @@
 """Shared pieces of the FMU tests and benchmarks: one build per process, the Python reference run.
 
-:func:`built_fmu` builds ``LdvmAero.fmu`` once per process into a folder of the caller's choosing
-(pytest's ``tmp_path_factory``) and returns the same path on later calls, so several test modules
-share one build. :func:`reference_run` runs the Python API over the same motion the way the FMU
-does (reset to the initial state, then one ``step`` per communication step).
+:func:`built_fmu` builds ``LdvmAero.fmu`` (or ``LdvmSection.fmu``) once per process into a folder
+of the caller's choosing (pytest's ``tmp_path_factory``) and returns the same path on later calls,
+so several test modules share one build. :func:`reference_run` runs the Python API over the same
+motion the way the FMU does (reset to the initial state, then one ``step`` per communication step).
 """
 
 from __future__ import annotations
@@ -18,14 +18,16 @@ __all__ = ["built_fmu", "reference_run", "harmonic_motion"]
 _BUILT: dict[str, Path] = {}
 
 
-def built_fmu(folder, *, bundle_package: bool = True) -> Path:
-    """``LdvmAero.fmu`` built into ``folder`` (once per process and option)."""
-    from .build import build_fmu
+def built_fmu(folder, *, bundle_package: bool = True, model: str = "aero") -> Path:
+    """``LdvmAero.fmu`` (``model="section"``: ``LdvmSection.fmu``) built into ``folder`` (once per
+    process, model and option)."""
+    from .build import MODELS, build_fmu
 
-    key = f"bundle={bundle_package}"
+    key = f"{model}:bundle={bundle_package}"
     path = _BUILT.get(key)
     if path is None or not path.is_file():
-        path = build_fmu(Path(folder) / ("bundled" if bundle_package else "plain") / "LdvmAero.fmu",
+        name = f"{MODELS[model].identifier}.fmu"
+        path = build_fmu(Path(folder) / ("bundled" if bundle_package else "plain") / name, model=model,
                          bundle_package=bundle_package)
         _BUILT[key] = path
     return path

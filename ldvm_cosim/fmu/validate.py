@@ -2,16 +2,17 @@
 
 :func:`validate_fmu` returns a list of problems (empty: the FMU is fine). It runs
 ``fmpy.validation.validate_fmu`` (schema, names, ModelStructure, start values, causality and
-variability, units) and then checks what issue 5 asks of the interface: the required inputs,
-outputs and parameters exist with the right causality and type, every Real has a unit, every
-variable has a description, and the state capabilities are declared.
+variability, units) and then checks what issues 5 and 6 ask of the interface: the required inputs,
+outputs and parameters exist with the right causality and type (:data:`REQUIRED` for
+``LdvmAero``, :data:`SECTION_REQUIRED` for ``LdvmSection``, chosen by the model identifier), every
+Real has a unit, every variable has a description, and the state capabilities are declared.
 """
 
 from __future__ import annotations
 
 import os
 
-__all__ = ["validate_fmu", "REQUIRED"]
+__all__ = ["validate_fmu", "REQUIRED", "SECTION_REQUIRED", "required_for"]
 
 # name -> (causality, type): the variables that scripts outside the project rely on
 REQUIRED = {
@@ -29,6 +30,24 @@ REQUIRED = {
 }
 
 
+# the typical section: the aerofoil's loads in, its inputs out (name-to-name coupling), the
+# non-dimensional section, the scaling and the initial conditions
+SECTION_REQUIRED = {
+    **{n: ("input", "Real") for n in ("lift", "moment", "hinge_moment")},
+    **{n: ("output", "Real") for n in ("alpha", "alpha_dot", "h", "h_dot", "beta", "beta_dot", "energy")},
+    **{n: ("parameter", "Real") for n in ("mu", "a", "c", "x_alpha", "x_beta", "r_alpha2", "r_beta2", "omega_h",
+                                          "omega_beta", "zeta_h", "zeta_alpha", "zeta_beta", "speed_index",
+                                          "chord", "u_ref", "rho", "alpha0", "h0", "beta0")},
+    "has_flap": ("parameter", "Boolean"),
+    "hold_loads": ("parameter", "Boolean"),
+}
+
+
+def required_for(model_identifier: str) -> dict:
+    """The required variables of the model ``LdvmAero`` or ``LdvmSection`` (others: the aerofoil's)."""
+    return SECTION_REQUIRED if model_identifier == "LdvmSection" else REQUIRED
+
+
 def validate_fmu(path: str | os.PathLike) -> list[str]:
     """All problems found in the FMU at ``path`` (a .fmu file or an extracted folder)."""
     from fmpy import read_model_description
@@ -39,7 +58,8 @@ def validate_fmu(path: str | os.PathLike) -> list[str]:
         return problems
     md = read_model_description(str(path))
     by_name = {v.name: v for v in md.modelVariables}
-    for name, (causality, type_name) in REQUIRED.items():
+    identifier = md.coSimulation.modelIdentifier if md.coSimulation is not None else ""
+    for name, (causality, type_name) in required_for(identifier).items():
         v = by_name.get(name)
         if v is None:
             problems.append(f"required variable {name!r} is missing")

@@ -60,6 +60,8 @@ class FmuVariable:
 
     @property
     def vr(self) -> int:
+        """Value reference in the aerofoil's table (:data:`VARIABLES`); for the section FMU's table
+        use :func:`ldvm_cosim.fmu.section_variables.vr_of`."""
         return _VR[self.name]
 
 
@@ -181,11 +183,12 @@ def vr_of(name: str) -> int:
     return _VR[name]
 
 
-def markdown_table() -> str:
-    """The variable table as Markdown (the generated part of ``interface/VARIABLES.md``)."""
+def markdown_table(variables: tuple[FmuVariable, ...] | None = None) -> str:
+    """A variable table as Markdown (a generated part of ``interface/VARIABLES.md``); default the
+    aerofoil's :data:`VARIABLES`."""
     rows = ["| vr | name | type | causality | variability | start | unit | description |",
             "|---:|---|---|---|---|---|---|---|"]
-    for i, v in enumerate(VARIABLES):
+    for i, v in enumerate(VARIABLES if variables is None else variables):
         if v.causality == "output":
             start = "(calculated)"
         elif v.type == "String":

@@ -57,7 +57,8 @@ def st_range_scores(table: ResultsTable, ref=None, cases=CASES[1:]) -> dict:
 
 
 def anderson_report(sweep: ResultsTable, headline: ResultsTable, out, naca: ResultsTable | None = None,
-                    convergence: ResultsTable | None = None) -> str:
+                    convergence: ResultsTable | None = None, te: ResultsTable | None = None,
+                    te_headline: ResultsTable | None = None) -> str:
     out = Path(out)
     ref = load_reference()
     rows = headline_rows(headline, ref)
@@ -129,6 +130,10 @@ def anderson_report(sweep: ResultsTable, headline: ResultsTable, out, naca: Resu
                                 [[READING_LABEL[k[0]], _lc(k[1]), v[0], v[1]]
                                  for k, v in sorted(rng.items(), key=lambda kv: (kv[0][0], kv[0][1] is not None, kv[0][1] or 0))]), ""]
 
+    # -- the Strouhal width
+    if te_headline is not None:
+        text += [_strouhal_basis_section(headline, te_headline, te, sweep, out, ref), ""]
+
     # -- figures per case
     text += ["## CT, CP, η against St", ""]
     for case in CASES:
@@ -177,6 +182,47 @@ def anderson_report(sweep: ResultsTable, headline: ResultsTable, out, naca: Resu
     if convergence is not None:
         text += ["## Time step and number of cycles", "", _anderson_convergence(convergence), ""]
     return "\n".join(text)
+
+
+def _strouhal_basis_section(headline, te_headline, te, sweep, out: Path, ref) -> str:
+    """Tables (and a figure, given the St sweep on the trailing-edge basis) of the two Strouhal widths."""
+    from .strouhal_basis import basis_figure, basis_rows
+
+    te_rows = headline_rows(te_headline, ref)
+    scores = lesp_scores(te_rows)
+    best = best_lesp(scores, "max_aoa", shedding=te_rows)
+    lines = ["## The Strouhal width: 2 h0 or the trailing edge's excursion", "",
+             "St = f A / U. The tables above take A = 2 h0. Here A is the trailing edge's peak-to-peak "
+             "excursion, heave and pitch together (pivot c/3), and f is solved for; α0 is the maximum angle "
+             "of attack. CT, CP and η at the headline points, LEV shedding off:", ""]
+    rows = []
+    for r in basis_rows(headline, te_headline, None, ref):
+        def trio(d):
+            return "—" if d is None else f"{d['ct']:.3f} / {d['cp']:.3f} / {d['eta']:.3f}"
+        c = r["case"]
+        rows.append([f"{c.h0:g}, {c.alpha0_deg:g}°, {c.psi_deg:g}°", f"{r['st']:g}", trio(r["experiment"]),
+                     trio(r["inviscid_numerical"]), f"{r['theta0_heave']:.1f}°", trio(r["heave"]),
+                     f"{r['theta0_trailing_edge']:.1f}°", trio(r["trailing_edge"])])
+    lines += [markdown_table(["case (h0/c, α0, ψ)", "St", "experiment CT / CP / η", "Anderson inviscid",
+                              "θ0, A = 2 h0", "LDVM, A = 2 h0", "θ0, A = TE", "LDVM, A = TE"], rows), ""]
+    keys = sorted((k for k in scores if k[0] == "max_aoa"), key=lambda k: (k[1] is not None, k[1] or 0))
+    srows = []
+    for k in keys:
+        nlev = [r.n_lev.get(k, math.nan) for r in te_rows if r.case.name != "case1"]
+        etas = [r.eta.get(k, math.nan) for r in te_rows if r.case.name != "case1"]
+        srows.append([_lc(k[1]), " / ".join(f"{e:.3f}" for e in etas), scores[k]["mean"], scores[k]["max"],
+                      " / ".join(str(int(n)) if not math.isnan(n) else "—" for n in nlev)])
+    exp = " / ".join(f"{r.eta_exp:.3f}" for r in te_rows if r.case.name != "case1")
+    lines += [f"On the trailing-edge basis, η at the three α0 = 15° headline points (experiment: {exp}) and "
+              f"|η − η_exp| for each LESP_crit; the best that sheds LEVs is {_lc(best)}:", "",
+              markdown_table(["LESP_crit", "η (cases 2/3/4)", "mean error", "largest error", "LEVs (cases 2/3/4)"],
+                             srows), ""]
+    if te is not None:
+        fig = out / "anderson_strouhal_basis.png"
+        lesps = [None] + ([best] if best is not None and best in set(te.unique("solver.lesp_crit")) else [])
+        basis_figure(sweep, te, fig, lesp_values=lesps, ref=ref)
+        lines += [f"![the two Strouhal widths]({fig.name})", ""]
+    return "\n".join(lines)
 
 
 def _anderson_convergence(conv: ResultsTable) -> str:

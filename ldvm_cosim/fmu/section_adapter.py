@@ -1,0 +1,257 @@
+"""The typical-section FMU's behaviour, free of any FMI machinery (what ``LdvmSection`` delegates to).
+
+:class:`SectionAdapter` is plain Python, tested without building an FMU, and follows the aerofoil
+adapter's rules (:mod:`ldvm_cosim.fmu.adapter`): it never raises from its public methods; a failure
+is reported to ``emit(status, message)`` (0 ok, 1 warning, 2 discard, 3 error), written to the
+``last_error`` output and returned as ``False``.
+
+Life cycle (FMI 2.0 co-simulation):
+
+* instantiated / initialisation mode — parameters and inputs can be set; the outputs show the
+  initial state given by the parameters ``alpha0`` … ``beta_dot0`` (and its energy), so that a
+  master propagating values during initialisation (libcosim) gives the aerofoil its initial state;
+* ``exit_initialisation()`` — the parameters become a :class:`~ldvm_cosim.structure.TypicalSection`
+  (:func:`ldvm_cosim.fmu.section_parameters.typical_section`) at the initial state with no force
+  acting. A bad parameter is logged there and makes every ``do_step`` fail with the same message;
+* ``do_step(t, h)`` — the inputs ``lift``, ``moment``, ``hinge_moment`` (dimensional, the
+  aerofoil's) are the force at the **end** of the step, t + h. With ``hold_loads`` (default) they
+  also replace the force acting at t, i.e. they are held over the step: exactly what
+  :class:`~ldvm_cosim.coupling.ExplicitStaggered` does with the "last" predictor (``set_loads`` of the
+  aerofoil's answer at t, then ``step`` with that answer as the prediction at t + h). Without it the
+  force at t is the end force of the previous step (an iterating master sets a new end-of-step
+  estimate each iteration and rolls back with the FMU state). The outputs become the motion at
+  t + h. A refused step (non-finite load, h ≤ 0, Newton failure) leaves the section as it was;
+* ``get_state()`` / ``set_state()`` — an :class:`~ldvm_cosim.fmu.fmustate.FmuState` whose blob is
+  ``TypicalSection.get_state()``: restoring it makes the next step bitwise identical.
+"""
+
+from __future__ import annotations
+
+import math
+
+from .. import __version__
+from .fmustate import FmuState, InvalidState
+from .section_parameters import hold_loads, typical_section
+from .section_variables import MOTION_NAMES, VARIABLES, vr_of
+
+__all__ = ["SectionAdapter", "STATE_MAGIC"]
+
+OK, WARNING, DISCARD, ERROR = 0, 1, 2, 3
+INSTANTIATED, INITIALISATION, STEPPING, TERMINATED = "instantiated", "initialisation", "stepping", "terminated"
+STATE_MAGIC = b"LDVMSEC1"   # the 8-byte tag of this FMU's serialized states
+
+_NAME_OF = tuple(v.name for v in VARIABLES)
+VRS_BY_TYPE = {t: frozenset(i for i, v in enumerate(VARIABLES) if v.type == t)
+               for t in ("Real", "Integer", "Boolean", "String")}
+INPUT_VRS = frozenset(i for i, v in enumerate(VARIABLES) if v.causality == "input")
+PARAMETER_VRS = frozenset(i for i, v in enumerate(VARIABLES) if v.causality == "parameter")
+_MOTION = slice(vr_of(MOTION_NAMES[0]), vr_of(MOTION_NAMES[-1]) + 1)
+assert [vr_of(n) for n in MOTION_NAMES] == list(range(_MOTION.start, _MOTION.stop))
+_LIFT, _MOMENT, _HINGE = vr_of("lift"), vr_of("moment"), vr_of("hinge_moment")
+_ENERGY, _STEPS, _LAST_ERROR = vr_of("energy"), vr_of("section_steps"), vr_of("last_error")
+_CONVERT = {"Real": float, "Integer": int, "Boolean": bool, "String": str}
+_NEUTRAL = {"Real": math.nan, "Integer": 0, "Boolean": False, "String": ""}
+
+
+def _time_tolerance(t: float) -> float:
+    return 1e-9 * max(1.0, abs(t))
+
+
+def _describe(exc: BaseException) -> str:
+    text = str(exc)
+    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
+
+
+class SectionAdapter:
+    """One section FMU instance's values and behaviour (see the module docstring).
+
+    ``values`` is every variable's current value, indexed by value reference.
+    """
+
+    def __init__(self, emit=None):
+        self.values = [v.start for v in VARIABLES]
+        self.phase = INSTANTIATED
+        self.start_time = 0.0
+        self.time = 0.0
+        self.section = None
+        self.hold = True
+        self.config_error: str | None = None
+        self._built_from: dict | None = None     # the parameter values the section was built from
+        self._preview_due = True
+        self._emit = emit if emit is not None else (lambda status, message: None)
+
+    # ------------------------------------------------------------------ reporting
+    def _fail(self, status: int, message: str) -> None:
+        self.values[_LAST_ERROR] = message
+        try:
+            self._emit(status, message)
+        except Exception:
+            pass
+
+    def _info(self, message: str) -> None:
+        try:
+            self._emit(OK, message)
+        except Exception:
+            pass
+
+    # ------------------------------------------------------------------ getters and setters
+    def get(self, type_name: str, vrs) -> list:
+        """Values of ``vrs``; a wrong reference gives a neutral value and an error in the log."""
+        if self._preview_due and self.phase in (INSTANTIATED, INITIALISATION):
+            self._preview()
+        values, valid = self.values, VRS_BY_TYPE[type_name]
+        out = []
+        for vr in vrs:
+            if vr in valid:
+                out.append(values[vr])
+            else:
+                self._fail(ERROR, f"get{type_name}: value reference {vr!r} is not a {type_name} variable")
+                out.append(_NEUTRAL[type_name])
+        return out
+
+    def set(self, type_name: str, vrs, new_values) -> None:
+        """Inputs can be set at any time, parameters until the end of initialisation mode; anything
+        else is refused with an error in the log (and ignored)."""
+        values, valid, convert = self.values, VRS_BY_TYPE[type_name], _CONVERT[type_name]
+        for vr, x in zip(list(vrs), list(new_values)):
+            if vr not in valid:
+                self._fail(ERROR, f"set{type_name}: value reference {vr!r} is not a {type_name} variable; ignored")
+            elif vr in INPUT_VRS:
+                values[vr] = convert(x)
+            elif vr in PARAMETER_VRS:
+                if self.phase in (INSTANTIATED, INITIALISATION):
+                    values[vr] = convert(x)
+                    self._preview_due = True
+                else:
+                    self._fail(ERROR, f"set{type_name}: parameter {_NAME_OF[vr]} is fixed after initialisation; "
+                                      f"the value {x!r} is ignored (it stays {values[vr]!r})")
+            else:
+                self._fail(ERROR, f"set{type_name}: {_NAME_OF[vr]} is an output and cannot be set; ignored")
+
+    def parameters(self, values=None) -> dict:
+        values = self.values if values is None else values
+        return {v.name: values[i] for i, v in enumerate(VARIABLES) if v.causality == "parameter"}
+
+    def _write_outputs(self, section) -> None:
+        body = section.body_state()
+        self.values[_MOTION] = [body.alpha, body.alpha_dot, body.h, body.h_dot, body.beta, body.beta_dot]
+        self.values[_ENERGY] = section.energy()
+        self.values[_STEPS] = section.step_count
+
+    def _preview(self) -> None:
+        """Outputs before initialisation ends: the initial state the parameters give."""
+        self._preview_due = False
+        try:
+            self._write_outputs(typical_section(self.parameters()))
+        except Exception:   # reported at exitInitializationMode; show what the parameters say
+            v = self.values
+            v[_MOTION] = [float(v[vr_of(f"{n}0")]) for n in MOTION_NAMES]
+            v[_ENERGY] = 0.0
+
+    # ------------------------------------------------------------------ life cycle
+    def setup_experiment(self, start_time: float) -> None:
+        self.start_time = self.time = float(start_time)
+
+    def enter_initialisation(self) -> None:
+        self.phase = INITIALISATION
+
+    def exit_initialisation(self) -> bool:
+        """Build the section; False, with the reason logged, if the parameters are bad."""
+        self.phase = STEPPING
+        self.section, self.config_error = None, None
+        params = self.parameters()
+        try:
+            section = typical_section(params)
+            hold = hold_loads(params)
+        except Exception as exc:
+            self.config_error = f"not initialised: {_describe(exc)}"
+            if isinstance(exc, ImportError):
+                self.config_error += " (the host's Python environment needs numpy: see interface/README.md)"
+            self._fail(ERROR, f"exitInitializationMode: {self.config_error}; every doStep will fail")
+            return False
+        self.section, self.hold, self._built_from = section, hold, params
+        self._write_outputs(section)
+        return True
+
+    def do_step(self, current_time: float, step_size: float) -> bool:
+        """One communication step; True on success (see the module docstring)."""
+        section = self.section
+        if section is None or self.phase != STEPPING:
+            return self._refuse(current_time, step_size)
+        if abs(current_time - self.time) > _time_tolerance(self.time):
+            self._fail(DISCARD, f"doStep(t={current_time!r}, h={step_size!r}) refused: the instance is at "
+                                f"t={self.time!r}; call doStep from there, or restore an FMU state first")
+            return False
+        v = self.values
+        q = [v[_LIFT], v[_MOMENT], v[_HINGE]][: section.ndof]
+        before = section.force
+        try:
+            if self.hold:
+                section.set_loads(q)
+            section.step(q, step_size)
+        except Exception as exc:
+            section.set_loads(before)    # step() changed nothing; undo set_loads
+            inputs = ", ".join(f"{n}={v[vr_of(n)]!r}" for n in ("lift", "moment", "hinge_moment"))
+            kind = "input refused" if isinstance(exc, ValueError) else "section failure"
+            self._fail(DISCARD, f"doStep(t={current_time!r}, h={step_size!r}) failed: {kind}: {_describe(exc)} "
+                                f"[inputs: {inputs}]; the FMU state is unchanged (still at t={self.time!r}): "
+                                f"change the input and retry, or roll back")
+            return False
+        self._write_outputs(section)
+        if v[_LAST_ERROR]:
+            v[_LAST_ERROR] = ""
+        self.time = current_time + step_size
+        return True
+
+    def _refuse(self, current_time, step_size) -> bool:
+        if self.phase == TERMINATED:
+            why = "the instance is terminated"
+        elif self.config_error is not None:
+            why = self.config_error
+        else:
+            why = "the instance is not initialised (call exitInitializationMode first)"
+        self._fail(DISCARD, f"doStep(t={current_time!r}, h={step_size!r}) refused: {why}")
+        return False
+
+    def terminate(self) -> None:
+        self.phase = TERMINATED
+
+    def close(self) -> None:
+        """Nothing to release (no files); kept for symmetry with the aerofoil adapter."""
+
+    # ------------------------------------------------------------------ FMU state
+    def get_state(self) -> FmuState:
+        blob = self.section.get_state() if self.section is not None else None
+        return FmuState(tuple(self.values), self.phase, self.start_time, self.time, blob, self.config_error)
+
+    def set_state(self, state) -> bool:
+        """Restore ``state`` (possibly made by an instance with other parameters: the section is then
+        rebuilt from the state's). On failure the instance is unchanged and False is returned."""
+        if isinstance(state, InvalidState):
+            self._fail(ERROR, f"setFMUstate: {state.reason}")
+            return False
+        if not isinstance(state, FmuState):
+            self._fail(ERROR, f"setFMUstate: not an ldvm-cosim section FMU state ({type(state).__name__})")
+            return False
+        section, hold, built_from = self.section, self.hold, self._built_from
+        try:
+            if state.solver_blob is not None:
+                params = self.parameters(state.values)
+                if section is None or params != built_from:
+                    section, hold, built_from = typical_section(params), hold_loads(params), params
+                section.set_state(state.solver_blob)
+            else:
+                section, built_from = None, None
+        except Exception as exc:
+            self._fail(ERROR, f"setFMUstate: the state cannot be restored ({_describe(exc)}); instance unchanged")
+            return False
+        self.section, self.hold, self._built_from = section, hold, built_from
+        self.values[:] = list(state.values)
+        self.phase, self.start_time, self.time = state.phase, state.start_time, state.time
+        self.config_error = state.config_error
+        self._preview_due = False
+        return True
+
+    @staticmethod
+    def package_version() -> str:
+        return __version__
