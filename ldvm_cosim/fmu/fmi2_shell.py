@@ -1,0 +1,165 @@
+"""The FMI 2.0 plumbing that the project's pythonfmu 0.7.0 slaves share (aerofoil and section).
+
+:class:`AdapterSlave` is a ``pythonfmu.Fmi2Slave`` that forwards every call to an adapter object
+(:class:`~ldvm_cosim.fmu.adapter.AeroAdapter`, :class:`~ldvm_cosim.fmu.section_adapter.SectionAdapter`)
+and registers one FMI variable per row of the model's variable table, reading and writing the
+adapter's value list by value reference. A model's slave class (in ``interface/<model>_impl.py``)
+only names its adapter, its table, its state tag and its metadata::
+
+    class LdvmSection(AdapterSlave):
+        adapter_class = SectionAdapter
+        variables = VARIABLES
+        state_magic = STATE_MAGIC
+        description = "..."
+
+The guarantee this shell adds: no exception ever leaves a method called by the host (pythonfmu
+0.7.0 turns an escaping exception into fmi2Fatal and drops its reference to the Python object; a
+host that goes on calling the instance then crashes). Failures are logged through the FMU logger
+(with logging on), shown in the ``last_error`` output, and reported as a failed step (``doStep``
+returns fmi2Discard). Needs pythonfmu (the ``fmu`` extra); nothing else in the package imports it.
+"""
+
+from __future__ import annotations
+
+from functools import partial
+
+from pythonfmu import Boolean, Fmi2Causality, Fmi2Initial, Fmi2Slave, Fmi2Variability, Integer, Real, String
+from pythonfmu.enums import Fmi2Status
+from pythonfmu.logmsg import LogMsg
+
+import ldvm_cosim
+
+from . import fmustate
+from .slave_support import discard, guard, make_emit, neutral, tidy_sys_path
+
+__all__ = ["AdapterSlave"]
+
+_TYPES = {"Real": Real, "Integer": Integer, "Boolean": Boolean, "String": String}
+_STATUS = {0: Fmi2Status.ok, 1: Fmi2Status.warning, 2: Fmi2Status.discard, 3: Fmi2Status.error}
+_INITIAL = {"input": None, "output": Fmi2Initial.calculated, "parameter": Fmi2Initial.exact}
+
+
+class AdapterSlave(Fmi2Slave):
+    """An FMI 2.0 co-simulation slave whose behaviour is its adapter's (see the module docstring).
+
+    Subclasses set ``adapter_class`` (called with the logger ``emit(status, text)``), ``variables``
+    (the variable table; value reference = index), ``state_magic`` (the 8-byte tag of serialized
+    states) and pythonfmu's metadata (``description``, ``default_experiment``, ...).
+    """
+
+    author = "ldvm-cosim"
+    license = "MIT"
+    version = ldvm_cosim.__version__
+    adapter_class = None
+    variables: tuple = ()
+    state_magic: bytes = fmustate.MAGIC
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self._adapter = self.adapter_class(make_emit(self.log_queue, LogMsg, _STATUS))
+        values = self._adapter.values
+        for vr, var in enumerate(self.variables):
+            sv = _TYPES[var.type](
+                var.name,
+                causality=getattr(Fmi2Causality, var.causality),
+                variability=getattr(Fmi2Variability, var.variability),
+                initial=_INITIAL[var.causality],
+                description=var.description,
+                getter=partial(values.__getitem__, vr),
+                setter=partial(values.__setitem__, vr),
+            )
+            self.register_variable(sv, nested=False)
+        tidy_sys_path(self.resources)
+        # Nothing may be logged here: pythonfmu 0.7.0 crashes (use after free) in fmi2FreeInstance
+        # when a message queued during instantiation is still pending. See interface/README.md.
+
+    # -- life cycle --------------------------------------------------------------------------------
+    @guard("setupExperiment")
+    def setup_experiment(self, start_time, stop_time=None, tolerance=None):
+        self._adapter.setup_experiment(start_time)
+        where = getattr(ldvm_cosim, "__file__", "?")
+        self._adapter._info(f"{type(self).__name__}: instance {self.instance_name!r}, ldvm_cosim "
+                            f"{ldvm_cosim.__version__} from {where}")
+
+    @guard("enterInitializationMode")
+    def enter_initialization_mode(self):
+        self._adapter.enter_initialisation()
+
+    @guard("exitInitializationMode")
+    def exit_initialization_mode(self):
+        self._adapter.exit_initialisation()
+
+    @guard("doStep", default=False)
+    def do_step(self, current_time, step_size):
+        return self._adapter.do_step(current_time, step_size)
+
+    @guard("terminate")
+    def terminate(self):
+        self._adapter.terminate()
+
+    def __del__(self):
+        # release what the adapter holds (the aerofoil's recording) for an instance freed without
+        # fmi2Terminate, logging nothing (the queue is not flushed any more at this point)
+        try:
+            self._adapter._emit = discard
+            self._adapter.close()
+        except BaseException:
+            pass
+
+    # -- values (fast paths: one list indexed by value reference) ----------------------------------
+    @guard("getReal", default=neutral("Real"))
+    def get_real(self, vrs):
+        return self._adapter.get("Real", vrs)
+
+    @guard("getInteger", default=neutral("Integer"))
+    def get_integer(self, vrs):
+        return self._adapter.get("Integer", vrs)
+
+    @guard("getBoolean", default=neutral("Boolean"))
+    def get_boolean(self, vrs):
+        return self._adapter.get("Boolean", vrs)
+
+    @guard("getString", default=neutral("String"))
+    def get_string(self, vrs):
+        return self._adapter.get("String", vrs)
+
+    @guard("setReal")
+    def set_real(self, vrs, values):
+        self._adapter.set("Real", vrs, values)
+
+    @guard("setInteger")
+    def set_integer(self, vrs, values):
+        self._adapter.set("Integer", vrs, values)
+
+    @guard("setBoolean")
+    def set_boolean(self, vrs, values):
+        self._adapter.set("Boolean", vrs, values)
+
+    @guard("setString")
+    def set_string(self, vrs, values):
+        self._adapter.set("String", vrs, values)
+
+    # -- FMU state ---------------------------------------------------------------------------------
+    @guard("getFMUstate", default=lambda: fmustate.InvalidState("getFMUstate failed"))
+    def _get_fmu_state(self):
+        return self._adapter.get_state()
+
+    @guard("setFMUstate")
+    def _set_fmu_state(self, state):
+        self._adapter.set_state(state)
+
+    @classmethod
+    def _fmu_state_to_bytes(cls, state):
+        try:
+            if isinstance(state, fmustate.InvalidState):
+                return b""
+            return fmustate.to_bytes(state, ldvm_cosim.__version__, variables=cls.variables, magic=cls.state_magic)
+        except BaseException:
+            return b""
+
+    @classmethod
+    def _fmu_state_from_bytes(cls, data):
+        try:
+            return fmustate.from_bytes(data, variables=cls.variables, magic=cls.state_magic)
+        except BaseException as exc:
+            return fmustate.InvalidState(f"deSerializeFMUstate: {exc}")
