@@ -25,27 +25,19 @@ Life cycle (FMI 2.0 co-simulation):
 
 from __future__ import annotations
 
-import math
 import operator
 
 from .. import __version__
 from ..state import BodyState
+from .adapter_base import (DISCARD, ERROR, INITIALISATION, OK, STEPPING, TERMINATED, WARNING,
+                           AdapterBase)
 from .fmustate import FmuState, InvalidState
 from .parameters import recording_options, solver_config
 from .variables import VARIABLES
 
 __all__ = ["AeroAdapter", "OK", "WARNING", "DISCARD", "ERROR"]
 
-OK, WARNING, DISCARD, ERROR = 0, 1, 2, 3
-
-INSTANTIATED, INITIALISATION, STEPPING, TERMINATED = "instantiated", "initialisation", "stepping", "terminated"
-
-_TYPE_OF = tuple(v.type for v in VARIABLES)
 _NAME_OF = tuple(v.name for v in VARIABLES)
-VRS_BY_TYPE = {t: frozenset(i for i, v in enumerate(VARIABLES) if v.type == t)
-               for t in ("Real", "Integer", "Boolean", "String")}
-INPUT_VRS = frozenset(i for i, v in enumerate(VARIABLES) if v.causality == "input")
-PARAMETER_VRS = frozenset(i for i, v in enumerate(VARIABLES) if v.causality == "parameter")
 _INPUT_SLICE = slice(0, 6)
 _OUTPUTS = [(i, v.source) for i, v in enumerate(VARIABLES) if v.causality == "output" and v.source]
 _OUT_FIRST, _OUT_LAST = _OUTPUTS[0][0], _OUTPUTS[-1][0]
@@ -53,7 +45,6 @@ assert [i for i, _ in _OUTPUTS] == list(range(_OUT_FIRST, _OUT_LAST + 1)), "load
 _OUT_SLICE = slice(_OUT_FIRST, _OUT_LAST + 1)
 _READ_LOADS = operator.attrgetter(*(s for _, s in _OUTPUTS))
 _LAST_ERROR = _NAME_OF.index("last_error")
-_CONVERT = {"Real": float, "Integer": int, "Boolean": bool, "String": str}
 assert _NAME_OF[:6] == ("alpha", "alpha_dot", "h", "h_dot", "beta", "beta_dot")
 
 
@@ -61,16 +52,17 @@ def _time_tolerance(t: float) -> float:
     return 1e-9 * max(1.0, abs(t))
 
 
-class AeroAdapter:
+class AeroAdapter(AdapterBase):
     """One FMU instance's state and behaviour (see the module docstring).
 
     ``values`` is the list of every variable's current value, indexed by value reference (the
-    slave's getters read it directly).
+    slave's getters read it directly); typed get/set and reporting are :class:`AdapterBase`'s.
     """
 
+    variables = VARIABLES
+
     def __init__(self, emit=None):
-        self.values = [v.start for v in VARIABLES]
-        self.phase = INSTANTIATED
+        super().__init__(emit)
         self.start_time = 0.0
         self.time = 0.0
         self.solver = None
@@ -78,68 +70,6 @@ class AeroAdapter:
         self.config_error: str | None = None
         self.broken: str | None = None
         self._stepper = None
-        self._emit = emit if emit is not None else (lambda status, message: None)
-
-    # ------------------------------------------------------------------ reporting
-    def _fail(self, status: int, message: str) -> None:
-        self.values[_LAST_ERROR] = message
-        try:
-            self._emit(status, message)
-        except Exception:  # a broken logger must not break the FMU
-            pass
-
-    def _info(self, message: str) -> None:
-        try:
-            self._emit(OK, message)
-        except Exception:
-            pass
-
-    # ------------------------------------------------------------------ getters and setters
-    def get(self, type_name: str, vrs) -> list:
-        """Values of ``vrs`` (all of type ``type_name``); a wrong or unknown reference gives a neutral
-        value (NaN, 0, false, '') and an error in the log."""
-        values = self.values
-        try:
-            if VRS_BY_TYPE[type_name].issuperset(vrs):
-                return [values[vr] for vr in vrs]
-        except TypeError:
-            pass
-        neutral = {"Real": math.nan, "Integer": 0, "Boolean": False, "String": ""}[type_name]
-        out = []
-        for vr in vrs:
-            if vr in VRS_BY_TYPE[type_name]:
-                out.append(values[vr])
-            else:
-                self._fail(ERROR, f"get{type_name}: value reference {vr!r} is not a {type_name} variable")
-                out.append(neutral)
-        return out
-
-    def set(self, type_name: str, vrs, new_values) -> None:
-        """Set ``vrs`` to ``new_values``. Inputs can be set at any time, parameters until the end of
-        initialisation mode; anything else is refused with an error in the log (and ignored)."""
-        values = self.values
-        vrs = list(vrs)
-        new_values = list(new_values)
-        if type_name == "Real" and INPUT_VRS.issuperset(vrs):  # the hot path: the body state each step
-            for vr, x in zip(vrs, new_values):
-                values[vr] = float(x)
-            return
-        convert = _CONVERT[type_name]
-        for vr, x in zip(vrs, new_values):
-            if vr not in VRS_BY_TYPE[type_name]:
-                self._fail(ERROR, f"set{type_name}: value reference {vr!r} is not a {type_name} variable; ignored")
-                continue
-            name = _NAME_OF[vr]
-            if vr in INPUT_VRS:
-                values[vr] = convert(x)
-            elif vr in PARAMETER_VRS:
-                if self.phase in (INSTANTIATED, INITIALISATION):
-                    values[vr] = convert(x)
-                else:
-                    self._fail(ERROR, f"set{type_name}: parameter {name} is fixed after initialisation; "
-                                      f"the value {x!r} is ignored (it stays {values[vr]!r})")
-            else:
-                self._fail(ERROR, f"set{type_name}: {name} is an output and cannot be set; ignored")
 
     def parameters(self) -> dict:
         return {v.name: self.values[i] for i, v in enumerate(VARIABLES) if v.causality == "parameter"}

@@ -27,30 +27,20 @@ Life cycle (FMI 2.0 co-simulation):
 
 from __future__ import annotations
 
-import math
-
 from .. import __version__
+from .adapter_base import DISCARD, ERROR, INITIALISATION, INSTANTIATED, STEPPING, TERMINATED, AdapterBase
 from .fmustate import FmuState, InvalidState
 from .section_parameters import hold_loads, typical_section
 from .section_variables import MOTION_NAMES, VARIABLES, vr_of
 
 __all__ = ["SectionAdapter", "STATE_MAGIC"]
 
-OK, WARNING, DISCARD, ERROR = 0, 1, 2, 3
-INSTANTIATED, INITIALISATION, STEPPING, TERMINATED = "instantiated", "initialisation", "stepping", "terminated"
 STATE_MAGIC = b"LDVMSEC1"   # the 8-byte tag of this FMU's serialized states
 
-_NAME_OF = tuple(v.name for v in VARIABLES)
-VRS_BY_TYPE = {t: frozenset(i for i, v in enumerate(VARIABLES) if v.type == t)
-               for t in ("Real", "Integer", "Boolean", "String")}
-INPUT_VRS = frozenset(i for i, v in enumerate(VARIABLES) if v.causality == "input")
-PARAMETER_VRS = frozenset(i for i, v in enumerate(VARIABLES) if v.causality == "parameter")
 _MOTION = slice(vr_of(MOTION_NAMES[0]), vr_of(MOTION_NAMES[-1]) + 1)
 assert [vr_of(n) for n in MOTION_NAMES] == list(range(_MOTION.start, _MOTION.stop))
 _LIFT, _MOMENT, _HINGE = vr_of("lift"), vr_of("moment"), vr_of("hinge_moment")
 _ENERGY, _STEPS, _LAST_ERROR = vr_of("energy"), vr_of("section_steps"), vr_of("last_error")
-_CONVERT = {"Real": float, "Integer": int, "Boolean": bool, "String": str}
-_NEUTRAL = {"Real": math.nan, "Integer": 0, "Boolean": False, "String": ""}
 
 
 def _time_tolerance(t: float) -> float:
@@ -62,15 +52,17 @@ def _describe(exc: BaseException) -> str:
     return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
 
 
-class SectionAdapter:
+class SectionAdapter(AdapterBase):
     """One section FMU instance's values and behaviour (see the module docstring).
 
-    ``values`` is every variable's current value, indexed by value reference.
+    ``values`` is every variable's current value, indexed by value reference; typed get/set and
+    reporting are :class:`AdapterBase`'s.
     """
 
+    variables = VARIABLES
+
     def __init__(self, emit=None):
-        self.values = [v.start for v in VARIABLES]
-        self.phase = INSTANTIATED
+        super().__init__(emit)
         self.start_time = 0.0
         self.time = 0.0
         self.section = None
@@ -78,55 +70,14 @@ class SectionAdapter:
         self.config_error: str | None = None
         self._built_from: dict | None = None     # the parameter values the section was built from
         self._preview_due = True
-        self._emit = emit if emit is not None else (lambda status, message: None)
 
-    # ------------------------------------------------------------------ reporting
-    def _fail(self, status: int, message: str) -> None:
-        self.values[_LAST_ERROR] = message
-        try:
-            self._emit(status, message)
-        except Exception:
-            pass
-
-    def _info(self, message: str) -> None:
-        try:
-            self._emit(OK, message)
-        except Exception:
-            pass
-
-    # ------------------------------------------------------------------ getters and setters
-    def get(self, type_name: str, vrs) -> list:
-        """Values of ``vrs``; a wrong reference gives a neutral value and an error in the log."""
+    def _before_get(self) -> None:
+        # before initialisation the outputs show the initial state the parameters give
         if self._preview_due and self.phase in (INSTANTIATED, INITIALISATION):
             self._preview()
-        values, valid = self.values, VRS_BY_TYPE[type_name]
-        out = []
-        for vr in vrs:
-            if vr in valid:
-                out.append(values[vr])
-            else:
-                self._fail(ERROR, f"get{type_name}: value reference {vr!r} is not a {type_name} variable")
-                out.append(_NEUTRAL[type_name])
-        return out
 
-    def set(self, type_name: str, vrs, new_values) -> None:
-        """Inputs can be set at any time, parameters until the end of initialisation mode; anything
-        else is refused with an error in the log (and ignored)."""
-        values, valid, convert = self.values, VRS_BY_TYPE[type_name], _CONVERT[type_name]
-        for vr, x in zip(list(vrs), list(new_values)):
-            if vr not in valid:
-                self._fail(ERROR, f"set{type_name}: value reference {vr!r} is not a {type_name} variable; ignored")
-            elif vr in INPUT_VRS:
-                values[vr] = convert(x)
-            elif vr in PARAMETER_VRS:
-                if self.phase in (INSTANTIATED, INITIALISATION):
-                    values[vr] = convert(x)
-                    self._preview_due = True
-                else:
-                    self._fail(ERROR, f"set{type_name}: parameter {_NAME_OF[vr]} is fixed after initialisation; "
-                                      f"the value {x!r} is ignored (it stays {values[vr]!r})")
-            else:
-                self._fail(ERROR, f"set{type_name}: {_NAME_OF[vr]} is an output and cannot be set; ignored")
+    def _parameter_changed(self) -> None:
+        self._preview_due = True
 
     def parameters(self, values=None) -> dict:
         values = self.values if values is None else values

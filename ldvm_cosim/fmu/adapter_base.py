@@ -1,0 +1,121 @@
+"""What every FMU adapter shares: the value list, typed get/set by value reference, and reporting.
+
+An adapter (:class:`~ldvm_cosim.fmu.adapter.AeroAdapter`,
+:class:`~ldvm_cosim.fmu.section_adapter.SectionAdapter`) is one FMU instance's values and behaviour,
+free of any FMI machinery. Its class names its variable table (``variables``: value reference =
+index; each row has ``name``, ``type``, ``causality``, ``start``); this base keeps ``values`` (every
+variable's current value, indexed by value reference, read directly by the slave's getters) and
+enforces the FMI rules for setting them:
+
+* inputs can be set at any time;
+* parameters until the end of initialisation mode (later: an error in the log, the value ignored);
+* outputs never; a reference of the wrong type or unknown: an error in the log, a neutral value
+  (NaN, 0, false, '') for a get.
+
+Nothing here raises: failures go to ``emit(status, message)`` (0 ok, 1 warning, 2 discard,
+3 error) and to the ``last_error`` output.
+"""
+
+from __future__ import annotations
+
+import math
+
+__all__ = ["AdapterBase", "OK", "WARNING", "DISCARD", "ERROR",
+           "INSTANTIATED", "INITIALISATION", "STEPPING", "TERMINATED"]
+
+OK, WARNING, DISCARD, ERROR = 0, 1, 2, 3
+INSTANTIATED, INITIALISATION, STEPPING, TERMINATED = "instantiated", "initialisation", "stepping", "terminated"
+
+_CONVERT = {"Real": float, "Integer": int, "Boolean": bool, "String": str}
+_NEUTRAL = {"Real": math.nan, "Integer": 0, "Boolean": False, "String": ""}
+
+
+class AdapterBase:
+    """Values, typed access and reporting of one FMU instance (see the module docstring).
+
+    Subclasses set ``variables`` and may override two hooks: :meth:`_before_get` (called before
+    values are read) and :meth:`_parameter_changed` (after a parameter was set).
+    """
+
+    variables: tuple = ()
+
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        rows = cls.variables
+        cls._names = tuple(v.name for v in rows)
+        cls._by_type = {t: frozenset(i for i, v in enumerate(rows) if v.type == t) for t in _CONVERT}
+        cls._inputs = frozenset(i for i, v in enumerate(rows) if v.causality == "input")
+        cls._parameters = frozenset(i for i, v in enumerate(rows) if v.causality == "parameter")
+        cls._last_error = cls._names.index("last_error") if "last_error" in cls._names else None
+
+    def __init__(self, emit=None):
+        self.values = [v.start for v in self.variables]
+        self.phase = INSTANTIATED
+        self._emit = emit if emit is not None else (lambda status, message: None)
+
+    # ------------------------------------------------------------------ reporting
+    def _fail(self, status: int, message: str) -> None:
+        if self._last_error is not None:
+            self.values[self._last_error] = message
+        try:
+            self._emit(status, message)
+        except Exception:  # a broken logger must not break the FMU
+            pass
+
+    def _info(self, message: str) -> None:
+        try:
+            self._emit(OK, message)
+        except Exception:
+            pass
+
+    # ------------------------------------------------------------------ hooks
+    def _before_get(self) -> None:
+        """Called before any value is read (e.g. to show the initial state of new parameters)."""
+
+    def _parameter_changed(self) -> None:
+        """Called after a parameter was set (during instantiation or initialisation)."""
+
+    # ------------------------------------------------------------------ getters and setters
+    def get(self, type_name: str, vrs) -> list:
+        """Values of ``vrs`` (all of type ``type_name``); a wrong or unknown reference gives a neutral
+        value and an error in the log."""
+        self._before_get()
+        values, valid = self.values, self._by_type[type_name]
+        try:
+            if valid.issuperset(vrs):  # the hot path
+                return [values[vr] for vr in vrs]
+        except TypeError:
+            pass
+        out = []
+        for vr in vrs:
+            if vr in valid:
+                out.append(values[vr])
+            else:
+                self._fail(ERROR, f"get{type_name}: value reference {vr!r} is not a {type_name} variable")
+                out.append(_NEUTRAL[type_name])
+        return out
+
+    def set(self, type_name: str, vrs, new_values) -> None:
+        """Set ``vrs`` to ``new_values`` under the rules of the module docstring."""
+        values = self.values
+        vrs = list(vrs)
+        new_values = list(new_values)
+        if type_name == "Real" and self._inputs.issuperset(vrs):  # the hot path: the inputs each step
+            for vr, x in zip(vrs, new_values):
+                values[vr] = float(x)
+            return
+        valid, convert = self._by_type[type_name], _CONVERT[type_name]
+        for vr, x in zip(vrs, new_values):
+            if vr not in valid:
+                self._fail(ERROR, f"set{type_name}: value reference {vr!r} is not a {type_name} variable; ignored")
+            elif vr in self._inputs:
+                values[vr] = convert(x)
+            elif vr in self._parameters:
+                if self.phase in (INSTANTIATED, INITIALISATION):
+                    values[vr] = convert(x)
+                    self._parameter_changed()
+                else:
+                    self._fail(ERROR, f"set{type_name}: parameter {self._names[vr]} is fixed after initialisation; "
+                                      f"the value {x!r} is ignored (it stays {values[vr]!r})")
+            else:
+                self._fail(ERROR, f"set{type_name}: {self._names[vr]} is an output and cannot be set; ignored")
