@@ -46,13 +46,38 @@ def best_of(fn, repeat):
     return best
 
 
+def wake_of(x, z, g, rng):
+    """A wake of free vortices at (x, z) with circulations g; a fifth of them (at random) LEVs."""
+    n = x.shape[0]
+    kind = np.where(rng.random(n) < 0.2, LEV, TEV).astype(np.int8)
+    nan = np.full(n, np.nan)
+    return Wake(x, z, g, kind, np.zeros(n), nan, nan)
+
+
 def synthetic_wake(n, rng):
     x = 1.0 + 30.0 * rng.random(n)
     z = 0.5 * rng.standard_normal(n)
     g = 0.01 * rng.standard_normal(n)
-    kind = np.where(rng.random(n) < 0.2, LEV, TEV).astype(np.int8)
-    nan = np.full(n, np.nan)
-    return Wake(x, z, g, kind, np.zeros(n), nan, nan)
+    return wake_of(x, z, g, rng)
+
+
+def time_per_step(wake, n_steps: int, repeat: int, **config) -> float:
+    """Seconds per solver step (reference kinematics) starting from ``wake`` injected after one step;
+    ``config``: extra SolverConfig fields."""
+    motion = anderson(**REFERENCE, reading="pitch_amplitude").motion()
+    solver = AeroSolver(SolverConfig(pivot=1 / 3, lesp_crit=0.19, **config))
+    solver.reset(motion(0.0))
+    solver.step(motion(0.015), 0.015)
+    solver._st = replace(solver._st, wake=wake)  # benchmark only: inject a wake
+    blob = solver.get_state()
+
+    def run():
+        solver.set_state(blob)
+        for j in range(n_steps):
+            solver.step(motion(0.015 * (2 + j)), 0.015)
+
+    run()
+    return best_of(run, repeat) / n_steps
 
 
 def bench_kernel(sizes, repeat):
@@ -73,26 +98,9 @@ def bench_kernel(sizes, repeat):
 
 
 def bench_step_vs_wake(sizes, n_steps):
-    rows = []
     rng = np.random.default_rng(1)
-    kin = anderson(**REFERENCE, reading="pitch_amplitude")
-    motion = kin.motion()
-    for n in sizes:
-        solver = AeroSolver(SolverConfig(pivot=1 / 3, lesp_crit=0.19))
-        solver.reset(motion(0.0))
-        solver.step(motion(0.015), 0.015)
-        solver._st = replace(solver._st, wake=synthetic_wake(n, rng))  # benchmark only: inject a wake
-        blob = solver.get_state()
-
-        def run():
-            solver.set_state(blob)
-            for j in range(n_steps):
-                solver.step(motion(0.015 * (2 + j)), 0.015)
-
-        run()
-        t = best_of(run, 2 if n <= 5000 else 1)
-        rows.append({"n": n, "step_ms": 1e3 * t / n_steps})
-    return rows
+    return [{"n": n, "step_ms": 1e3 * time_per_step(synthetic_wake(n, rng), n_steps, 2 if n <= 5000 else 1)}
+            for n in sizes]
 
 
 REFERENCE_WAKE = dict(remove_beyond=10.0, merge_beyond=3.0, merge_tolerance=1e-3)
@@ -200,11 +208,17 @@ def long_managed_run(n_steps: int, compare_steps: int = 3000):
            "settings": "remove_beyond=20, merge_beyond=6, merge_tolerance=1e-4"}
     if compare_steps < 2 * period / 0.015:
         return out
-    perturbed = simulate(cfg, lambda t: dc_replace(motion(t), alpha=motion(t).alpha + 1e-12), n_steps=compare_steps)
+    def perturbed_motion(t):
+        b = motion(t)
+        return dc_replace(b, alpha=b.alpha + 1e-12)
 
-    def rms_diff(a):
-        d = np.asarray(a["cl"][:compare_steps]) - np.asarray(ref["cl"])
-        return float(np.sqrt(np.mean(d**2)) / np.sqrt(np.mean(np.asarray(ref["cl"]) ** 2))), d
+    perturbed = simulate(cfg, perturbed_motion, n_steps=compare_steps)
+
+    def rms_diff(a, base=ref):
+        """RMS of a's Cl minus base's over the first compare_steps, relative to base's RMS; and the difference."""
+        cb = np.asarray(base["cl"][:compare_steps])
+        d = np.asarray(a["cl"][:compare_steps]) - cb
+        return float(np.sqrt(np.mean(d**2)) / np.sqrt(np.mean(cb**2))), d
 
     def means(hist):
         n_cyc = int(compare_steps * 0.015 / period)
@@ -218,10 +232,8 @@ def long_managed_run(n_steps: int, compare_steps: int = 3000):
     out["ct_cp"] = {"unmanaged": means(ref), "managed": means(h), "perturbed": means(perturbed)}
     # the same comparison without LEV shedding (no round-off amplification): what the management does
     quiet = cfg.replace(lesp_crit=None)
-    a = simulate(quiet.replace(wake=wm), motion, n_steps=compare_steps)
-    b = simulate(quiet, motion, n_steps=compare_steps)
-    d = np.asarray(a["cl"]) - np.asarray(b["cl"])
-    out["cl_rms_diff_no_lev"] = float(np.sqrt(np.mean(d**2)) / np.sqrt(np.mean(np.asarray(b["cl"]) ** 2)))
+    out["cl_rms_diff_no_lev"], _ = rms_diff(simulate(quiet.replace(wake=wm), motion, n_steps=compare_steps),
+                                            simulate(quiet, motion, n_steps=compare_steps))
     return out
 
 
@@ -261,8 +273,6 @@ def bench_fast_summation(cases):
 
     rng = np.random.default_rng(2)
     rows = []
-    kin = anderson(**REFERENCE, reading="pitch_amplitude")
-    motion = kin.motion()
     for n, length in cases:
         s = rng.random(n) * length
         x = s + 0.05 * rng.standard_normal(n)
@@ -274,22 +284,7 @@ def bench_fast_summation(cases):
         u, w = fmm_self_induced_velocity(x, z, g, 0.02)
         t_f = best_of(lambda: fmm_self_induced_velocity(x, z, g, 0.02), 2)
         err = max(np.abs(u - ud).max(), np.abs(w - wd).max()) / max(np.abs(ud).max(), np.abs(wd).max())
-        # whole steps of the solver with this wake and fast summation on
-        solver = AeroSolver(SolverConfig(pivot=1 / 3, lesp_crit=0.19, fast_summation=2000))
-        solver.reset(motion(0.0))
-        solver.step(motion(0.015), 0.015)
-        kind = np.where(rng.random(n) < 0.2, LEV, TEV).astype(np.int8)
-        nan = np.full(n, np.nan)
-        solver._st = replace(solver._st, wake=Wake(x + 1.0, z, g, kind, np.zeros(n), nan, nan))  # benchmark only
-        blob = solver.get_state()
-
-        def steps():
-            solver.set_state(blob)
-            for j in range(3):
-                solver.step(motion(0.015 * (2 + j)), 0.015)
-
-        steps()
-        t_s = best_of(steps, 2) / 3
+        t_s = time_per_step(wake_of(x + 1.0, z, g, rng), 3, 2, fast_summation=2000)  # whole steps, FMM on
         rows.append({"n": n, "length": length, "direct_s": t_d, "fmm_s": t_f, "step_s": t_s, "rel_err": float(err)})
     return rows
 

@@ -38,9 +38,10 @@ class Scheme:
       leading-edge shear layer carries away (see ``ldvm_cosim.loads``).
     * ``pressure_loads`` — loads from the pressure integral (True) or from the flat-plate closed forms
       (False, classic; only meaningful for a rigid flat plate).
-    * ``keep_sides`` — a free vortex that passed through the aerofoil during a step is mirrored back
-      about the camber line (True; see ``ldvm_cosim.penetration``), or left where it is (False,
-      classic: the published codes let vortices cross the plate).
+    * ``keep_sides`` — keep free vortices off the aerofoil (True): one that passed through it during
+      a step is mirrored back about the camber line (``ldvm_cosim.penetration``), and a new TEV whose
+      placement towards the previous one would put it over the plate starts again behind the
+      trailing edge. False (classic): vortices may cross the plate, as in the published codes.
     """
 
     name: str = "converged"

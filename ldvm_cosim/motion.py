@@ -25,8 +25,8 @@ from scipy.interpolate import CubicSpline
 
 from .state import BodyState
 
-__all__ = ["Motion", "Constant", "Harmonic", "Eldredge", "Tabulated", "anderson", "AndersonKinematics", "trailing_edge_excursion", "STROUHAL_BASES",
-           "READINGS", "motion_from_dict"]
+__all__ = ["Motion", "Constant", "Harmonic", "Eldredge", "Tabulated", "anderson", "AndersonKinematics",
+           "trailing_edge_excursion", "STROUHAL_BASES", "READINGS", "motion_from_dict"]
 
 
 class Motion:

@@ -17,7 +17,7 @@ def naca4_coordinates(m, p, t, n=81):
     x = 0.5 * (1 - np.cos(beta))
     yt = 5 * t * (0.2969 * np.sqrt(x) - 0.1260 * x - 0.3516 * x**2 + 0.2843 * x**3 - 0.1036 * x**4)
     c = Naca4(m, p)
-    yc, dyc = c.eta(x), c.slope(x)
+    yc = c.eta(x)
     xu, yu = x, yc + yt
     xl, yl = x, yc - yt
     return np.concatenate([xu[::-1], xl[1:]]), np.concatenate([yu[::-1], yl[1:]])

@@ -18,7 +18,7 @@ def test_pressure_integral_equals_closed_forms_on_a_flat_plate():
     a = rng.normal(size=36) * 0.1 / (1 + np.arange(36)) ** 2
     a_dot = rng.normal(size=36) * 0.1 / (1 + np.arange(36)) ** 2
     u_t = 0.05 * np.cos(grid.theta_q) + 0.02 * np.sin(3 * grid.theta_q) ** 2
-    alpha, hdot, adot, pivot = 0.2, 0.3, 0.5, 0.3
+    alpha, hdot, pivot = 0.2, 0.3, 0.3
     v_n = math.cos(alpha) + hdot * math.sin(alpha)
     v_t = v_n + u_t           # flat plate: η = 0
     zeros = np.zeros_like(u_t)

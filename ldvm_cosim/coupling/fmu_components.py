@@ -46,10 +46,9 @@ from pathlib import Path
 import numpy as np
 
 from ..state import BodyState, Loads
+from .history import MOTION_FIELDS
 
 __all__ = ["AeroFmu", "SectionFmu"]
-
-_MOTION = ("alpha", "alpha_dot", "h", "h_dot", "beta", "beta_dot")
 
 
 class _FmuComponent:
@@ -140,7 +139,7 @@ class AeroFmu(_FmuComponent):
         self._outputs = [(v.name, v.source, v.type) for v in VARIABLES if v.causality == "output" and v.source]
         self._open(_inputs(initial or BodyState()), initial or BodyState())
         s = self.session
-        self._vr_in = [s.vr(n) for n in _MOTION]
+        self._vr_in = [s.vr(n) for n in MOTION_FIELDS]
         self._by_type = {t: ([s.vr(n) for n, _, ty in self._outputs if ty == t],
                              [src for _, src, ty in self._outputs if ty == t]) for t in ("Real", "Integer", "Boolean")}
 
@@ -154,7 +153,7 @@ class AeroFmu(_FmuComponent):
         """Set the body state at the END of the step, doStep(t, dt), return the loads at t + dt."""
         _check_speed(body)
         fmu = self.session.fmu
-        fmu.setReal(self._vr_in, [float(getattr(body, n)) for n in _MOTION])
+        fmu.setReal(self._vr_in, [float(getattr(body, n)) for n in MOTION_FIELDS])
         self._do_step(dt)
         fields = {}
         for type_name, getter in (("Real", fmu.getReal), ("Integer", fmu.getInteger), ("Boolean", fmu.getBoolean)):
@@ -204,7 +203,7 @@ class SectionFmu(_FmuComponent):
         self._open({}, initial_state(values))
         s = self.session
         self._vr_in = [s.vr(n) for n in ("lift", "moment", "hinge_moment")]
-        self._vr_out = [s.vr(n) for n in _MOTION]
+        self._vr_out = [s.vr(n) for n in MOTION_FIELDS]
 
     # -- the StructureComponent interface ---------------------------------------------------------
     def generalised_force(self, loads) -> np.ndarray:
@@ -235,7 +234,7 @@ class SectionFmu(_FmuComponent):
 
     def body_state(self) -> BodyState:
         """The motion now (the FMU's outputs)."""
-        return BodyState(**dict(zip(_MOTION, self.session.fmu.getReal(self._vr_out))))
+        return BodyState(**dict(zip(MOTION_FIELDS, self.session.fmu.getReal(self._vr_out))))
 
     def energy(self) -> float:
         return float(self.session.get("energy"))
@@ -247,7 +246,7 @@ class SectionFmu(_FmuComponent):
             raise ValueError("SectionFmu.reset: the FMU starts with no force acting; loads must be None or zero")
         _check_speed(body)
         if self._fresh_at != body:
-            for n in _MOTION:
+            for n in MOTION_FIELDS:
                 self.parameters[f"{n}0"] = float(getattr(body, n))
             self._open({}, body)
         self._force = np.zeros(self.ndof)
@@ -264,7 +263,7 @@ class SectionFmu(_FmuComponent):
 
 
 def _inputs(body: BodyState) -> dict:
-    return {n: float(getattr(body, n)) for n in _MOTION}
+    return {n: float(getattr(body, n)) for n in MOTION_FIELDS}
 
 
 def _check_speed(body: BodyState) -> None:

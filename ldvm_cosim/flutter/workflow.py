@@ -276,19 +276,18 @@ def _linear(params, method):
     which of the two instabilities comes first (``instability``)."""
     from .linear import divergence_speed, flutter_exact, flutter_jones
 
-    u_div = divergence_speed(params)
     try:
-        if method == "exact":
-            r = flutter_exact(params)
-        else:
-            lin = flutter_exact(params)
-            r = flutter_jones(params, u_max=max(20.0, 3.0 * lin.flutter_speed))
+        r = flutter_exact(params)
+        if method == "jones":
+            r = flutter_jones(params, u_max=max(20.0, 3.0 * r.flutter_speed))
     except RuntimeError:
+        u_div = divergence_speed(params)
         if u_div is None:
             raise
         # no dynamic instability in range, but the section diverges: report that
         return {"flutter_speed": None, "reduced_frequency": None, "frequency_ratio": None, "method": method,
                 "divergence_speed": u_div, "instability": "divergence"}
+    u_div = r.divergence_speed
     if r.reduced_frequency == 0.0 and u_div is not None and abs(r.flutter_speed - u_div) <= 1e-6 * u_div:
         first = "divergence"  # Jones' eigenvalue crossing was a real one: divergence, not flutter
     else:
@@ -321,14 +320,14 @@ def run_study(study: FlutterStudy, progress: bool = True, log=None) -> dict:
             out["figures"] = figures
         return out
 
-    from .linear import divergence_speed
     from .time_domain import find_flutter_speed
 
-    u_div = divergence_speed(params)
-    if _linear(params, "exact")["flutter_speed"] is None:
-        raise ValueError(f"the section has no flutter point (it diverges statically at U* = {u_div:.6g}); "
-                         "the time-domain search brackets a flutter speed: use --method exact")
-    out["divergence_speed"] = u_div
+    lin = _linear(params, "exact")
+    if lin["flutter_speed"] is None:
+        raise ValueError(f"the section has no flutter point (it diverges statically at U* = "
+                         f"{lin['divergence_speed']:.6g}); the time-domain search brackets a flutter speed: "
+                         "use --method exact")
+    out["divergence_speed"] = lin["divergence_speed"]
     say(f"time-domain flutter search ({study.master} coupling)")
     td = find_flutter_speed(params, dt=study.dt, k_dt=study.k_dt, periods=study.periods, bracket=study.bracket,
                             rtol=study.rtol, max_runs=study.max_runs, initial=BodyState(alpha=study.alpha0),

@@ -116,9 +116,7 @@ def anderson_report(sweep: ResultsTable, headline: ResultsTable, out, naca: Resu
     keys = sorted(scores, key=lambda k: (k[0], k[1] is not None, k[1] or 0))
     srows = []
     for k in keys:
-        nlev = [r.n_lev.get(k, math.nan) for r in rows if r.case.name != "case1"]
-        srows.append([READING_LABEL[k[0]], _lc(k[1]), scores[k]["mean"], scores[k]["max"],
-                      " / ".join(str(int(n)) if not math.isnan(n) else "—" for n in nlev)])
+        srows.append([READING_LABEL[k[0]], _lc(k[1]), scores[k]["mean"], scores[k]["max"], _lev_counts(rows, k)])
     text += ["### Which reading and which LESP_crit", "",
              "|η − η_exp| at the three α0 = 15° headline points (cases 2, 3, 4), and the LEVs in the wake at "
              "the end of each run:", "",
@@ -184,6 +182,12 @@ def anderson_report(sweep: ResultsTable, headline: ResultsTable, out, naca: Resu
     return "\n".join(text)
 
 
+def _lev_counts(rows, key) -> str:
+    """The LEVs in the wake at the end of the (reading, LESP_crit) = ``key`` runs of cases 2–4, "a / b / c"."""
+    nlev = [r.n_lev.get(key, math.nan) for r in rows if r.case.name != "case1"]
+    return " / ".join(str(int(n)) if not math.isnan(n) else "—" for n in nlev)
+
+
 def _strouhal_basis_section(headline, te_headline, te, sweep, out: Path, ref) -> str:
     """Tables (and a figure, given the St sweep on the trailing-edge basis) of the two Strouhal widths."""
     from .strouhal_basis import basis_figure, basis_rows
@@ -195,10 +199,11 @@ def _strouhal_basis_section(headline, te_headline, te, sweep, out: Path, ref) ->
              "St = f A / U. The tables above take A = 2 h0. Here A is the trailing edge's peak-to-peak "
              "excursion, heave and pitch together (pivot c/3), and f is solved for; α0 is the maximum angle "
              "of attack. CT, CP and η at the headline points, LEV shedding off:", ""]
+    def trio(d):
+        return "—" if d is None else f"{d['ct']:.3f} / {d['cp']:.3f} / {d['eta']:.3f}"
+
     rows = []
     for r in basis_rows(headline, te_headline, None, ref):
-        def trio(d):
-            return "—" if d is None else f"{d['ct']:.3f} / {d['cp']:.3f} / {d['eta']:.3f}"
         c = r["case"]
         rows.append([f"{c.h0:g}, {c.alpha0_deg:g}°, {c.psi_deg:g}°", f"{r['st']:g}", trio(r["experiment"]),
                      trio(r["inviscid_numerical"]), f"{r['theta0_heave']:.1f}°", trio(r["heave"]),
@@ -208,10 +213,9 @@ def _strouhal_basis_section(headline, te_headline, te, sweep, out: Path, ref) ->
     keys = sorted((k for k in scores if k[0] == "max_aoa"), key=lambda k: (k[1] is not None, k[1] or 0))
     srows = []
     for k in keys:
-        nlev = [r.n_lev.get(k, math.nan) for r in te_rows if r.case.name != "case1"]
         etas = [r.eta.get(k, math.nan) for r in te_rows if r.case.name != "case1"]
         srows.append([_lc(k[1]), " / ".join(f"{e:.3f}" for e in etas), scores[k]["mean"], scores[k]["max"],
-                      " / ".join(str(int(n)) if not math.isnan(n) else "—" for n in nlev)])
+                      _lev_counts(te_rows, k)])
     exp = " / ".join(f"{r.eta_exp:.3f}" for r in te_rows if r.case.name != "case1")
     lines += [f"On the trailing-edge basis, η at the three α0 = 15° headline points (experiment: {exp}) and "
               f"|η − η_exp| for each LESP_crit; the best that sheds LEVs is {_lc(best)}:", "",
