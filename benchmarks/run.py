@@ -87,19 +87,106 @@ def bench_kernel(sizes, repeat):
         x, z = rng.random(n) * 20, rng.random(n)
         g, c4 = rng.standard_normal(n) * 0.01, np.full(n, 0.02**4)
         induced_velocity(x, z, x, z, g, c4)  # compile / warm
-        t_nb = best_of(lambda: induced_velocity(x, z, x, z, g, c4), repeat)
-        t_np = math.nan
-        if n <= 5000:
-            t_np = best_of(lambda: induced_velocity_numpy(x, z, x, z, g, c4), max(1, repeat // 2))
+        t_nb = t_np = math.inf
+        for _ in range(repeat):  # interleaved, so that both see the same machine load
+            t_nb = min(t_nb, best_of(lambda: induced_velocity(x, z, x, z, g, c4), 3 if n <= 5000 else 1))
+            if n <= 5000:
+                t_np = min(t_np, best_of(lambda: induced_velocity_numpy(x, z, x, z, g, c4), 1))
+        t_np = t_np if n <= 5000 else math.nan
         rows.append({"n": n, "pairs": n * n, "numba_s": t_nb, "numba_rate": n * n / t_nb,
                      "numpy_s": t_np, "numpy_rate": n * n / t_np if t_np == t_np else math.nan,
                      "ratio": t_np / t_nb if t_np == t_np else math.nan})
     return rows
 
 
+def _block_at_default_width():
+    """The block kernel compiled without its wide-vector request (the compiler's default width):
+    the same code object with the request swapped for an intrinsic that emits nothing."""
+    import types as pytypes
+
+    import numba as nb
+    from numba import types as nbtypes
+    from numba.extending import intrinsic
+
+    from ldvm_cosim import kernels
+
+    @intrinsic
+    def no_request(typingctx):
+        return nbtypes.none(), lambda context, builder, signature, args: context.get_dummy_value()
+
+    py = kernels._block.py_func
+    glb = dict(py.__globals__, _prefer_wide_vectors=no_request)
+    return nb.njit(fastmath=kernels._FASTMATH, error_model="numpy")(
+        pytypes.FunctionType(py.__code__, glb, py.__name__, py.__defaults__, py.__closure__))
+
+
+def bench_vector_width(n_sources=20000, repeat=20):
+    """One thread, one block of 64 targets against ``n_sources`` sources: the kernel as shipped
+    (widest vectors) against the same code at the compiler's default width, in one run."""
+    from ldvm_cosim.kernels import BLOCK, _block
+
+    rng = np.random.default_rng(2)
+    tx, tz = rng.random(BLOCK), rng.random(BLOCK)
+    sx, sz, sg = rng.random(n_sources), rng.random(n_sources), 0.01 * rng.random(n_sources)
+    c4 = np.full(n_sources, 0.02**4)
+    kernels = {"wide": _block, "default": _block_at_default_width()}
+    outputs = {}
+    for name, fn in kernels.items():
+        u, w = np.empty(BLOCK), np.empty(BLOCK)
+        fn(tx, tz, sx, sz, sg, c4, u, w)
+        outputs[name] = (u, w)
+    best = {name: math.inf for name in kernels}
+    for _ in range(repeat):  # interleaved, so that both see the same machine load
+        for name, fn in kernels.items():
+            u, w = outputs[name]
+            best[name] = min(best[name], best_of(lambda: fn(tx, tz, sx, sz, sg, c4, u, w), 3))
+    same = all(np.array_equal(a, b) for a, b in zip(outputs["wide"], outputs["default"]))
+    return {"wide_rate": BLOCK * n_sources / best["wide"], "default_rate": BLOCK * n_sources / best["default"],
+            "bitwise_equal": bool(same), "n_sources": n_sources}
+
+
+_LAYER_CHILD = textwrap.dedent("""
+    import json, sys, time
+    import numpy as np, numba
+    from ldvm_cosim.kernels import _induce_parallel
+    rng = np.random.default_rng(0)
+    rows = []
+    for n in (300, 1000, 3000):
+        x, z, g = 10 * rng.random(n), rng.random(n), 0.01 * rng.random(n)
+        c4 = np.full(n, 0.02**4)
+        u, w = np.empty(n), np.empty(n)
+        _induce_parallel(x, z, x, z, g, c4, u, w)
+        best = 1e9
+        for _ in range(200 if n < 3000 else 30):
+            t0 = time.perf_counter(); _induce_parallel(x, z, x, z, g, c4, u, w); best = min(best, time.perf_counter() - t0)
+        rows.append({"n": n, "s": best})
+    import runpy
+    ref = runpy.run_path("benchmarks/run.py", run_name="bench")["reference_case"]
+    ref(False)
+    whole = min(ref(False)[0] for _ in range(2))
+    print(json.dumps({"layer": numba.threading_layer(), "rows": rows, "reference_s": whole}))
+""")
+
+
+def bench_threading_layers(layers=("omp", "tbb", "workqueue")):
+    """The parallel wake pass at a few wake sizes, and the whole reference case, under each of numba's
+    threading layers (one child process per layer, one after the other: a process keeps the layer it
+    started with)."""
+    out = []
+    for layer in layers:
+        env = dict(os.environ, NUMBA_THREADING_LAYER=layer)
+        r = subprocess.run([sys.executable, "-c", _LAYER_CHILD], env=env, capture_output=True, text=True,
+                           cwd=str(HERE.parent))
+        if r.returncode != 0:
+            out.append({"layer": layer, "error": r.stderr.strip().splitlines()[-1] if r.stderr.strip() else "failed"})
+            continue
+        out.append(json.loads(r.stdout.strip().splitlines()[-1]))
+    return out
+
+
 def bench_step_vs_wake(sizes, n_steps):
     rng = np.random.default_rng(1)
-    return [{"n": n, "step_ms": 1e3 * time_per_step(synthetic_wake(n, rng), n_steps, 2 if n <= 5000 else 1)}
+    return [{"n": n, "step_ms": 1e3 * time_per_step(synthetic_wake(n, rng), n_steps, 5 if n <= 5000 else 1)}
             for n in sizes]
 
 
@@ -130,6 +217,26 @@ def reference_case(record: bool, snapshot_every: int = 10, wake=None):
         return time.perf_counter() - t0, h
 
 
+def reference_round_off_spread(members: int = 8, wake=None):
+    """Cycle means of the reference case with the pitch angle perturbed by k·1e-12 rad, k = 0…members−1:
+    the spread that round-off alone gives these LEV-shedding runs (the yardstick for any change)."""
+    kin = anderson(**REFERENCE, reading="pitch_amplitude")
+    base = kin.motion()
+    cfg = SolverConfig(pivot=1 / 3, lesp_crit=0.19, dt=2 * math.pi / kin.omega / 388)
+    if wake is not None:
+        from ldvm_cosim import WakeManagement
+
+        cfg = cfg.replace(wake=WakeManagement(**wake))
+    rows = []
+    for k in range(members):
+        def motion(t, eps=k * 1e-12):
+            b = base(t)
+            return replace(b, alpha=b.alpha + eps)
+        rows.append(_reference_means(simulate(cfg, motion, n_steps=5 * 388 - 1)))
+    return {q: {"mean": float(np.mean([r[q] for r in rows])), "std": float(np.std([r[q] for r in rows], ddof=1))}
+            for q in ("ct", "cp", "eta")}
+
+
 def _reference_means(h):
     from ldvm_cosim.analysis import cycle_analysis
 
@@ -139,7 +246,7 @@ def _reference_means(h):
 
 
 def fmu_overhead(tmp: Path):
-    """The reference case stepped through the FMU (fmpy FMU2Slave) and directly, in one run."""
+    """The reference case stepped through the FMU (fmpy FMU2Slave) and directly, in one run, in lockstep."""
     from ldvm_cosim.fmu import build_fmu
     from ldvm_cosim.fmu.drive import SlaveSession
 
@@ -152,28 +259,26 @@ def fmu_overhead(tmp: Path):
     names = ("alpha", "alpha_dot", "h", "h_dot", "beta", "beta_dot")
     states = [motion(k * dt) for k in range(n + 1)]
 
-    def via_fmu():
+    def lockstep():
+        """Both paths step by step in turn, each step timed: both see the same machine load at the
+        same moment (this shared machine's load changes within seconds)."""
+        solver = AeroSolver(SolverConfig(pivot=1 / 3, lesp_crit=0.19, dt=dt))
+        solver.reset(states[0])
         with SlaveSession(fmu, parameters=dict(pivot=1 / 3, lesp_crit=0.19, lev_shedding=True, dt=dt),
                           logging_on=False) as s:
             s.initialise(0.0, **{k: getattr(states[0], k) for k in names})
-            t0 = time.perf_counter()
+            t_d = t_f = 0.0
             for b in states[1:]:
+                t0 = time.perf_counter()
+                solver.step(b, dt)
+                t1 = time.perf_counter()
                 s.step(dt, **{k: getattr(b, k) for k in names})
-            return time.perf_counter() - t0
+                t_f += time.perf_counter() - t1
+                t_d += t1 - t0
+        return t_d, t_f
 
-    def direct():
-        solver = AeroSolver(SolverConfig(pivot=1 / 3, lesp_crit=0.19, dt=dt))
-        solver.reset(states[0])
-        t0 = time.perf_counter()
-        for b in states[1:]:
-            solver.step(b, dt)
-        return time.perf_counter() - t0
-
-    direct()
-    t_direct, t_fmu = [], []
-    for _ in range(3):  # interleaved, so that both see the same machine load
-        t_direct.append(direct())
-        t_fmu.append(via_fmu())
+    lockstep()  # warm-up
+    t_direct, t_fmu = zip(*(lockstep() for _ in range(3)))
     return {"steps": n, "direct_s": min(t_direct), "fmu_s": min(t_fmu), "overhead": min(t_fmu) / min(t_direct) - 1.0}
 
 
@@ -301,7 +406,7 @@ def peak_memory_mb(code: str) -> float:
     return int(r.stdout.strip().splitlines()[-1]) / 1024.0
 
 
-SECTIONS = ("kernel", "steps", "reference", "cold_start", "fmu", "fast", "long")
+SECTIONS = ("kernel", "threads", "steps", "reference", "cold_start", "fmu", "fast", "long")
 
 
 def main(argv=None):
@@ -322,35 +427,49 @@ def main(argv=None):
     results = {}
     if args.only and store.exists():  # keep the sections not run now, with their own stamps
         results = json.loads(store.read_text())
+    from ldvm_cosim.kernels import induced_velocity as _start_threads
+
+    _start_threads(*(np.ones(300),) * 6)  # start numba's threads, to name the layer
     results["machine"] = (f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
-                          f"numba {numba.__version__}, {numba.get_num_threads()} threads")
+                          f"numba {numba.__version__}, {numba.get_num_threads()} threads ({numba.threading_layer()} layer)")
     stamps = results.setdefault("stamps", {})
     cmd = "python benchmarks/run.py" + (" --quick" if args.quick else "") + (f" --only {args.only}" if args.only else "")
     for name in only:
         stamps[name] = {"when": time.strftime("%Y-%m-%d %H:%M"), "load": os.getloadavg()[0], "command": cmd}
     if "kernel" in only:
         print("kernel ...", flush=True)
-        results["kernel"] = bench_kernel([1000, 5000, 20000] if args.quick else [1000, 5000, 20000, 50000], 3)
+        results["kernel"] = bench_kernel([1000, 5000, 20000] if args.quick else [1000, 5000, 20000, 50000], 5)
+        results["vector_width"] = bench_vector_width()
+    if "threads" in only:
+        print("threading layers ...", flush=True)
+        results["threads"] = bench_threading_layers()
     if "steps" in only:
         print("step vs wake size ...", flush=True)
         results["steps"] = bench_step_vs_wake(sizes, 5 if args.quick else 10)
     if "reference" in only:
         print("reference case ...", flush=True)
         reference_case(False)  # warm-up
-        t_plain, h = reference_case(False)
-        t_rec, _ = reference_case(True)
-        t_plain2, _ = reference_case(False)
+        plain, recorded = [], []
+        for _ in range(5):  # interleaved, so that both see the same machine load
+            t, h = reference_case(False)
+            plain.append(t)
+            recorded.append(reference_case(True)[0])
+        t_plain = min(plain)
+        t_rec = min(recorded)
         n_free = np.asarray(h["n_tev"]) + np.asarray(h["n_lev"])
         pairs = float(np.sum(n_free**2) + 3 * 70 * np.sum(n_free))  # wake–wake + plate passes
         rate = max(k["numba_rate"] for k in results["kernel"]) if "kernel" in results else math.nan
         t_man, h_man = reference_case(False, wake=REFERENCE_WAKE)
         results["reference"] = {"steps": int(len(h)), "n_free_end": int(n_free[-1]),
-                                "wall_s": min(t_plain, t_plain2), "recorded_wall_s": t_rec,
-                                "recording_overhead": t_rec / min(t_plain, t_plain2) - 1.0,
+                                "wall_s": t_plain, "recorded_wall_s": t_rec,
+                                "recording_overhead": t_rec / t_plain - 1.0,
                                 "pairs": pairs, "kernel_floor_s": pairs / rate,
                                 "managed_wall_s": t_man,
                                 "managed_n_free_end": int(h_man["n_tev"][-1] + h_man["n_lev"][-1]),
                                 "managed_means": _reference_means(h_man), "exact_means": _reference_means(h)}
+        members = 3 if args.quick else 8
+        results["reference"]["spread"] = {"members": members, "exact": reference_round_off_spread(members),
+                                          "managed": reference_round_off_spread(members, REFERENCE_WAKE)}
         results["reference"]["peak_memory_mb"] = peak_memory_mb(
             "import runpy; runpy.run_path('benchmarks/run.py', run_name='bench')['reference_case'](False)")
     if "cold_start" in only:
@@ -390,11 +509,38 @@ def write(r, path: Path):
         return [f"_`{st['command']}`, {st['when']}, load {st['load']:.1f}._", ""] if st else []
     if "kernel" in r:
         lines += ["## Induction kernel (vortex–vortex, Vatistas core), all pairs", "", *stamp("kernel"),
+                  "Both kernels warm, the best of 5 interleaved rounds (the numpy kernel's first call at 5,000 "
+                  "vortices takes about 6× its warm time: its N×N temporaries fault their pages in; earlier "
+                  "versions of this table timed those first calls, and overstated the ratio 4–7×).", "",
                   "| vortices | pairs | numba time | numba rate (pairs/s) | numpy rate (pairs/s) | numba / numpy |",
                   "|---|---|---|---|---|---|"]
         for k in r["kernel"]:
             lines.append(f"| {k['n']} | {k['pairs']:.2e} | {1e3 * k['numba_s']:.2f} ms | {k['numba_rate']:.3e} | "
                          f"{k['numpy_rate']:.3e} | {k['ratio']:.1f} |")
+        lines.append("")
+        vw = r.get("vector_width")
+        if vw:
+            lines += [f"Vector width, one thread, one block of 64 targets × {vw['n_sources']} sources: the kernel as "
+                      f"shipped (it asks for the CPU's widest vectors) {vw['wide_rate']:.3e} pairs/s, the same code at the "
+                      f"compiler's default width {vw['default_rate']:.3e} pairs/s: **{vw['wide_rate'] / vw['default_rate']:.2f}×**; "
+                      f"the two give {'the same bits' if vw['bitwise_equal'] else 'DIFFERENT bits'}.", ""]
+    if "threads" in r:
+        ok = [t for t in r["threads"] if "rows" in t]
+        lines += ["## Threading layers", "", *stamp("threads"),
+                  "The parallel wake pass (all pairs, wake on itself) and the whole reference case under each of "
+                  "numba's threading layers, one child process per layer, run one after the other "
+                  "(`NUMBA_THREADING_LAYER=omp|tbb|workqueue`). The package leaves the choice to numba (TBB when "
+                  "installed): GNU OpenMP is not fork-safe, and the gain on a whole run is small.", ""]
+        if ok:
+            ns = [q["n"] for q in ok[0]["rows"]]
+            lines += ["| layer | " + " | ".join(f"{n} vortices" for n in ns) + " | reference case |",
+                      "|---|" + "---|" * (len(ns) + 1)]
+            for t in ok:
+                lines.append(f"| {t['layer']} | " + " | ".join(f"{1e6 * q['s']:.0f} µs ({q['n']**2 / q['s']:.2e} pairs/s)"
+                                                               for q in t["rows"]) + f" | {t['reference_s']:.2f} s |")
+        for t in r["threads"]:
+            if "error" in t:
+                lines.append(f"- {t['layer']}: not available here ({t['error']})")
         lines.append("")
     if "steps" in r:
         lines += ["## Time per step against the number of free vortices", "", *stamp("steps"),
@@ -422,7 +568,19 @@ def write(r, path: Path):
                   f"**{ref['managed_wall_s']:.3f} s**, {ref['managed_n_free_end']} free vortices at the end. Cycle means "
                   "over cycles 2–4, exact → managed: "
                   + ", ".join(f"{q.upper() if q != 'eta' else 'η'} {ref['exact_means'][q]:.4f} → {ref['managed_means'][q]:.4f}"
-                              for q in ("ct", "cp", "eta")) + ".", ""]
+                              for q in ("ct", "cp", "eta")) + "."]
+        sp = ref.get("spread")
+        if sp:
+            def ms(d, q):
+                return f"{d[q]['mean']:.4f} ± {d[q]['std']:.4f}"
+            lines += [f"- round-off spread: {sp['members']} runs each with the pitch angle perturbed by k·1e-12 rad "
+                      "(k = 0…), cycle means over cycles 2–4, mean ± standard deviation — exact: "
+                      + ", ".join(f"{q.upper() if q != 'eta' else 'η'} {ms(sp['exact'], q)}" for q in ("ct", "cp", "eta"))
+                      + "; managed: "
+                      + ", ".join(f"{q.upper() if q != 'eta' else 'η'} {ms(sp['managed'], q)}" for q in ("ct", "cp", "eta"))
+                      + ". The LEV-shedding flow is not periodic and its 3-cycle means scatter by this much under "
+                      "round-off alone; a single run's difference is to be read against it."]
+        lines.append("")
     if "cold_start" in r:
         lines += ["## Start-up", "", *stamp("cold_start"),
                   f"- `ldvm-cosim run` on a 20-step case: numba cache cold {r['cold_start']['cold']:.2f} s, "
@@ -431,7 +589,8 @@ def write(r, path: Path):
         f = r["fmu"]
         lines += ["## FMU path against a direct step", "", *stamp("fmu"),
                   f"Reference case, {f['steps']} communication steps of one solver step each, fmpy `FMU2Slave` "
-                  f"(set 6 inputs, doStep) against `AeroSolver.step`: direct {f['direct_s']:.3f} s, FMU {f['fmu_s']:.3f} s, "
+                  f"(set 6 inputs, doStep) against `AeroSolver.step`, run in lockstep (each step of the direct "
+                  f"solver, then the FMU's, each timed; the best of 3 runs): direct {f['direct_s']:.3f} s, FMU {f['fmu_s']:.3f} s, "
                   f"overhead **{100 * f['overhead']:.1f} %** (target ≤ 5 %).", ""]
     if "fast" in r:
         lines += ["## Fast summation (FMM far field, exact Vatistas near field)", "", *stamp("fast"),
@@ -463,8 +622,8 @@ def write(r, path: Path):
                   "reference case a difference grows by e every 4–5 steps), so no change to the far wake can stay below that floor.",
                   f"- Without LEV shedding (same motion and management, 3,000 steps) the managed Cl differs from the "
                   f"unmanaged one by **{100 * lg['cl_rms_diff_no_lev']:.3f} %** RMS: the management itself is within the target.",
-                  "- Cycle means over cycles 2 to the last complete one within the 3,000 steps (the quantities that do "
-                  "not depend on round-off):", "",
+                  "- Cycle means over cycles 2 to the last complete one within the 3,000 steps (far less sensitive "
+                  "to round-off than the step-by-step Cl; compare the round-off spread of the reference case):", "",
                   "| run | CT | CP |", "|---|---|---|"]
         for k, (ct, cp) in lg["ct_cp"].items():
             lines.append(f"| {k} | {ct:.4f} | {cp:.4f} |")

@@ -12,7 +12,8 @@ contributes exactly zero.
 **How it is fast.** The targets are dealt into fixed blocks of ``BLOCK`` points; a block's running
 sums stay in the L1 cache while every source passes over it once. The inner loop runs over the
 targets of a block, which are independent of each other, so the compiler vectorises it (8 doubles
-per AVX-512 instruction, 4 with AVX2) without regrouping any sum. 1/√q is computed by Newton's
+per AVX-512 instruction, 4 with AVX2) without regrouping any sum; the function asks for the widest
+vectors the CPU has (:data:`WIDE_VECTORS_ATTRIBUTE`). 1/√q is computed by Newton's
 iteration from a bit-level first guess (:func:`_rsqrt`, all multiplications and additions, within
 2 ulp of the correctly rounded value) rather than by a square root and a division, the two slowest
 instructions of the loop. The blocks are shared among the threads.
@@ -20,6 +21,11 @@ instructions of the loop. The blocks are shared among the threads.
 **Deterministic.** Each target's sum runs over the sources in their given order, whatever block it
 falls in and whichever thread runs the block, so the result is bitwise independent of the number
 of threads and of the arrays' alignment in memory. There is no "reassoc" fast-math flag.
+
+**Threads.** Numba chooses the threading layer (TBB when it is installed, else OpenMP, else its own
+workqueue; ``NUMBA_THREADING_LAYER`` overrides). The package leaves that choice alone: OpenMP wakes
+its threads faster on small wakes (see ``benchmarks/RESULTS.md``) but GNU OpenMP cannot be used in a
+child process forked after a parallel region, and a user's own ``multiprocessing`` pool forks.
 """
 
 from __future__ import annotations
@@ -33,7 +39,7 @@ from numba import types
 from numba.extending import intrinsic
 
 __all__ = ["induced_velocity", "self_induced_velocity", "induced_velocity_numpy", "BLOCK",
-           "PARALLEL_THRESHOLD"]
+           "PARALLEL_THRESHOLD", "WIDE_VECTORS_ATTRIBUTE"]
 
 INV_2PI = 1.0 / (2.0 * math.pi)
 _TINY = 1e-300  # keeps q = r⁴ + r_c⁴ a normal number at r = r_c = 0; leaves every other q unchanged
@@ -66,6 +72,32 @@ def _float_of(typingctx, i):
     return types.float64(types.int64), codegen
 
 
+# The attribute that lets LLVM's vectoriser use the machine's widest vectors in one function. Left
+# to itself it stops at 256 bits on CPUs that have AVX-512 (a tuning choice against the clock drop
+# of the first AVX-512 CPUs); this kernel is pure arithmetic and runs 1.5–1.9× faster on one core
+# with 512-bit vectors (benchmarks/RESULTS.md). The vector width does not change a single bit of
+# the result: no sum is regrouped, each lane does what the scalar code does.
+WIDE_VECTORS_ATTRIBUTE = '"prefer-vector-width"="512"'
+
+
+@intrinsic
+def _prefer_wide_vectors(typingctx):
+    """Mark the calling compiled function with ``WIDE_VECTORS_ATTRIBUTE`` (no code is emitted).
+
+    A hint only: on a CPU without AVX-512 it has no effect, and if llvmlite ever refuses the
+    string attribute the kernel compiles as before at the default vector width.
+    """
+    def codegen(context, builder, signature, args):
+        try:
+            # llvmlite's FunctionAttributes accepts only its list of keyword attributes; a quoted
+            # key="value" attribute is written to the IR as it is, so it is added to the set directly.
+            set.add(builder.function.attributes, WIDE_VECTORS_ATTRIBUTE)
+        except Exception:  # pragma: no cover - a hint, never an error
+            pass
+        return context.get_dummy_value()
+    return types.none(), codegen
+
+
 @nb.njit(fastmath=_FASTMATH, error_model="numpy", inline="always", cache=True)
 def _rsqrt(q):
     """1/√q for a normal, positive float64 q, to within 2 ulp (measured over 10⁻³⁰⁰ ≤ q ≤ 10³⁰⁸)."""
@@ -81,6 +113,7 @@ def _rsqrt(q):
 @nb.njit(fastmath=_FASTMATH, error_model="numpy", cache=True)
 def _block(tx, tz, sx, sz, sg, sc4, out_u, out_w):
     """All sources on one block of targets; the inner loop (over the targets) is vectorised."""
+    _prefer_wide_vectors()
     n = tx.shape[0]
     for i in range(n):
         out_u[i] = 0.0

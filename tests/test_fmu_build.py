@@ -100,11 +100,16 @@ def test_guid_depends_on_content_only(tmp_path, fmu):
     assert _md(plain).get("guid") != _md(fmu).get("guid")
 
 
-def test_building_leaves_no_slave_module_behind(fmu):
+def test_building_leaves_no_slave_module_behind(tmp_path):
     """pythonfmu's builder imports the slave; the build undoes it, so that an FMU loaded later in the
-    same process imports its own copy from resources/."""
-    assert "ldvm_cosim_aero_slave" not in sys.modules
-    assert "ldvm_cosim_aero_impl" not in sys.modules
+    same process imports its own copy from resources/. Checked in a fresh interpreter: in this one an
+    earlier test may have loaded an FMU, whose copies of those modules rightly stay."""
+    code = ("import sys; from ldvm_cosim.fmu.build import IMPL_MODULE, SLAVE_MODULE, build_fmu; "
+            f"build_fmu({str(tmp_path / 'a.fmu')!r}); "
+            "print([m for m in (SLAVE_MODULE, IMPL_MODULE) if m in sys.modules])")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip().splitlines()[-1] == "[]"
 
 
 def test_cli_build_and_validate(tmp_path, capsys):

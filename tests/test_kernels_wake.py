@@ -145,3 +145,24 @@ def test_kernels_do_not_depend_on_memory_alignment():
         got2 = induced_velocity(xs, zs, xs, zs, gs, shifted(np.full(x.size, 0.02**4), k))
         assert np.array_equal(got[0], ref[0]) and np.array_equal(got[1], ref[1]), k
         assert np.array_equal(got2[0], ref2[0]) and np.array_equal(got2[1], ref2[1]), k
+
+
+def _host_has_avx512f() -> bool:
+    import llvmlite.binding as llvm
+
+    return "+avx512f" in llvm.get_host_cpu_features().flatten().split(",")
+
+
+def test_kernel_asks_for_the_widest_vectors():
+    """The block kernel carries the 512-bit vector preference into LLVM, and its machine code uses
+    512-bit registers exactly when the CPU has AVX-512 (compiled afresh: cached code has no text)."""
+    from ldvm_cosim import kernels
+
+    fresh = numba.njit(fastmath=kernels._FASTMATH, error_model="numpy")(kernels._block.py_func)
+    x, z, g = cloud(64)
+    fresh(x, z, x, z, g, np.full(64, 0.02**4), np.empty(64), np.empty(64))
+    (ir,) = fresh.inspect_llvm().values()
+    (asm,) = fresh.inspect_asm().values()
+    assert kernels.WIDE_VECTORS_ATTRIBUTE in ir
+    assert ("zmm" in asm) == _host_has_avx512f()
+

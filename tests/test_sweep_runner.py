@@ -101,3 +101,34 @@ def test_command_dry_run_limit_and_export(tiny, tmp_path, capsys):
         _command(["sweep", str(tiny), "--out", str(out), "--workers", "0"])
     with pytest.raises(ValueError, match="no point of tiny has that key"):
         _command(["sweep", str(tiny), "--export-case", "ffff"])
+
+
+def test_recheck_reproduces_a_table_and_finds_a_changed_row(tiny, tmp_path, capsys):
+    """`--recheck N` runs N finished points again: bit for bit equal on an untouched table; a stored
+    value changed by one part in 10¹² is reported (exit status 1), and the table is left as it was."""
+    import json
+
+    out = tmp_path / "res.csv"
+    assert _command(["sweep", str(tiny), "--out", str(out), "--workers", "2", "--no-progress"]) == 0
+    capsys.readouterr()
+    assert _command(["sweep", str(tiny), "--out", str(out), "--recheck", "3", "--no-progress"]) == 0
+    assert "all 3 reproduce bit for bit" in capsys.readouterr().out
+
+    table = read_results(out)
+    rows = table.rows()
+    victim = sorted(r["key"] for r in rows)[0]  # the first in key order is always among those re-run
+    for r in rows:
+        if r["key"] == victim:
+            r["eta"] = r["eta"] * (1.0 + 1e-12)
+    type(table).from_rows(rows).write(out)
+    before = out.read_bytes()
+    assert _command(["sweep", str(tiny), "--out", str(out), "--recheck", "3", "--json"]) == 1
+    report = json.loads(capsys.readouterr().out)
+    assert report["n_points"] == 3 and report["n_equal"] == 2 and not report["all_equal"]
+    (bad,) = [p for p in report["points"] if not p["equal"]]
+    assert bad["key"] == victim and list(bad["diffs"]) == ["eta"] and 5e-13 < bad["max_rel_diff"] < 2e-12
+    assert out.read_bytes() == before
+    with pytest.raises(ValueError, match="--recheck = 0"):
+        _command(["sweep", str(tiny), "--out", str(out), "--recheck", "0"])
+    with pytest.raises(ValueError, match="no such results table"):
+        _command(["sweep", str(tiny), "--out", str(tmp_path / "none.csv"), "--recheck", "2"])

@@ -25,6 +25,10 @@ def register(sub) -> None:
     p.add_argument("--dry-run", action="store_true", help="list the points and what is left to run, run nothing")
     p.add_argument("--export-case", metavar="KEY",
                    help="print the case file (TOML) of the point with this key, for `ldvm-cosim run`")
+    p.add_argument("--recheck", type=int, metavar="N",
+                   help="run N finished points of the table again (spread over it) and report whether the "
+                        "current solver reproduces them bit for bit; the table is not changed")
+    p.add_argument("--json", action="store_true", help="with --recheck: print the report as JSON")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_main)
 
@@ -39,6 +43,8 @@ def _main(args) -> int:
     out = Path(args.out) if args.out else default_results_path(spec.name)
     if args.export_case:
         return _export(spec, args.export_case)
+    if args.recheck is not None:
+        return _recheck(out, args)
     if args.dry_run:
         with ResultsWriter(out) as w:
             todo = [p for p in spec.points if p.key not in w.done_keys]
@@ -58,6 +64,19 @@ def _main(args) -> int:
             print(f"  failed {key}: {err}", file=sys.stderr)
         return 1
     return 0
+
+
+def _recheck(out: Path, args) -> int:
+    """Exit status 0 when every re-run point reproduces bit for bit, 1 otherwise."""
+    import json
+
+    from ..sweep.recheck import recheck
+
+    if args.recheck < 1:
+        raise ValueError(f"--recheck = {args.recheck}: must be >= 1")
+    report = recheck(out, args.recheck, workers=args.workers, progress=not (args.no_progress or args.json))
+    print(json.dumps(report.as_dict(), indent=1, default=str) if args.json else report.summary())
+    return 0 if report.all_equal else 1
 
 
 def _export(spec, key: str) -> int:

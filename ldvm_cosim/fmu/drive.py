@@ -117,17 +117,23 @@ class SlaveSession:
             raise KeyError(f"{self.model_description.modelName}: no variable {name!r}") from None
 
     def set(self, **values) -> None:
+        """Set variables by name: one fmi2Set<Type> call per type, in the order given (a master's
+        batched call; one call per value costs a C/Python round trip each)."""
+        batches: dict[str, tuple[list, list]] = {}
         for name, value in values.items():
-            vr = [self.vr(name)]
-            type_name = self._vars[name][1]
+            vr = self.vr(name)  # a KeyError naming the FMU for a name it does not have
+            vrs, vals = batches.setdefault(self._vars[name][1], ([], []))
+            vrs.append(vr)
+            vals.append(value)
+        for type_name, (vrs, vals) in batches.items():
             if type_name == "Real":
-                self.fmu.setReal(vr, [float(value)])
+                self.fmu.setReal(vrs, [float(v) for v in vals])
             elif type_name == "Integer":
-                self.fmu.setInteger(vr, [int(value)])
+                self.fmu.setInteger(vrs, [int(v) for v in vals])
             elif type_name == "Boolean":
-                self.fmu.setBoolean(vr, [bool(value)])
+                self.fmu.setBoolean(vrs, [bool(v) for v in vals])
             else:
-                self.fmu.setString(vr, [str(value)])
+                self.fmu.setString(vrs, [str(v) for v in vals])
 
     def get(self, *names):
         out = []

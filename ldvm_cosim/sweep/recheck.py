@@ -1,0 +1,134 @@
+"""Run again some points of a finished table and say whether the current solver reproduces them.
+
+A results table keeps its rows whatever solver made them (a resumed sweep skips finished points),
+and each row names its solver code (``code``). After an upgrade, ``recheck`` answers the question
+"do my tables still hold?" without running the whole sweep: it re-evaluates ``n`` of the table's
+successful rows (spread evenly over the table in key order, so the choice is reproducible), exactly
+as the sweep ran them, and compares the results columns. The table is not modified.
+
+Equal bits mean the current code computes these points exactly as the table's code did. A
+difference is not by itself an error: with LEV shedding the cycle means scatter under round-off by a
+few per cent (``benchmarks/RESULTS.md``), so a change of summation order alone shows up there.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .evaluate import RESULT_COLUMNS, solver_code_hash
+from .results import read_results
+
+__all__ = ["recheck", "RecheckReport", "COMPARED_COLUMNS"]
+
+COMPARED_COLUMNS = (*RESULT_COLUMNS, "n_tev", "n_lev", "lev_steps", "max_abs_cl", "max_abs_cd")
+
+
+@dataclass
+class RecheckReport:
+    """``points``: one dict per re-run point (``key``, ``equal``, ``max_rel_diff`` over
+    :data:`COMPARED_COLUMNS`, ``diffs`` {column: (table, now)} for the columns that differ);
+    ``table_codes``: the code hashes of the re-run rows; ``code``: the current solver's hash."""
+
+    table: str
+    points: list[dict] = field(default_factory=list)
+    table_codes: list[str] = field(default_factory=list)
+    code: str = ""
+
+    @property
+    def n_equal(self) -> int:
+        return sum(p["equal"] for p in self.points)
+
+    @property
+    def all_equal(self) -> bool:
+        return self.n_equal == len(self.points)
+
+    @property
+    def max_rel_diff(self) -> float:
+        return max((p["max_rel_diff"] for p in self.points), default=0.0)
+
+    def summary(self) -> str:
+        codes = ", ".join(sorted(set(self.table_codes))) or "-"
+        head = (f"{self.table}: {len(self.points)} points run again with solver code {self.code} "
+                f"(the rows were made by {codes}): ")
+        if self.all_equal:
+            return head + f"all {len(self.points)} reproduce bit for bit"
+        lines = [head + f"{self.n_equal} reproduce bit for bit, {len(self.points) - self.n_equal} differ "
+                        f"(largest relative difference {self.max_rel_diff:.2e} over {', '.join(COMPARED_COLUMNS)})"]
+        for p in self.points:
+            if not p["equal"]:
+                worst = max(p["diffs"], key=lambda c: _rel(*p["diffs"][c]))
+                a, b = p["diffs"][worst]
+                lines.append(f"  {p['key']}: {worst} {a!r} -> {b!r}")
+        return "\n".join(lines)
+
+    def as_dict(self) -> dict:
+        return {"table": self.table, "code": self.code, "table_codes": sorted(set(self.table_codes)),
+                "n_points": len(self.points), "n_equal": self.n_equal, "all_equal": self.all_equal,
+                "max_rel_diff": self.max_rel_diff, "points": self.points}
+
+
+def _rel(a, b) -> float:
+    if a == b:
+        return 0.0
+    if a is None or b is None or (isinstance(a, float) and math.isnan(a)) or (isinstance(b, float) and math.isnan(b)):
+        return math.inf
+    return abs(float(a) - float(b)) / max(abs(float(a)), abs(float(b)), 1e-300)
+
+
+def recheck(table_path: str | Path, n: int, workers: int | None = None, progress: bool = False) -> RecheckReport:
+    """Re-evaluate ``n`` ok rows of the table at ``table_path`` (local processes, one thread each)
+    and compare :data:`COMPARED_COLUMNS` with the stored values (bitwise, as the table stores
+    ``repr`` of each float); ``progress`` shows a progress bar."""
+    from .local import run_local
+
+    if not (isinstance(n, int) and n >= 1):
+        raise ValueError(f"recheck: n = {n!r}: must be an integer >= 1")
+    path = Path(table_path)
+    if not path.exists():
+        raise ValueError(f"recheck: {path}: no such results table")
+    table = read_results(path)
+    if "status" not in table or "case" not in table:
+        raise ValueError(f"recheck: {path}: not a sweep results table (no 'status' or 'case' column)")
+    rows = sorted((r for r in table.rows() if r.get("status") == "ok"), key=lambda r: r["key"])
+    if not rows:
+        raise ValueError(f"recheck: {path}: no successful rows to run again")
+    n = min(n, len(rows))
+    chosen = [rows[(i * len(rows)) // n] for i in range(n)]
+    stored = {r["key"]: r for r in chosen}
+    report = RecheckReport(str(path), table_codes=[str(r.get("code", "")) for r in chosen], code=solver_code_hash())
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=n, unit="run", desc=f"recheck {path.name}", dynamic_ncols=True)
+
+    def compare(row: dict) -> None:
+        old = stored[row["key"]]
+        diffs = {c: (old.get(c), _as_stored(row.get(c))) for c in COMPARED_COLUMNS
+                 if _rel(old.get(c), _as_stored(row.get(c))) != 0.0}
+        point = {"key": row["key"], "equal": not diffs and row.get("status") == "ok",
+                 "max_rel_diff": max((_rel(*d) for d in diffs.values()), default=0.0),
+                 "diffs": diffs, "status": row.get("status"), "error": row.get("error", "")}
+        report.points.append(point)
+        if bar is not None:
+            bar.update(1)
+
+    try:
+        run_local([json.loads(r["case"]) for r in chosen], compare, workers=workers)
+    finally:
+        if bar is not None:
+            bar.close()
+    report.points.sort(key=lambda p: p["key"])
+    return report
+
+
+def _as_stored(v):
+    """A fresh value as the table would read it back (ints and bools as the CSV reader types them)."""
+    if isinstance(v, bool) or v is None:
+        return v
+    if isinstance(v, (int, float)):
+        return float(v)
+    return v
