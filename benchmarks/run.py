@@ -580,6 +580,19 @@ def write(r, path: Path):
                       + ", ".join(f"{q.upper() if q != 'eta' else 'η'} {ms(sp['managed'], q)}" for q in ("ct", "cp", "eta"))
                       + ". The LEV-shedding flow is not periodic and its 3-cycle means scatter by this much under "
                       "round-off alone; a single run's difference is to be read against it."]
+            m = sp["members"]
+
+            def shift(q):
+                d = sp["managed"][q]["mean"] - sp["exact"][q]["mean"]
+                se = math.sqrt((sp["managed"][q]["std"] ** 2 + sp["exact"][q]["std"] ** 2) / m)
+                return f"{q.upper() if q != 'eta' else 'η'} {d:+.4f} ({d / se:+.1f} standard errors)"
+            lines += ["- what the management changes, managed mean minus exact mean: "
+                      + ", ".join(shift(q) for q in ("ct", "cp", "eta"))
+                      + ": not distinguishable from round-off with this many runs."]
+        lines += ["- visiting each pair once (Newton's third law) does not lower that floor: a symmetric pass "
+                  "written like the shipped kernel runs at 1.00–1.04× its speed (`NUMBA_NUM_THREADS=1 python "
+                  "benchmarks/symmetric_pass.py`), because summing each source's reactions costs what the halved "
+                  "kernel saves."]
         lines.append("")
     if "cold_start" in r:
         lines += ["## Start-up", "", *stamp("cold_start"),

@@ -97,3 +97,26 @@ def test_table_filters_sort_and_write(tmp_path):
     assert read_results(tmp_path / "x.csv")["key"].tolist() == ["b2", "a1"]
     with pytest.raises(KeyError, match="no column 'nope'"):
         t["nope"]
+
+
+def test_code_hash_covers_every_module_the_solver_imports():
+    """A row's ``code`` must change when any code that decides its numbers changes: every module of
+    the package that the solver imports, directly or through another one, is hashed."""
+    import ast
+    from pathlib import Path
+
+    import ldvm_cosim
+    from ldvm_cosim.sweep.evaluate import _SOLVER_SOURCES
+
+    root = Path(ldvm_cosim.__file__).parent
+    seen, todo = set(), ["solver.py", "simulate.py"]
+    while todo:
+        name = todo.pop()
+        if name in seen:
+            continue
+        seen.add(name)
+        for node in ast.walk(ast.parse((root / name).read_text())):
+            if isinstance(node, ast.ImportFrom) and node.level == 1 and node.module:
+                todo.append(node.module.split(".")[0] + ".py")
+    assert seen <= set(_SOLVER_SOURCES), sorted(seen - set(_SOLVER_SOURCES))
+    assert all((root / f).is_file() for f in _SOLVER_SOURCES)
