@@ -590,7 +590,7 @@ def write(r, path: Path):
                       + ", ".join(shift(q) for q in ("ct", "cp", "eta"))
                       + ": not distinguishable from round-off with this many runs."]
         lines += ["- visiting each pair once (Newton's third law) does not lower that floor: a symmetric pass "
-                  "written like the shipped kernel runs at 1.00–1.04× its speed (`NUMBA_NUM_THREADS=1 python "
+                  "written like the shipped kernel runs at 0.98–1.04× its speed (`NUMBA_NUM_THREADS=1 python "
                   "benchmarks/symmetric_pass.py`), because summing each source's reactions costs what the halved "
                   "kernel saves."]
         lines.append("")

@@ -8,7 +8,7 @@ one thread, interleaved in one run:
 
     NUMBA_NUM_THREADS=1 python benchmarks/symmetric_pass.py
 
-Measured 2026-12-13 on the project's machine (AVX-512): 1.00–1.05× the all-pairs pass for 700 to
+Measured 2026-12-13 on the project's machine (AVX-512), two runs: 0.98–1.04× the all-pairs pass for 700 to
 5,000 vortices. The reactions cannot be accumulated in vector lanes without a reduction per source,
 and that reduction costs what the halved kernel saves; the all-pairs pass stays.
 """
@@ -20,7 +20,7 @@ import time
 import numba as nb
 import numpy as np
 
-from ldvm_cosim.kernels import BLOCK, INV_2PI, _FASTMATH, _TINY, _prefer_wide_vectors, _rsqrt, induced_velocity
+from ldvm_cosim.kernels import BLOCK, INV_2PI, _FASTMATH, _TINY, _block, _prefer_wide_vectors, _rsqrt, induced_velocity
 
 
 @nb.njit(fastmath=_FASTMATH, error_model="numpy")
@@ -52,27 +52,13 @@ def _tile(xa, za, ga, xb, zb, gb, c4, ua, wa, ru, rw, tu, tw):
         rw[j] += ((tw[64] + tw[65]) + (tw[66] + tw[67])) + ((tw[68] + tw[69]) + (tw[70] + tw[71]))
 
 
-@nb.njit(fastmath=_FASTMATH, error_model="numpy")
-def _diagonal(x, z, g, c4, u, w):
-    """A block on itself, every ordered pair (the self term is zero)."""
-    _prefer_wide_vectors()
-    n = x.shape[0]
-    for j in range(n):
-        xj, zj, gj = x[j], z[j], g[j]
-        for i in range(n):
-            dx = x[i] - xj
-            dz = z[i] - zj
-            r2 = dx * dx + dz * dz
-            f = gj * _rsqrt(r2 * r2 + c4)
-            u[i] += f * dz
-            w[i] -= f * dx
-
-
 @nb.njit
-def _block_row(row, x, z, g, c4, u, w, reactions, tu, tw):
+def _block_row(row, x, z, g, c4, u, w, reactions, tu, tw, u_diag, w_diag):
+    """One block row: the block on itself (the shipped kernel, every ordered pair; already scaled by
+    1/2π), then the blocks after it, each pair once."""
     n = x.shape[0]
     a, e = row * BLOCK, min(n, (row + 1) * BLOCK)
-    _diagonal(x[a:e], z[a:e], g[a:e], c4, u[a:e], w[a:e])
+    _block(x[a:e], z[a:e], x[a:e], z[a:e], g[a:e], np.full(e - a, c4 - _TINY), u_diag[a:e], w_diag[a:e])
     for col in range(row + 1, (n + BLOCK - 1) // BLOCK):
         b, f = col * BLOCK, min(n, (col + 1) * BLOCK)
         _tile(x[a:e], z[a:e], g[a:e], x[b:f], z[b:f], g[b:f], c4, u[a:e], w[a:e],
@@ -87,18 +73,19 @@ def symmetric_self_induced_velocity(x, z, g, core4):
     c4 = core4 + _TINY
     reactions = np.zeros((t, 2, n))
     u_row, w_row = np.zeros(n), np.zeros(n)
+    u_diag, w_diag = np.empty(n), np.empty(n)
     for k in nb.prange((t + 1) // 2):
         tu, tw = np.empty(72), np.empty(72)
-        _block_row(k, x, z, g, c4, u_row, w_row, reactions, tu, tw)
+        _block_row(k, x, z, g, c4, u_row, w_row, reactions, tu, tw, u_diag, w_diag)
         if t - 1 - k != k:
-            _block_row(t - 1 - k, x, z, g, c4, u_row, w_row, reactions, tu, tw)
+            _block_row(t - 1 - k, x, z, g, c4, u_row, w_row, reactions, tu, tw, u_diag, w_diag)
     u, w = np.empty(n), np.empty(n)
     for j in nb.prange(n):
         su, sw = u_row[j], w_row[j]
         for row in range(j // BLOCK):
             su += reactions[row, 0, j]
             sw += reactions[row, 1, j]
-        u[j], w[j] = su * INV_2PI, sw * INV_2PI
+        u[j], w[j] = su * INV_2PI + u_diag[j], sw * INV_2PI + w_diag[j]
     return u, w
 
 

@@ -185,8 +185,10 @@ def self_induced_velocity(x, z, g, core4: float):
     """Velocity (u, w) that vortices (x, z, Γ = g) with one Vatistas core r_c⁴ = ``core4`` induce on
     each other (a vortex on itself contributes zero).
 
-    Every ordered pair is evaluated: the vectorised all-pairs pass is faster here than visiting
-    each pair once with Newton's third law, whose scattered reactions do not vectorise.
+    Every ordered pair is evaluated. Visiting each pair once with Newton's third law halves the
+    kernel evaluations but needs a reduction of every source's reactions, which costs as much:
+    a symmetric pass written like this one runs at 0.98–1.04× its speed
+    (``benchmarks/symmetric_pass.py``).
     """
     x = _f64(x)
     return induced_velocity(x, _f64(z), x, _f64(z), g, np.full(x.shape[0], float(core4)))
