@@ -12,7 +12,11 @@ the same distance from the camber line, on the side it came from.
 
 Mirroring keeps the circulation (Kelvin's theorem is untouched) and, for a flat plate, the vortex's
 normal velocity on the plate — which is all that the Fourier coefficients see of it — so the
-loads do not jump. Body coordinates (SPEC §2): x_rel along the chord from the pivot (downstream
+loads do not jump.
+
+:func:`keep_sides` runs once per step over the whole wake, so it is compiled (one pass, no
+temporaries). ``PlatePose.offset`` and ``PlatePose.to_inertial`` are the same arithmetic in numpy,
+the reference that the tests hold the compiled pass to, bit for bit. Body coordinates (SPEC §2): x_rel along the chord from the pivot (downstream
 positive), n along the normal (up positive at α = 0); inertial X = x_p + x_rel cos α + n sin α,
 Z = h − x_rel sin α + n cos α.
 """
@@ -22,6 +26,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numba as nb
 import numpy as np
 
 __all__ = ["PlatePose", "keep_sides"]
@@ -67,12 +72,56 @@ def keep_sides(x0, z0, before: PlatePose, x1, z1, after: PlatePose):
     with the camber-line distance of opposite signs. Returns (x, z, n_crossed); the input arrays are not
     modified (new arrays are returned when anything moved).
     """
-    over0, _, d0 = before.offset(x0, z0)
-    over1, xr1, d1 = after.offset(x1, z1)
-    crossed = over0 & over1 & ((d0 > 0.0) != (d1 > 0.0))
-    n = int(np.count_nonzero(crossed))
+    x, z = np.array(x1, dtype=np.float64), np.array(z1, dtype=np.float64)
+    n = _mirror_crossed(np.ascontiguousarray(x0, dtype=np.float64), np.ascontiguousarray(z0, dtype=np.float64),
+                        *_pose_args(before), x, z, *_pose_args(after))
     if n == 0:
         return x1, z1, 0
-    x, z = x1.copy(), z1.copy()
-    x[crossed], z[crossed] = after.to_inertial(xr1[crossed], -d1[crossed])
     return x, z, n
+
+
+def _pose_args(p: PlatePose):
+    return (np.ascontiguousarray(p.x_rel, dtype=np.float64), np.ascontiguousarray(p.eta, dtype=np.float64),
+            math.cos(p.alpha), math.sin(p.alpha), float(p.x_pivot), float(p.h))
+
+
+@nb.njit(cache=True)
+def _camber_at(xr, x_rel, eta):
+    """np.interp(xr, x_rel, eta) for x_rel[0] < xr < x_rel[-1], with numpy's arithmetic."""
+    lo, hi = 0, x_rel.shape[0] - 1
+    while hi - lo > 1:  # x_rel[lo] <= xr < x_rel[hi]
+        mid = (lo + hi) // 2
+        if x_rel[mid] <= xr:
+            lo = mid
+        else:
+            hi = mid
+    slope = (eta[lo + 1] - eta[lo]) / (x_rel[lo + 1] - x_rel[lo])
+    return slope * (xr - x_rel[lo]) + eta[lo]
+
+
+@nb.njit(cache=True)
+def _mirror_crossed(x0, z0, b_xrel, b_eta, b_ca, b_sa, b_xp, b_h, x, z, a_xrel, a_eta, a_ca, a_sa, a_xp, a_h):
+    """Mirror, in place in (x, z), every vortex that crossed; returns how many did. The arithmetic is
+    ``PlatePose.offset`` / ``to_inertial`` term by term (no fused multiply-adds)."""
+    n_crossed = 0
+    b_le, b_te = b_xrel[0], b_xrel[b_xrel.shape[0] - 1]
+    a_le, a_te = a_xrel[0], a_xrel[a_xrel.shape[0] - 1]
+    for i in range(x.shape[0]):
+        dx0, dz0 = x0[i] - b_xp, z0[i] - b_h
+        xr0 = dx0 * b_ca - dz0 * b_sa
+        if not (xr0 > b_le and xr0 < b_te):  # not over the aerofoil before
+            continue
+        dx1, dz1 = x[i] - a_xp, z[i] - a_h
+        xr1 = dx1 * a_ca - dz1 * a_sa
+        if not (xr1 > a_le and xr1 < a_te):  # not over it now
+            continue
+        d0 = dx0 * b_sa + dz0 * b_ca - _camber_at(xr0, b_xrel, b_eta)
+        e1 = _camber_at(xr1, a_xrel, a_eta)
+        d1 = dx1 * a_sa + dz1 * a_ca - e1
+        if (d0 > 0.0) == (d1 > 0.0):
+            continue
+        nm = e1 + (-d1)
+        x[i] = a_xp + xr1 * a_ca + nm * a_sa
+        z[i] = a_h - xr1 * a_sa + nm * a_ca
+        n_crossed += 1
+    return n_crossed

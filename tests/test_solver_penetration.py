@@ -56,6 +56,35 @@ def test_the_camber_line_is_the_wall():
     assert z[0] > 0 and keep_sides(xs, np.array([e + 0.01]), p, xs, np.array([e + 0.005]), p)[2] == 0
 
 
+
+def _numpy_keep_sides(x0, z0, before, x1, z1, after):
+    """The rule in numpy, from PlatePose.offset and to_inertial."""
+    over0, _, d0 = before.offset(x0, z0)
+    over1, xr1, d1 = after.offset(x1, z1)
+    crossed = over0 & over1 & ((d0 > 0.0) != (d1 > 0.0))
+    x, z = x1.copy(), z1.copy()
+    x[crossed], z[crossed] = after.to_inertial(xr1[crossed], -d1[crossed])
+    return x, z, int(np.count_nonzero(crossed))
+
+
+def test_the_compiled_pass_is_the_numpy_rule_bit_for_bit():
+    rng = np.random.default_rng(5)
+    crossings = 0
+    for _ in range(40):
+        x_rel = np.sort(rng.random(31)) - 1 / 3
+        x_rel[0], x_rel[-1] = -1 / 3, 2 / 3
+        eta = 0.05 * rng.standard_normal(31)
+        before = PlatePose(x_rel, eta, rng.normal(0, 0.3), rng.normal(), rng.normal())
+        after = PlatePose(x_rel, 1.01 * eta, rng.normal(0, 0.3), rng.normal(), rng.normal())
+        x0 = before.x_pivot - 0.4 + 1.2 * rng.random(300)
+        z0 = before.h + 0.3 * rng.standard_normal(300)
+        x1 = after.x_pivot - 0.4 + 1.2 * rng.random(300)
+        z1 = after.h + 0.3 * rng.standard_normal(300)
+        got, want = keep_sides(x0, z0, before, x1, z1, after), _numpy_keep_sides(x0, z0, before, x1, z1, after)
+        assert got[2] == want[2] and np.array_equal(got[0], want[0]) and np.array_equal(got[1], want[1])
+        crossings += want[2]
+    assert crossings > 1000  # the draws exercise the mirroring, not only the early exits
+
 def heavy_shedding(scheme=None, n_steps=900):
     kin = anderson(0.75, math.radians(15), math.radians(90), 0.2, reading="pitch_amplitude")
     m = kin.motion()
