@@ -96,7 +96,7 @@ def main():
                 rows.append(row)
                 print(json.dumps(row), flush=True)
                 if kdt == args.k_dt[len(args.k_dt) // 2]:
-                    traces.append((label, master, hist, row.get("diverged_at_step")))
+                    traces.append((label, master, hist, row.get("diverged_at_step"), row.get("diverged_at_t")))
     if args.out:
         args.out.parent.mkdir(parents=True, exist_ok=True)
         args.out.write_text(json.dumps(rows, indent=1))
@@ -109,11 +109,11 @@ def main():
         labels = list(dict.fromkeys(t[0] for t in traces))
         fig, axes = plt.subplots(1, len(labels), figsize=(5 * len(labels), 3.8), squeeze=False)
         for ax, label in zip(axes[0], labels, strict=True):
-            for _, master, hist, blew_up in [t for t in traces if t[0] == label]:
+            for _, master, hist, blew_up, t_refused in [t for t in traces if t[0] == label]:
                 t = hist.with_initial("t")
                 size = np.sqrt((hist.with_initial("h") / 0.5) ** 2 + hist.with_initial("alpha") ** 2
                                + hist.with_initial("beta") ** 2)
-                text = master if blew_up is None else f"{master}: refused at step {blew_up} (t = {t[-1]:.2f})"
+                text = master if blew_up is None else f"{master}: refused at step {blew_up} (t = {t_refused:.2f})"
                 ax.semilogy(t, np.maximum(size, 1e-8), lw=0.8, marker="." if blew_up else None, ms=3, label=text)
             ax.set_title(label, fontsize=9)
             ax.set_xlabel("t [c/U]")

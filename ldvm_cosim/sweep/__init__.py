@@ -10,15 +10,19 @@ cluster), and a tidy results table.
     table.where(status="ok", **{"solver.hinge": 0.7})["eta"]
 
 The file format is in :mod:`ldvm_cosim.sweep.spec`, the columns in :mod:`ldvm_cosim.sweep.evaluate`.
-Command line: ``ldvm-cosim sweep SWEEP.toml [--workers N] [--scheduler ADDR] [--out results.csv]``.
+Command line: ``ldvm-cosim sweep SWEEP.toml [--workers N] [--scheduler ADDR] [--out results.csv]``;
+``--recheck N`` runs N finished points again and compares them bit for bit (:func:`recheck`).
 """
 
 from .evaluate import SPIKE_LIMIT, build_case, evaluate_point
 from .results import ResultsTable, ResultsWriter, default_results_path, parquet_available, read_results
+from .recheck import RecheckReport, recheck
 from .runner import SweepReport, run_sweep
 from .spec import SweepPoint, SweepSpec, case_key, load_sweep, parse_sweep
 
 __all__ = [
+    "recheck",
+    "RecheckReport",
     "SweepSpec",
     "SweepPoint",
     "SweepReport",
