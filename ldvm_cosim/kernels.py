@@ -74,7 +74,7 @@ def _float_of(typingctx, i):
 
 # The attribute that lets LLVM's vectoriser use the machine's widest vectors in one function. Left
 # to itself it stops at 256 bits on CPUs that have AVX-512 (a tuning choice against the clock drop
-# of the first AVX-512 CPUs); this kernel is pure arithmetic and runs 1.4–1.9× faster on one core
+# of the first AVX-512 CPUs); this kernel is pure arithmetic and runs 1.4–1.6× faster on one core
 # with 512-bit vectors (benchmarks/RESULTS.md). The vector width does not change a single bit of
 # the result: no sum is regrouped, each lane does what the scalar code does.
 WIDE_VECTORS_ATTRIBUTE = '"prefer-vector-width"="512"'
