@@ -15,7 +15,7 @@ documented in ``interface/VARIABLES.md``.
 from pythonfmu.default_experiment import DefaultExperiment
 
 from ldvm_cosim.fmu.adapter import AeroAdapter
-from ldvm_cosim.fmu.fmi2_shell import AdapterSlave
+from ldvm_cosim.fmu.fmi2_shell import AdapterSlave, hold_namespace  # noqa: F401 (for ldvm_cosim_aero_slave)
 from ldvm_cosim.fmu.variables import VARIABLES
 
 # Import the solver (numpy, scipy, numba) and the recorder (mcap, protobuf) now, while the FMU's
@@ -30,13 +30,6 @@ try:
     import ldvm_cosim.recording.writer  # noqa: F401
 except BaseException:
     pass
-
-_NAMESPACES = []
-
-
-def hold_namespace(namespace):
-    """Take one reference to the entry module's namespace per execution (see ldvm_cosim_aero_slave)."""
-    _NAMESPACES.append(namespace)
 
 
 class LdvmAero(AdapterSlave):

@@ -13,7 +13,7 @@ name to name. Build with ``ldvm-cosim fmu build --model section``; the variables
 
 from pythonfmu.default_experiment import DefaultExperiment
 
-from ldvm_cosim.fmu.fmi2_shell import AdapterSlave
+from ldvm_cosim.fmu.fmi2_shell import AdapterSlave, hold_namespace  # noqa: F401 (for ldvm_cosim_section_slave)
 from ldvm_cosim.fmu.section_adapter import STATE_MAGIC, SectionAdapter
 from ldvm_cosim.fmu.section_variables import VARIABLES
 
@@ -23,13 +23,6 @@ try:
     import ldvm_cosim.structure.section  # noqa: F401
 except BaseException:
     pass
-
-_NAMESPACES = []
-
-
-def hold_namespace(namespace):
-    """Take one reference to the entry module's namespace per execution (see ldvm_cosim_section_slave)."""
-    _NAMESPACES.append(namespace)
 
 
 class LdvmSection(AdapterSlave):

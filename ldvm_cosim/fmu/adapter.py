@@ -27,11 +27,10 @@ from __future__ import annotations
 
 import operator
 
-from .. import __version__
 from ..state import BodyState
-from .adapter_base import (DISCARD, ERROR, INITIALISATION, OK, STEPPING, TERMINATED, WARNING,
-                           AdapterBase)
-from .fmustate import FmuState, InvalidState
+from .adapter_base import DISCARD, ERROR, OK, STEPPING, TERMINATED, WARNING, AdapterBase
+from .adapter_base import describe as _describe
+from .fmustate import FmuState
 from .parameters import recording_options, solver_config
 from .variables import VARIABLES
 
@@ -48,10 +47,6 @@ _LAST_ERROR = _NAME_OF.index("last_error")
 assert _NAME_OF[:6] == ("alpha", "alpha_dot", "h", "h_dot", "beta", "beta_dot")
 
 
-def _time_tolerance(t: float) -> float:
-    return 1e-9 * max(1.0, abs(t))
-
-
 class AeroAdapter(AdapterBase):
     """One FMU instance's state and behaviour (see the module docstring).
 
@@ -63,28 +58,16 @@ class AeroAdapter(AdapterBase):
 
     def __init__(self, emit=None):
         super().__init__(emit)
-        self.start_time = 0.0
-        self.time = 0.0
         self.solver = None
         self.recorder = None
-        self.config_error: str | None = None
         self.broken: str | None = None
         self._stepper = None
-
-    def parameters(self) -> dict:
-        return {v.name: self.values[i] for i, v in enumerate(VARIABLES) if v.causality == "parameter"}
 
     def body_state(self) -> BodyState:
         v = self.values
         return BodyState(v[0], v[1], v[2], v[3], v[4], v[5])
 
     # ------------------------------------------------------------------ life cycle
-    def setup_experiment(self, start_time: float) -> None:
-        self.start_time = self.time = float(start_time)
-
-    def enter_initialisation(self) -> None:
-        self.phase = INITIALISATION
-
     def exit_initialisation(self) -> bool:
         """Create the solver (and the recorder); False, with the reason logged, if that fails."""
         self.phase = STEPPING
@@ -146,9 +129,7 @@ class AeroAdapter(AdapterBase):
         step = self._stepper
         if step is None or self.broken is not None:
             return self._refuse(current_time, step_size)
-        if abs(current_time - self.time) > _time_tolerance(self.time):
-            self._fail(DISCARD, f"doStep(t={current_time!r}, h={step_size!r}) refused: the instance is at "
-                                f"t={self.time!r}; call doStep from there, or restore an FMU state first")
+        if self._refuse_misplaced(current_time, step_size):
             return False
         values = self.values
         solver = self.solver
@@ -163,17 +144,8 @@ class AeroAdapter(AdapterBase):
         self.time = current_time + step_size
         return True
 
-    def _refuse(self, current_time, step_size) -> bool:
-        if self.broken is not None:
-            why = self.broken
-        elif self.phase == TERMINATED:
-            why = "the instance is terminated"
-        elif self.config_error is not None:
-            why = self.config_error
-        else:
-            why = "the instance is not initialised (call exitInitializationMode first)"
-        self._fail(DISCARD, f"doStep(t={current_time!r}, h={step_size!r}) refused: {why}")
-        return False
+    def _refusal(self) -> str:
+        return self.broken if self.broken is not None else super()._refusal()
 
     def _step_failed(self, exc, current_time, step_size, count_before) -> bool:
         state = self.body_state()
@@ -209,18 +181,14 @@ class AeroAdapter(AdapterBase):
     def set_state(self, state) -> bool:
         """Restore ``state`` (from :meth:`get_state`, possibly of another instance). On failure the
         instance is left as it was, and False is returned with the reason logged."""
-        if isinstance(state, InvalidState):
-            self._fail(ERROR, f"setFMUstate: {state.reason}")
-            return False
-        if not isinstance(state, FmuState):
-            self._fail(ERROR, f"setFMUstate: not an ldvm-cosim FMU state ({type(state).__name__})")
+        state = self._checked_state(state)
+        if state is None:
             return False
         keep = {n: self.values[_NAME_OF.index(n)] for n in ("record_path", "snapshot_every")}
         try:
             solver = self.solver
             if state.solver_blob is not None:
-                params = {v.name: state.values[i] for i, v in enumerate(VARIABLES) if v.causality == "parameter"}
-                config = solver_config(params)
+                config = solver_config(self.parameters(state.values))
                 if solver is None or solver.config != config:
                     from ..solver import AeroSolver
 
@@ -248,12 +216,3 @@ class AeroAdapter(AdapterBase):
         self.config_error = state.config_error
         self.broken = state.broken
         return True
-
-    @staticmethod
-    def package_version() -> str:
-        return __version__
-
-
-def _describe(exc: BaseException) -> str:
-    text = str(exc)
-    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__

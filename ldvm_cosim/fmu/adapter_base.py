@@ -14,13 +14,21 @@ enforces the FMI rules for setting them:
 
 Nothing here raises: failures go to ``emit(status, message)`` (0 ok, 1 warning, 2 discard,
 3 error) and to the ``last_error`` output.
+
+The base also holds the life-cycle pieces both FMUs share: the experiment's start time, the time
+the instance is at, why a configuration failed (``config_error``), the refusal of a ``doStep`` that
+cannot run or does not start where the instance is, and the check of a state handed to
+``set_state``.
 """
 
 from __future__ import annotations
 
 import math
 
-__all__ = ["AdapterBase", "OK", "WARNING", "DISCARD", "ERROR",
+from .. import __version__
+from .fmustate import FmuState, InvalidState
+
+__all__ = ["AdapterBase", "describe", "OK", "WARNING", "DISCARD", "ERROR",
            "INSTANTIATED", "INITIALISATION", "STEPPING", "TERMINATED"]
 
 OK, WARNING, DISCARD, ERROR = 0, 1, 2, 3
@@ -30,14 +38,27 @@ _CONVERT = {"Real": float, "Integer": int, "Boolean": bool, "String": str}
 _NEUTRAL = {"Real": math.nan, "Integer": 0, "Boolean": False, "String": ""}
 
 
+def describe(exc: BaseException) -> str:
+    """``Type: message`` of an exception, for the log (the type alone when it has no message)."""
+    text = str(exc)
+    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
+
+
+def _time_tolerance(t: float) -> float:
+    return 1e-9 * max(1.0, abs(t))
+
+
 class AdapterBase:
     """Values, typed access and reporting of one FMU instance (see the module docstring).
 
-    Subclasses set ``variables`` and may override two hooks: :meth:`_before_get` (called before
-    values are read) and :meth:`_parameter_changed` (after a parameter was set).
+    Subclasses set ``variables`` (and ``state_kind``, what their FMU states are called in the log)
+    and may override three hooks: :meth:`_before_get` (called before values are read),
+    :meth:`_parameter_changed` (after a parameter was set) and :meth:`_refusal` (why a ``doStep``
+    cannot run).
     """
 
     variables: tuple = ()
+    state_kind = "ldvm-cosim FMU state"
 
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)
@@ -51,7 +72,56 @@ class AdapterBase:
     def __init__(self, emit=None):
         self.values = [v.start for v in self.variables]
         self.phase = INSTANTIATED
+        self.start_time = 0.0
+        self.time = 0.0
+        self.config_error: str | None = None
         self._emit = emit if emit is not None else (lambda status, message: None)
+
+    def parameters(self, values=None) -> dict:
+        """``{name: value}`` of the parameters, from ``values`` (default: the current values)."""
+        values = self.values if values is None else values
+        return {self._names[i]: values[i] for i in sorted(self._parameters)}
+
+    @staticmethod
+    def package_version() -> str:
+        return __version__
+
+    # ------------------------------------------------------------------ life cycle
+    def setup_experiment(self, start_time: float) -> None:
+        self.start_time = self.time = float(start_time)
+
+    def enter_initialisation(self) -> None:
+        self.phase = INITIALISATION
+
+    def _refusal(self) -> str:
+        """Why a ``doStep`` cannot run now."""
+        if self.phase == TERMINATED:
+            return "the instance is terminated"
+        if self.config_error is not None:
+            return self.config_error
+        return "the instance is not initialised (call exitInitializationMode first)"
+
+    def _refuse(self, current_time, step_size) -> bool:
+        self._fail(DISCARD, f"doStep(t={current_time!r}, h={step_size!r}) refused: {self._refusal()}")
+        return False
+
+    def _refuse_misplaced(self, current_time, step_size) -> bool:
+        """True, with the refusal logged, if a ``doStep`` does not start where the instance is."""
+        if abs(current_time - self.time) <= _time_tolerance(self.time):
+            return False
+        self._fail(DISCARD, f"doStep(t={current_time!r}, h={step_size!r}) refused: the instance is at "
+                            f"t={self.time!r}; call doStep from there, or restore an FMU state first")
+        return True
+
+    def _checked_state(self, state) -> FmuState | None:
+        """``state`` if it is one of this package's FMU states, else None with the reason logged."""
+        if isinstance(state, InvalidState):
+            self._fail(ERROR, f"setFMUstate: {state.reason}")
+            return None
+        if not isinstance(state, FmuState):
+            self._fail(ERROR, f"setFMUstate: not an {self.state_kind} ({type(state).__name__})")
+            return None
+        return state
 
     # ------------------------------------------------------------------ reporting
     def _fail(self, status: int, message: str) -> None:

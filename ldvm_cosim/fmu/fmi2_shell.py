@@ -28,11 +28,23 @@ from pythonfmu.enums import Fmi2Status
 from pythonfmu.logmsg import LogMsg
 
 import ldvm_cosim
-
 from . import fmustate
 from .slave_support import discard, guard, make_emit, neutral, tidy_sys_path
 
-__all__ = ["AdapterSlave"]
+__all__ = ["AdapterSlave", "hold_namespace"]
+
+_NAMESPACES = []
+
+
+def hold_namespace(namespace) -> None:
+    """Take one reference to an FMU entry module's namespace, once per execution of it.
+
+    pythonfmu 0.7.0 executes the entry module (``interface/<model>_slave.py``) again for every
+    fmi2Instantiate and releases one reference to its namespace that it never took; without this
+    the namespace is freed after a few instances and instantiation fails (interface/README.md).
+    Every entry module calls ``hold_namespace(globals())``."""
+    _NAMESPACES.append(namespace)
+
 
 _TYPES = {"Real": Real, "Integer": Integer, "Boolean": Boolean, "String": String}
 _STATUS = {0: Fmi2Status.ok, 1: Fmi2Status.warning, 2: Fmi2Status.discard, 3: Fmi2Status.error}

@@ -27,9 +27,9 @@ Life cycle (FMI 2.0 co-simulation):
 
 from __future__ import annotations
 
-from .. import __version__
 from .adapter_base import DISCARD, ERROR, INITIALISATION, INSTANTIATED, STEPPING, TERMINATED, AdapterBase
-from .fmustate import FmuState, InvalidState
+from .adapter_base import describe as _describe
+from .fmustate import FmuState
 from .section_parameters import hold_loads, typical_section
 from .section_variables import MOTION_NAMES, VARIABLES, vr_of
 
@@ -43,15 +43,6 @@ _LIFT, _MOMENT, _HINGE = vr_of("lift"), vr_of("moment"), vr_of("hinge_moment")
 _ENERGY, _STEPS, _LAST_ERROR = vr_of("energy"), vr_of("section_steps"), vr_of("last_error")
 
 
-def _time_tolerance(t: float) -> float:
-    return 1e-9 * max(1.0, abs(t))
-
-
-def _describe(exc: BaseException) -> str:
-    text = str(exc)
-    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
-
-
 class SectionAdapter(AdapterBase):
     """One section FMU instance's values and behaviour (see the module docstring).
 
@@ -60,14 +51,12 @@ class SectionAdapter(AdapterBase):
     """
 
     variables = VARIABLES
+    state_kind = "ldvm-cosim section FMU state"
 
     def __init__(self, emit=None):
         super().__init__(emit)
-        self.start_time = 0.0
-        self.time = 0.0
         self.section = None
         self.hold = True
-        self.config_error: str | None = None
         self._built_from: dict | None = None     # the parameter values the section was built from
         self._preview_due = True
 
@@ -78,10 +67,6 @@ class SectionAdapter(AdapterBase):
 
     def _parameter_changed(self) -> None:
         self._preview_due = True
-
-    def parameters(self, values=None) -> dict:
-        values = self.values if values is None else values
-        return {v.name: values[i] for i, v in enumerate(VARIABLES) if v.causality == "parameter"}
 
     def _write_outputs(self, section) -> None:
         body = section.body_state()
@@ -100,12 +85,6 @@ class SectionAdapter(AdapterBase):
             v[_ENERGY] = 0.0
 
     # ------------------------------------------------------------------ life cycle
-    def setup_experiment(self, start_time: float) -> None:
-        self.start_time = self.time = float(start_time)
-
-    def enter_initialisation(self) -> None:
-        self.phase = INITIALISATION
-
     def exit_initialisation(self) -> bool:
         """Build the section; False, with the reason logged, if the parameters are bad."""
         self.phase = STEPPING
@@ -129,9 +108,7 @@ class SectionAdapter(AdapterBase):
         section = self.section
         if section is None or self.phase != STEPPING:
             return self._refuse(current_time, step_size)
-        if abs(current_time - self.time) > _time_tolerance(self.time):
-            self._fail(DISCARD, f"doStep(t={current_time!r}, h={step_size!r}) refused: the instance is at "
-                                f"t={self.time!r}; call doStep from there, or restore an FMU state first")
+        if self._refuse_misplaced(current_time, step_size):
             return False
         v = self.values
         q = [v[_LIFT], v[_MOMENT], v[_HINGE]][: section.ndof]
@@ -154,16 +131,6 @@ class SectionAdapter(AdapterBase):
         self.time = current_time + step_size
         return True
 
-    def _refuse(self, current_time, step_size) -> bool:
-        if self.phase == TERMINATED:
-            why = "the instance is terminated"
-        elif self.config_error is not None:
-            why = self.config_error
-        else:
-            why = "the instance is not initialised (call exitInitializationMode first)"
-        self._fail(DISCARD, f"doStep(t={current_time!r}, h={step_size!r}) refused: {why}")
-        return False
-
     def terminate(self) -> None:
         self.phase = TERMINATED
 
@@ -178,11 +145,8 @@ class SectionAdapter(AdapterBase):
     def set_state(self, state) -> bool:
         """Restore ``state`` (possibly made by an instance with other parameters: the section is then
         rebuilt from the state's). On failure the instance is unchanged and False is returned."""
-        if isinstance(state, InvalidState):
-            self._fail(ERROR, f"setFMUstate: {state.reason}")
-            return False
-        if not isinstance(state, FmuState):
-            self._fail(ERROR, f"setFMUstate: not an ldvm-cosim section FMU state ({type(state).__name__})")
+        state = self._checked_state(state)
+        if state is None:
             return False
         section, hold, built_from = self.section, self.hold, self._built_from
         try:
@@ -202,7 +166,3 @@ class SectionAdapter(AdapterBase):
         self.config_error = state.config_error
         self._preview_due = False
         return True
-
-    @staticmethod
-    def package_version() -> str:
-        return __version__
