@@ -27,14 +27,7 @@ method = "exact"
 """
 
 
-@pytest.fixture(autouse=True)
-def one_numba_thread():
-    import numba
-
-    n = numba.get_num_threads()
-    numba.set_num_threads(1)
-    yield
-    numba.set_num_threads(n)
+pytestmark = pytest.mark.usefixtures("one_numba_thread")  # tests/conftest.py
 
 
 def run(capsys, *argv):

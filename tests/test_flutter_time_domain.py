@@ -27,15 +27,7 @@ NACA685_2DOF = NACA685.without_flap()
 LCO = SectionParameters(mu=20.0, a=-0.3, x_alpha=0.05, r_alpha2=0.25, omega_h=1.0)
 
 
-@pytest.fixture(autouse=True)
-def one_numba_thread():
-    """The wake kernels run much faster on one thread when the 2-core machine is shared."""
-    import numba
-
-    n = numba.get_num_threads()
-    numba.set_num_threads(1)
-    yield
-    numba.set_num_threads(n)
+pytestmark = pytest.mark.usefixtures("one_numba_thread")  # tests/conftest.py
 
 
 def synthetic_history(t, h, alpha, beta=None, dt=None):
