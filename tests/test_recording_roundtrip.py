@@ -231,3 +231,25 @@ def test_committed_sample_recording_is_readable():
     assert rec.complete and rec.steps.n_rows > 100 and len(rec.snapshots) > 10
     assert rec.config.hinge == 0.75 and rec.config.lesp_crit == 0.11
     assert rec.steps["n_lev"].max() > 0
+
+
+def test_committed_sample_recording_is_what_the_current_solver_records(tmp_path):
+    """recordings/sample.mcap is remade by ``python -m ldvm_cosim.recording.sample``: its configuration,
+    metadata, every step and every wake snapshot must be what the installed code records now (a solver
+    change that alters a bit of the sample case fails here: remake the sample with that command)."""
+    from pathlib import Path
+
+    from ldvm_cosim.recording.sample import make_sample
+
+    committed = read_recording(Path(__file__).resolve().parents[1] / "recordings" / "sample.mcap")
+    fresh = read_recording(make_sample(tmp_path / "sample.mcap"))
+    assert committed.config == fresh.config
+    assert committed.metadata == fresh.metadata
+    assert sorted(committed.steps) == sorted(fresh.steps)
+    for name in fresh.steps:
+        np.testing.assert_array_equal(committed.steps[name], fresh.steps[name], err_msg=f"step column {name}")
+    assert len(committed.snapshots) == len(fresh.snapshots)
+    for a, b in zip(committed.snapshots, fresh.snapshots):
+        assert (a.step, a.t, a.hinge) == (b.step, b.t, b.hinge)
+        for f in ("x", "z", "gamma", "kind", "age", "birth", "camber_x", "camber_z", "flap_x", "flap_z"):
+            np.testing.assert_array_equal(getattr(a, f), getattr(b, f), err_msg=f"snapshot {a.step} {f}")
