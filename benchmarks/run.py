@@ -282,37 +282,57 @@ def fmu_overhead(tmp: Path):
     return {"steps": n, "direct_s": min(t_direct), "fmu_s": min(t_fmu), "overhead": min(t_fmu) / min(t_direct) - 1.0}
 
 
-def long_managed_run(n_steps: int, compare_steps: int = 3000):
-    """A heaving and pitching foil shedding LEVs, n_steps with wake management; and its Cl over the
-    first ``compare_steps`` against the unmanaged run.
+# The long-run cases: heaving and pitching foils that shed LEVs (Anderson kinematics, pitch-amplitude
+# reading, pivot c/3, dt = 0.015). "moderate" sheds on about a quarter of its steps, and its step-by-step Cl
+# is reproducible to 2e-4 under a 1e-12 rad change of the pitch angle, so a 0.5 % criterion measures the
+# management; "strong" sheds on 40 % of its steps and its Cl amplifies round-off to several per cent
+# within 3,000 steps, so no comparison of single runs below that floor is possible there.
+LONG_CASES = {
+    "moderate": dict(h0=0.75, theta0_deg=30.0, psi_deg=90.0, strouhal=0.30, lesp_crit=0.15),
+    "strong": dict(h0=0.75, theta0_deg=38.1, psi_deg=75.0, strouhal=0.355, lesp_crit=0.11),
+}
+LONG_WAKE = dict(remove_beyond=20.0, merge_beyond=6.0, merge_tolerance=1e-4)
+LONG_DT = 0.015
+
+
+def _long_case(name):
+    c = LONG_CASES[name]
+    kin = anderson(c["h0"], math.radians(c["theta0_deg"]), math.radians(c["psi_deg"]), c["strouhal"],
+                   reading="pitch_amplitude")
+    return kin, SolverConfig(pivot=1 / 3, lesp_crit=c["lesp_crit"], dt=LONG_DT)
+
+
+def long_managed_run(n_steps: int, case: str = "moderate", compare_steps: int = 3000):
+    """A heaving and pitching foil shedding LEVs (``LONG_CASES[case]``), n_steps with wake management;
+    and its Cl over the first ``compare_steps`` against the unmanaged run.
 
     The yardstick for the comparison: the unmanaged run again with the pitch angle perturbed by
-    1e-12 rad at every step. LEV shedding makes the step-by-step Cl sensitive to round-off (the
-    discrete LEV sheet is unstable at its own spacing), so the managed run cannot be compared
-    with a tolerance below that floor; the cycle means (CT, CP) are the quantities that can.
+    1e-12 rad at every step (the round-off floor: a comparison cannot resolve less), and the same
+    comparison with LEV shedding off (what the management does to a flow without LEVs).
     """
     from dataclasses import replace as dc_replace
 
     from ldvm_cosim import WakeManagement
     from ldvm_cosim.analysis import cycle_analysis
 
-    kin = anderson(0.75, math.radians(38.1), math.radians(75), 0.355, reading="pitch_amplitude")
+    kin, cfg = _long_case(case)
     motion = kin.motion()
     period = 2 * math.pi / kin.omega
-    wm = WakeManagement(remove_beyond=20.0, merge_beyond=6.0, merge_tolerance=1e-4)
-    cfg = SolverConfig(pivot=1 / 3, lesp_crit=0.11, dt=0.015)
+    wm = WakeManagement(**LONG_WAKE)
     counts = []
     t0 = time.perf_counter()
     h = simulate(cfg.replace(wake=wm), motion, n_steps=n_steps,
                  callback=lambda k, b, l: counts.append(l.n_tev + l.n_lev) if k % 100 == 0 else None)
     wall = time.perf_counter() - t0
-    ref = simulate(cfg, motion, n_steps=compare_steps)
-    out = {"steps": n_steps, "wall_s": wall, "max_free": int(max(counts)),
+    out = {"case": case, **LONG_CASES[case], "steps": n_steps, "wall_s": wall, "max_free": int(max(counts)),
            "max_free_second_half": int(max(counts[len(counts) // 2:])),
            "max_free_first_half": int(max(counts[:len(counts) // 2])),
-           "settings": "remove_beyond=20, merge_beyond=6, merge_tolerance=1e-4"}
-    if compare_steps < 2 * period / 0.015:
+           "lev_steps": int(np.sum(np.asarray(h["lev_shed"], dtype=bool))),
+           "settings": ", ".join(f"{k}={v:g}" for k, v in LONG_WAKE.items())}
+    if compare_steps < 2 * period / LONG_DT:
         return out
+    ref = simulate(cfg, motion, n_steps=compare_steps)
+
     def perturbed_motion(t):
         b = motion(t)
         return dc_replace(b, alpha=b.alpha + 1e-12)
@@ -326,16 +346,18 @@ def long_managed_run(n_steps: int, compare_steps: int = 3000):
         return float(np.sqrt(np.mean(d**2)) / np.sqrt(np.mean(cb**2))), d
 
     def means(hist):
-        n_cyc = int(compare_steps * 0.015 / period)
+        n_cyc = int(compare_steps * LONG_DT / period)
         sub = {k: np.asarray(hist[k][:compare_steps]) for k in hist.names()}
         c = cycle_analysis(sub, period, cycles=(2, n_cyc))
         return c.ct, c.cp
 
+    out["compare_steps"] = compare_steps
+    out["lev_steps_compared"] = int(np.sum(np.asarray(ref["lev_shed"], dtype=bool)))
     out["cl_rms_diff"], d = rms_diff(h)
     out["first_diff_step"] = int(np.argmax(np.abs(d) > 1e-9)) if np.any(np.abs(d) > 1e-9) else compare_steps
     out["cl_rms_diff_perturbed"], _ = rms_diff(perturbed)
     out["ct_cp"] = {"unmanaged": means(ref), "managed": means(h), "perturbed": means(perturbed)}
-    # the same comparison without LEV shedding (no round-off amplification): what the management does
+    # the same comparison without LEV shedding: what the management does to the TEV wake alone
     quiet = cfg.replace(lesp_crit=None)
     out["cl_rms_diff_no_lev"], _ = rms_diff(simulate(quiet.replace(wake=wm), motion, n_steps=compare_steps),
                                             simulate(quiet, motion, n_steps=compare_steps))
@@ -486,10 +508,12 @@ def main(argv=None):
     if "long" in only:
         print("long managed run ...", flush=True)
         n_long = 5000 if args.quick else 50000
-        results["long"] = long_managed_run(n_long)
-        results["long"]["peak_memory_mb"] = peak_memory_mb(
-            "import runpy; runpy.run_path('benchmarks/run.py', run_name='bench')['long_managed_run']"
-            f"({n_long}, compare_steps=10)")
+        results["long"] = {}
+        for case in LONG_CASES:
+            q = results["long"][case] = long_managed_run(n_long, case)
+            q["peak_memory_mb"] = peak_memory_mb(
+                "import runpy; runpy.run_path('benchmarks/run.py', run_name='bench')['long_managed_run']"
+                f"({n_long}, {case!r}, compare_steps=10)")
     store.write_text(json.dumps(results, indent=1, default=float))
     write(results, out)
     print(out.read_text())
@@ -621,25 +645,34 @@ def write(r, path: Path):
                           f"{b['fmm_s'] / a['fmm_s']:.1f}× and the solver step {b['step_s'] / a['step_s']:.1f}× "
                           f"(target ≤ 15×); direct summation grows {b['direct_s'] / a['direct_s']:.0f}×.", ""]
     if "long" in r:
-        lg = r["long"]
-        lines += ["## Long run with wake management", "", *stamp("long"),
-                  f"h0/c = 0.75, θ0 = 38.1°, ψ = 75°, St = 0.355, pivot c/3, LESP_crit 0.11, dt 0.015, {lg['settings']}.", "",
-                  f"- {lg['steps']} steps in **{lg['wall_s']:.0f} s** (target ≤ 180 s); free vortices at most {lg['max_free']} "
-                  f"(first half {lg['max_free_first_half']}, second half {lg['max_free_second_half']}); "
-                  f"peak memory {lg['peak_memory_mb']:.0f} MB (target ≤ 1024 MB)",
-                  f"- Cl over the first 3,000 steps against the unmanaged run: RMS difference **{100 * lg['cl_rms_diff']:.2f} %** "
-                  f"of the RMS of Cl (target ≤ 0.5 %); the runs are identical up to step {lg['first_diff_step']}.",
-                  f"- The floor of that comparison: the unmanaged run with the pitch angle perturbed by 1e-12 rad differs "
-                  f"from the unperturbed one by **{100 * lg['cl_rms_diff_perturbed']:.2f} %** RMS over the same steps. With LEV "
-                  "shedding the step-by-step Cl amplifies round-off (the discrete LEV sheet is unstable at its own spacing; in the "
-                  "reference case a difference grows by e every 4–5 steps), so no change to the far wake can stay below that floor.",
-                  f"- Without LEV shedding (same motion and management, 3,000 steps) the managed Cl differs from the "
-                  f"unmanaged one by **{100 * lg['cl_rms_diff_no_lev']:.3f} %** RMS: the management itself is within the target.",
-                  "- Cycle means over cycles 2 to the last complete one within the 3,000 steps (far less sensitive "
-                  "to round-off than the step-by-step Cl; compare the round-off spread of the reference case):", "",
-                  "| run | CT | CP |", "|---|---|---|"]
-        for k, (ct, cp) in lg["ct_cp"].items():
-            lines.append(f"| {k} | {ct:.4f} | {cp:.4f} |")
+        lines += ["## Long runs with wake management", "", *stamp("long"),
+                  f"Heaving and pitching foils shedding LEVs (Anderson kinematics, θ0 the pitch amplitude, pivot c/3, "
+                  f"dt {LONG_DT}), {next(iter(r['long'].values()))['settings']}. The targets: 50,000 steps in ≤ 3 min, "
+                  "free vortices bounded, peak memory ≤ 1 GiB, Cl over the first 3,000 steps within 0.5 % (RMS, "
+                  "relative to the RMS of Cl) of the unmanaged run. The floor of that comparison is the unmanaged run "
+                  "with the pitch angle changed by 1e-12 rad: two runs cannot be compared more finely than their "
+                  "round-off spreads.", "",
+                  "| case | h0/c, θ0, ψ, St, LESP_crit | steps shedding LEVs | 50,000 steps | free vortices at most (1st / 2nd half) "
+                  "| peak memory | Cl vs unmanaged, 3,000 steps | round-off floor | without LEVs |",
+                  "|---|---|---|---|---|---|---|---|---|"]
+        for name, lg in r["long"].items():
+            ok = lg["cl_rms_diff"] <= 0.005
+            lines.append(
+                f"| {name} | {lg['h0']:g}, {lg['theta0_deg']:g}°, {lg['psi_deg']:g}°, {lg['strouhal']:g}, {lg['lesp_crit']:g} "
+                f"| {lg['lev_steps_compared']} of {lg['compare_steps']} ({lg['lev_steps']} of {lg['steps']}) "
+                f"| **{lg['wall_s']:.0f} s** | {lg['max_free']} ({lg['max_free_first_half']} / {lg['max_free_second_half']}) "
+                f"| {lg['peak_memory_mb']:.0f} MB | **{100 * lg['cl_rms_diff']:.2f} %** ({'meets' if ok else 'misses'} 0.5 %) "
+                f"| {100 * lg['cl_rms_diff_perturbed']:.2f} % | {100 * lg['cl_rms_diff_no_lev']:.3f} % |")
+        lines += ["", "- The managed and unmanaged runs are identical up to step "
+                  + ", ".join(f"{lg['first_diff_step']} ({name})" for name, lg in r["long"].items())
+                  + ": the management acts from there on.",
+                  "- Where the round-off floor exceeds the target (the strong case: a 1e-12 rad change of the pitch "
+                  "angle grows to several per cent of Cl within 3,000 steps), no change to the far wake can stay "
+                  "below it; there the cycle means are the quantities to compare:", "",
+                  "| case | run | CT | CP |", "|---|---|---|---|"]
+        for name, lg in r["long"].items():
+            for k, (ct, cp) in lg["ct_cp"].items():
+                lines.append(f"| {name} | {k} | {ct:.4f} | {cp:.4f} |")
         lines.append("")
     path.write_text("\n".join(lines))
 

@@ -166,3 +166,32 @@ def test_kernel_asks_for_the_widest_vectors():
     assert kernels.WIDE_VECTORS_ATTRIBUTE in ir
     assert ("zmm" in asm) == _host_has_avx512f()
 
+
+
+def test_far_wake_management_leaves_the_loads_of_an_lev_shedding_foil_within_half_a_percent():
+    """Issue 3's criterion on the benchmark's moderate long-run case (benchmarks/run.py, LONG_CASES):
+    over 3,000 steps the managed run's Cl is within 0.5 % RMS (relative to the RMS of Cl) of the
+    unmanaged run. The case sheds LEVs on about a quarter of its steps, and its Cl is reproducible
+    under round-off (a 1e-12 rad change of the pitch angle moves it by far less than the criterion),
+    so the comparison measures the management and not round-off."""
+    from dataclasses import replace
+
+    from ldvm_cosim.simulate import simulate
+
+    motion = anderson(0.75, math.radians(30.0), math.radians(90.0), 0.30, reading="pitch_amplitude").motion()
+    cfg = SolverConfig(pivot=1 / 3, lesp_crit=0.15, dt=0.015)
+    n = 3000
+    exact = simulate(cfg, motion, n_steps=n)
+    managed = simulate(cfg.replace(wake=WakeManagement(remove_beyond=20.0, merge_beyond=6.0, merge_tolerance=1e-4)),
+                       motion, n_steps=n)
+    perturbed = simulate(cfg, lambda t: replace(motion(t), alpha=motion(t).alpha + 1e-12), n_steps=n)
+    cl = np.asarray(exact["cl"])
+
+    def rel_rms(h):
+        return float(np.sqrt(np.mean((np.asarray(h["cl"]) - cl) ** 2) / np.mean(cl**2)))
+
+    assert np.mean(np.asarray(exact["lev_shed"], dtype=float)) > 0.2  # an LEV-shedding case
+    n_free = lambda h: h["n_tev"][-1] + h["n_lev"][-1]  # noqa: E731
+    assert n_free(managed) < 0.5 * n_free(exact)  # the management did act
+    assert rel_rms(perturbed) < 1e-3  # the round-off floor is well below the criterion
+    assert 0.0 < rel_rms(managed) <= 5e-3
