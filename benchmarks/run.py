@@ -217,6 +217,36 @@ def reference_case(record: bool, snapshot_every: int = 10, wake=None):
         return time.perf_counter() - t0, h
 
 
+def reference_kernel_share(wake=None, repeat: int = 3):
+    """Where the reference case's time goes: its whole wall time, and the part spent in the calls to
+    the compiled induction kernel (each call timed; the best of ``repeat`` runs, after a warm-up)."""
+    import ldvm_cosim.solver as solver_module
+
+    shipped = solver_module.induced_velocity
+    spent = [0.0, 0]
+
+    def timed(*args):
+        t0 = time.perf_counter()
+        out = shipped(*args)
+        spent[0] += time.perf_counter() - t0
+        spent[1] += 1
+        return out
+
+    solver_module.induced_velocity = timed
+    try:
+        reference_case(False, wake=wake)
+        best = None
+        for _ in range(repeat):
+            spent[:] = [0.0, 0]
+            total, h = reference_case(False, wake=wake)
+            if best is None or total < best["total_s"]:
+                best = {"total_s": total, "kernel_s": spent[0], "calls": spent[1], "steps": len(h)}
+    finally:
+        solver_module.induced_velocity = shipped
+    best["rest_us_per_step"] = 1e6 * (best["total_s"] - best["kernel_s"]) / best["steps"]
+    return best
+
+
 def reference_round_off_spread(members: int = 8, wake=None):
     """Cycle means of the reference case with the pitch angle perturbed by k·1e-12 rad, k = 0…members−1:
     the spread that round-off alone gives these LEV-shedding runs (the yardstick for any change)."""
@@ -489,6 +519,8 @@ def main(argv=None):
                                 "managed_wall_s": t_man,
                                 "managed_n_free_end": int(h_man["n_tev"][-1] + h_man["n_lev"][-1]),
                                 "managed_means": _reference_means(h_man), "exact_means": _reference_means(h)}
+        results["reference"]["share"] = {"exact": reference_kernel_share(),
+                                         "managed": reference_kernel_share(REFERENCE_WAKE)}
         members = 3 if args.quick else 8
         results["reference"]["spread"] = {"members": members, "exact": reference_round_off_spread(members),
                                           "managed": reference_round_off_spread(members, REFERENCE_WAKE)}
@@ -593,6 +625,16 @@ def write(r, path: Path):
                   "over cycles 2–4, exact → managed: "
                   + ", ".join(f"{q.upper() if q != 'eta' else 'η'} {ref['exact_means'][q]:.4f} → {ref['managed_means'][q]:.4f}"
                               for q in ("ct", "cp", "eta")) + "."]
+        sh = ref.get("share")
+        if sh:
+            e, m_ = sh["exact"], sh["managed"]
+            lines += [f"- where the time goes (each call of the compiled kernel timed, the best of 3 runs): exact "
+                      f"{e['kernel_s']:.2f} s of {e['total_s']:.2f} s in the kernel, managed {m_['kernel_s']:.2f} s of "
+                      f"{m_['total_s']:.2f} s ({m_['calls'] / m_['steps']:.1f} calls a step). The rest is the step's Python "
+                      f"(geometry, projections, the 1×1 and 2×2 solves, loads, wake bookkeeping): "
+                      f"{e['rest_us_per_step']:.0f} µs a step (exact), {m_['rest_us_per_step']:.0f} µs (managed). Even with "
+                      "management, 0.5 s would need almost all of the step compiled: the kernel calls alone take "
+                      f"{m_['kernel_s']:.2f} s."]
         sp = ref.get("spread")
         if sp:
             def ms(d, q):

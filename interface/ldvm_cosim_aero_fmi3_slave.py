@@ -17,9 +17,8 @@ from pythonfmu3.logmsg import LogMsg
 from pythonfmu3.unit import Unit
 
 import ldvm_cosim
-from ldvm_cosim.fmu import fmustate
 from ldvm_cosim.fmu.adapter import AeroAdapter
-from ldvm_cosim.fmu.slave_support import discard, guard, make_emit, neutral, tidy_sys_path
+from ldvm_cosim.fmu.slave_support import AdapterForwarding, guard, make_emit, neutral, tidy_sys_path
 from ldvm_cosim.fmu.variables import UNITS, VARIABLES
 
 try:  # see ldvm_cosim_aero_impl: import now, report a failure at exitInitializationMode
@@ -41,8 +40,12 @@ def _log_message(status, category, text):
     return LogMsg(status, category, text, False)
 
 
-class LdvmAero3(Fmi3Slave):
-    """The LDVM aerofoil as an FMI 3.0 co-simulation slave (see the module docstring)."""
+class LdvmAero3(AdapterForwarding, Fmi3Slave):
+    """The LDVM aerofoil as an FMI 3.0 co-simulation slave (see the module docstring). The methods
+    named alike in FMI 2.0 and 3.0 (life cycle, Boolean and String values, FMU state) are
+    :class:`~ldvm_cosim.fmu.slave_support.AdapterForwarding`'s, as in the FMI 2.0 slave."""
+
+    variables = VARIABLES
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -75,33 +78,10 @@ class LdvmAero3(Fmi3Slave):
                                nested=False)
         tidy_sys_path(self.resources)
 
-    # -- life cycle --------------------------------------------------------------------------------
-    @guard("enterInitializationMode")
-    def enter_initialization_mode(self):
-        self._adapter.enter_initialisation()
-
+    # -- life cycle (the rest is AdapterForwarding's) ----------------------------------------------
     @guard("setupExperiment")
     def setup_experiment(self, start_time, *args):
         self._adapter.setup_experiment(start_time)
-
-    @guard("exitInitializationMode")
-    def exit_initialization_mode(self):
-        self._adapter.exit_initialisation()
-
-    @guard("doStep", default=False)
-    def do_step(self, current_time, step_size):
-        return self._adapter.do_step(current_time, step_size)
-
-    @guard("terminate")
-    def terminate(self):
-        self._adapter.terminate()
-
-    def __del__(self):
-        try:
-            self._adapter._emit = discard
-            self._adapter.close()
-        except BaseException:
-            pass
 
     # -- values ------------------------------------------------------------------------------------
     @guard("getFloat64", default=neutral("Real"))
@@ -114,14 +94,6 @@ class LdvmAero3(Fmi3Slave):
     def get_int32(self, vrs):
         return self._adapter.get("Integer", vrs)
 
-    @guard("getBoolean", default=neutral("Boolean"))
-    def get_boolean(self, vrs):
-        return self._adapter.get("Boolean", vrs)
-
-    @guard("getString", default=neutral("String"))
-    def get_string(self, vrs):
-        return self._adapter.get("String", vrs)
-
     @guard("setFloat64")
     def set_float64(self, vrs, values):
         self._adapter.set("Real", vrs, values)
@@ -129,36 +101,3 @@ class LdvmAero3(Fmi3Slave):
     @guard("setInt32")
     def set_int32(self, vrs, values):
         self._adapter.set("Integer", vrs, values)
-
-    @guard("setBoolean")
-    def set_boolean(self, vrs, values):
-        self._adapter.set("Boolean", vrs, values)
-
-    @guard("setString")
-    def set_string(self, vrs, values):
-        self._adapter.set("String", vrs, values)
-
-    # -- FMU state ---------------------------------------------------------------------------------
-    @guard("getFMUState", default=lambda: fmustate.InvalidState("getFMUState failed"))
-    def _get_fmu_state(self):
-        return self._adapter.get_state()
-
-    @guard("setFMUState")
-    def _set_fmu_state(self, state):
-        self._adapter.set_state(state)
-
-    @staticmethod
-    def _fmu_state_to_bytes(state):
-        try:
-            if isinstance(state, fmustate.InvalidState):
-                return b""
-            return fmustate.to_bytes(state, ldvm_cosim.__version__)
-        except BaseException:
-            return b""
-
-    @staticmethod
-    def _fmu_state_from_bytes(data):
-        try:
-            return fmustate.from_bytes(data)
-        except BaseException as exc:
-            return fmustate.InvalidState(f"deSerializeFMUState: {exc}")

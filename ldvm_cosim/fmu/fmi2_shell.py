@@ -28,8 +28,7 @@ from pythonfmu.enums import Fmi2Status
 from pythonfmu.logmsg import LogMsg
 
 import ldvm_cosim
-from . import fmustate
-from .slave_support import discard, guard, make_emit, neutral, tidy_sys_path
+from .slave_support import AdapterForwarding, guard, make_emit, neutral, tidy_sys_path
 
 __all__ = ["AdapterSlave", "hold_namespace"]
 
@@ -51,20 +50,19 @@ _STATUS = {0: Fmi2Status.ok, 1: Fmi2Status.warning, 2: Fmi2Status.discard, 3: Fm
 _INITIAL = {"input": None, "output": Fmi2Initial.calculated, "parameter": Fmi2Initial.exact}
 
 
-class AdapterSlave(Fmi2Slave):
+class AdapterSlave(AdapterForwarding, Fmi2Slave):
     """An FMI 2.0 co-simulation slave whose behaviour is its adapter's (see the module docstring).
 
     Subclasses set ``adapter_class`` (called with the logger ``emit(status, text)``), ``variables``
     (the variable table; value reference = index), ``state_magic`` (the 8-byte tag of serialized
-    states) and pythonfmu's metadata (``description``, ``default_experiment``, ...).
+    states) and pythonfmu's metadata (``description``, ``default_experiment``, ...). The methods named
+    alike in FMI 2.0 and 3.0 are :class:`~ldvm_cosim.fmu.slave_support.AdapterForwarding`'s.
     """
 
     author = "ldvm-cosim"
     license = "MIT"
     version = ldvm_cosim.__version__
     adapter_class = None
-    variables: tuple = ()
-    state_magic: bytes = fmustate.MAGIC
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -93,31 +91,6 @@ class AdapterSlave(Fmi2Slave):
         self._adapter._info(f"{type(self).__name__}: instance {self.instance_name!r}, ldvm_cosim "
                             f"{ldvm_cosim.__version__} from {where}")
 
-    @guard("enterInitializationMode")
-    def enter_initialization_mode(self):
-        self._adapter.enter_initialisation()
-
-    @guard("exitInitializationMode")
-    def exit_initialization_mode(self):
-        self._adapter.exit_initialisation()
-
-    @guard("doStep", default=False)
-    def do_step(self, current_time, step_size):
-        return self._adapter.do_step(current_time, step_size)
-
-    @guard("terminate")
-    def terminate(self):
-        self._adapter.terminate()
-
-    def __del__(self):
-        # release what the adapter holds (the aerofoil's recording) for an instance freed without
-        # fmi2Terminate, logging nothing (the queue is not flushed any more at this point)
-        try:
-            self._adapter._emit = discard
-            self._adapter.close()
-        except BaseException:
-            pass
-
     # -- values (fast paths: one list indexed by value reference) ----------------------------------
     @guard("getReal", default=neutral("Real"))
     def get_real(self, vrs):
@@ -127,14 +100,6 @@ class AdapterSlave(Fmi2Slave):
     def get_integer(self, vrs):
         return self._adapter.get("Integer", vrs)
 
-    @guard("getBoolean", default=neutral("Boolean"))
-    def get_boolean(self, vrs):
-        return self._adapter.get("Boolean", vrs)
-
-    @guard("getString", default=neutral("String"))
-    def get_string(self, vrs):
-        return self._adapter.get("String", vrs)
-
     @guard("setReal")
     def set_real(self, vrs, values):
         self._adapter.set("Real", vrs, values)
@@ -142,36 +107,3 @@ class AdapterSlave(Fmi2Slave):
     @guard("setInteger")
     def set_integer(self, vrs, values):
         self._adapter.set("Integer", vrs, values)
-
-    @guard("setBoolean")
-    def set_boolean(self, vrs, values):
-        self._adapter.set("Boolean", vrs, values)
-
-    @guard("setString")
-    def set_string(self, vrs, values):
-        self._adapter.set("String", vrs, values)
-
-    # -- FMU state ---------------------------------------------------------------------------------
-    @guard("getFMUstate", default=lambda: fmustate.InvalidState("getFMUstate failed"))
-    def _get_fmu_state(self):
-        return self._adapter.get_state()
-
-    @guard("setFMUstate")
-    def _set_fmu_state(self, state):
-        self._adapter.set_state(state)
-
-    @classmethod
-    def _fmu_state_to_bytes(cls, state):
-        try:
-            if isinstance(state, fmustate.InvalidState):
-                return b""
-            return fmustate.to_bytes(state, ldvm_cosim.__version__, variables=cls.variables, magic=cls.state_magic)
-        except BaseException:
-            return b""
-
-    @classmethod
-    def _fmu_state_from_bytes(cls, data):
-        try:
-            return fmustate.from_bytes(data, variables=cls.variables, magic=cls.state_magic)
-        except BaseException as exc:
-            return fmustate.InvalidState(f"deSerializeFMUstate: {exc}")

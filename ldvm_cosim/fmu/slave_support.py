@@ -11,14 +11,20 @@ this module holds the few FMI-side helpers that both need:
   the message as a printf format);
 * :func:`neutral` — the value a getter returns for a reference it cannot serve;
 * :func:`tidy_sys_path` — pythonfmu inserts the resources folder into ``sys.path`` once per
-  instance; keep one occurrence.
+  instance; keep one occurrence;
+* :class:`AdapterForwarding` — the methods whose FMI names are the same in pythonfmu (FMI 2.0) and
+  pythonfmu3 (FMI 3.0), forwarded to the adapter: the life cycle after instantiation, the Boolean and
+  String values, and the FMU state. A slave class lists it before its binding's base class and adds
+  what differs: the variables' registration and the Real/Integer (Float64/Int32) accessors.
 """
 
 from __future__ import annotations
 
 import sys
 
-__all__ = ["guard", "make_emit", "neutral", "tidy_sys_path", "discard"]
+from . import fmustate
+
+__all__ = ["guard", "make_emit", "neutral", "tidy_sys_path", "discard", "AdapterForwarding"]
 
 _CATEGORY = {0: "logAll", 1: "logStatusWarning", 2: "logStatusDiscard", 3: "logStatusError"}
 
@@ -81,3 +87,85 @@ def tidy_sys_path(resources) -> None:
             sys.path[:] = [p for i, p in enumerate(sys.path) if p != resources or i == first]
     except BaseException:
         pass
+
+
+class AdapterForwarding:
+    """The slave methods that FMI 2.0 and FMI 3.0 (pythonfmu and pythonfmu3) name alike, forwarded to
+    ``self._adapter`` (:class:`~ldvm_cosim.fmu.adapter_base.AdapterBase`) under :func:`guard`.
+
+    Class attributes: ``variables`` (the variable table; value reference = index) and ``state_magic``
+    (the 8-byte tag of the serialized states), used by the state (de)serialization.
+    """
+
+    variables: tuple = ()
+    state_magic: bytes = fmustate.MAGIC
+
+    # -- life cycle --------------------------------------------------------------------------------
+    @guard("enterInitializationMode")
+    def enter_initialization_mode(self):
+        self._adapter.enter_initialisation()
+
+    @guard("exitInitializationMode")
+    def exit_initialization_mode(self):
+        self._adapter.exit_initialisation()
+
+    @guard("doStep", default=False)
+    def do_step(self, current_time, step_size):
+        return self._adapter.do_step(current_time, step_size)
+
+    @guard("terminate")
+    def terminate(self):
+        self._adapter.terminate()
+
+    def __del__(self):
+        # release what the adapter holds (the aerofoil's recording) for an instance freed without
+        # terminate, logging nothing (the queue is not flushed any more at this point)
+        try:
+            self._adapter._emit = discard
+            self._adapter.close()
+        except BaseException:
+            pass
+
+    # -- Boolean and String values -----------------------------------------------------------------
+    @guard("getBoolean", default=neutral("Boolean"))
+    def get_boolean(self, vrs):
+        return self._adapter.get("Boolean", vrs)
+
+    @guard("getString", default=neutral("String"))
+    def get_string(self, vrs):
+        return self._adapter.get("String", vrs)
+
+    @guard("setBoolean")
+    def set_boolean(self, vrs, values):
+        self._adapter.set("Boolean", vrs, values)
+
+    @guard("setString")
+    def set_string(self, vrs, values):
+        self._adapter.set("String", vrs, values)
+
+    # -- FMU state ---------------------------------------------------------------------------------
+    @guard("getFMUstate", default=lambda: fmustate.InvalidState("getFMUstate failed"))
+    def _get_fmu_state(self):
+        return self._adapter.get_state()
+
+    @guard("setFMUstate")
+    def _set_fmu_state(self, state):
+        self._adapter.set_state(state)
+
+    @classmethod
+    def _fmu_state_to_bytes(cls, state):
+        try:
+            if isinstance(state, fmustate.InvalidState):
+                return b""
+            from .. import __version__
+
+            return fmustate.to_bytes(state, __version__, variables=cls.variables, magic=cls.state_magic)
+        except BaseException:
+            return b""
+
+    @classmethod
+    def _fmu_state_from_bytes(cls, data):
+        try:
+            return fmustate.from_bytes(data, variables=cls.variables, magic=cls.state_magic)
+        except BaseException as exc:
+            return fmustate.InvalidState(f"deSerializeFMUstate: {exc}")
