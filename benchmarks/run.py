@@ -217,6 +217,41 @@ def reference_case(record: bool, snapshot_every: int = 10, wake=None):
         return time.perf_counter() - t0, h
 
 
+def recording_lockstep(snapshot_every: int = 10, runs: int = 3):
+    """The reference case run twice in lockstep, plain and through the MCAP recorder: each step of
+    the plain solver, then the recorded one's, each timed (both see the machine's load of the same
+    moment). Returns the sums of the best of ``runs`` runs and the overhead."""
+    from ldvm_cosim.recording import Recorder
+
+    kin = anderson(**REFERENCE, reading="pitch_amplitude")
+    motion = kin.motion()
+    dt = 2 * math.pi / kin.omega / 388
+    cfg = SolverConfig(pivot=1 / 3, lesp_crit=0.19, dt=dt)
+    states = [motion(k * dt) for k in range(5 * 388)]
+
+    def once():
+        plain, solver = AeroSolver(cfg), AeroSolver(cfg)
+        plain.reset(states[0])
+        solver.reset(states[0])
+        t_p = t_r = 0.0
+        with tempfile.TemporaryDirectory() as d:
+            with Recorder(solver, Path(d) / "ref.mcap", snapshot_every=snapshot_every) as rec:
+                for b in states[1:]:
+                    t0 = time.perf_counter()
+                    plain.step(b, dt)
+                    t1 = time.perf_counter()
+                    rec.step(b, dt)
+                    t_r += time.perf_counter() - t1
+                    t_p += t1 - t0
+                t0 = time.perf_counter()
+            t_r += time.perf_counter() - t0  # closing the file (the summary and index) counts too
+        return t_p, t_r
+
+    once()  # warm-up
+    t_plain, t_rec = zip(*(once() for _ in range(runs)))
+    return {"plain_s": min(t_plain), "recorded_s": min(t_rec), "overhead": min(t_rec) / min(t_plain) - 1.0}
+
+
 def reference_kernel_share(wake=None, repeat: int = 3):
     """Where the reference case's time goes: its whole wall time, and the part spent in the calls to
     the compiled induction kernel (each call timed; the best of ``repeat`` runs, after a warm-up)."""
@@ -519,6 +554,7 @@ def main(argv=None):
                                 "managed_wall_s": t_man,
                                 "managed_n_free_end": int(h_man["n_tev"][-1] + h_man["n_lev"][-1]),
                                 "managed_means": _reference_means(h_man), "exact_means": _reference_means(h)}
+        results["reference"]["recording_lockstep"] = recording_lockstep()
         results["reference"]["share"] = {"exact": reference_kernel_share(),
                                          "managed": reference_kernel_share(REFERENCE_WAKE)}
         members = 3 if args.quick else 8
@@ -612,8 +648,14 @@ def write(r, path: Path):
                   "5 cycles at 388 steps per cycle.", "",
                   f"- steps: {ref['steps']}, free vortices at the end: {ref['n_free_end']}",
                   f"- wall time after warm-up, recording off: **{ref['wall_s']:.3f} s** (target ≤ 0.5 s)",
-                  f"- recorded, snapshot every 10 steps: {ref['recorded_wall_s']:.3f} s, overhead "
-                  f"**{100 * ref['recording_overhead']:.1f} %** (target ≤ 10 %)",
+                  (f"- recording, snapshot every 10 steps, run in lockstep with a plain solver (each step of both "
+                   f"timed, the best of 3 runs): plain {ref['recording_lockstep']['plain_s']:.3f} s, recorded "
+                   f"{ref['recording_lockstep']['recorded_s']:.3f} s, overhead **{100 * ref['recording_lockstep']['overhead']:.1f} %** "
+                   f"(target ≤ 10 %); whole recorded runs interleaved with the plain ones (best of 5 each): "
+                   f"{ref['recorded_wall_s']:.3f} s, {100 * ref['recording_overhead']:+.1f} % (whole runs see different "
+                   "loads on this machine; the lockstep figure is the one to read)" if "recording_lockstep" in ref else
+                   f"- recorded, snapshot every 10 steps: {ref['recorded_wall_s']:.3f} s, overhead "
+                   f"**{100 * ref['recording_overhead']:.1f} %** (target ≤ 10 %)"),
                   f"- peak memory of the reference case (VmHWM of a fresh process): {ref['peak_memory_mb']:.0f} MB",
                   f"- why it misses 0.5 s: the run needs {ref['pairs']:.2e} pair evaluations (Σ N² of the wake–wake "
                   f"pass plus the plate passes, N growing to {ref['n_free_end']}); at the kernel's measured rate that alone "
