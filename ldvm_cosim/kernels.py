@@ -38,7 +38,7 @@ from llvmlite import ir
 from numba import types
 from numba.extending import intrinsic
 
-__all__ = ["induced_velocity", "self_induced_velocity", "induced_velocity_numpy", "BLOCK",
+__all__ = ["induced_velocity", "induce", "self_induced_velocity", "induced_velocity_numpy", "BLOCK",
            "PARALLEL_THRESHOLD", "WIDE_VECTORS_ATTRIBUTE"]
 
 INV_2PI = 1.0 / (2.0 * math.pi)
@@ -153,6 +153,22 @@ def _induce_parallel(tx, tz, sx, sz, sg, sc4, out_u, out_w):
         _block(tx[a:e], tz[a:e], sx, sz, sg, sc4, out_u[a:e], out_w[a:e])
 
 
+@nb.njit(cache=True)
+def induce(tx, tz, sx, sz, sg, sc4):
+    """:func:`induced_velocity` for contiguous float64 arrays, callable from compiled code: the
+    serial pass, or the parallel one above ``PARALLEL_THRESHOLD`` pairs (the same bits)."""
+    n_t = tx.shape[0]
+    out_u = np.zeros(n_t)
+    out_w = np.zeros(n_t)
+    if n_t == 0 or sx.shape[0] == 0:
+        return out_u, out_w
+    if n_t * sx.shape[0] >= PARALLEL_THRESHOLD and n_t > BLOCK:
+        _induce_parallel(tx, tz, sx, sz, sg, sc4, out_u, out_w)
+    else:
+        _induce_serial(tx, tz, sx, sz, sg, sc4, out_u, out_w)
+    return out_u, out_w
+
+
 def _f64(a):
     return np.ascontiguousarray(a, dtype=np.float64)
 
@@ -164,21 +180,7 @@ def induced_velocity(tx, tz, sx, sz, sg, sc4):
     of the targets' length, in the inertial x (downstream) and z (up) directions. The serial and
     the parallel paths give the same bits; which one runs depends on the problem size only.
     """
-    tx, tz, sx, sz, sg, sc4 = (_f64(a) for a in (tx, tz, sx, sz, sg, sc4))
-    n_t = tx.shape[0]
-    out_u = np.empty(n_t)
-    out_w = np.empty(n_t)
-    if n_t == 0:
-        return out_u, out_w
-    if sx.shape[0] == 0:
-        out_u[:] = 0.0
-        out_w[:] = 0.0
-        return out_u, out_w
-    if n_t * sx.shape[0] >= PARALLEL_THRESHOLD and n_t > BLOCK:
-        _induce_parallel(tx, tz, sx, sz, sg, sc4, out_u, out_w)
-    else:
-        _induce_serial(tx, tz, sx, sz, sg, sc4, out_u, out_w)
-    return out_u, out_w
+    return induce(*(_f64(a) for a in (tx, tz, sx, sz, sg, sc4)))
 
 
 def self_induced_velocity(x, z, g, core4: float):

@@ -17,19 +17,13 @@ import math
 
 from .state import BodyState
 
-__all__ = ["to_inertial", "to_body", "hermite_states"]
+__all__ = ["to_inertial", "hermite_states"]
 
 
 def to_inertial(x_rel, eta, alpha, x_pivot, h):
     """Inertial (X, Z) of body points at x − x_p = ``x_rel`` with camber ``eta`` [length]."""
     ca, sa = math.cos(alpha), math.sin(alpha)
     return x_pivot + x_rel * ca + eta * sa, h - x_rel * sa + eta * ca
-
-
-def to_body(ux, uz, alpha):
-    """Body components (u along the chord, w along the normal) of an inertial velocity."""
-    ca, sa = math.cos(alpha), math.sin(alpha)
-    return ux * ca - uz * sa, ux * sa + uz * ca
 
 
 def _hermite(y0, d0, y1, d1, h, s):

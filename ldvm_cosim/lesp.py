@@ -16,38 +16,44 @@ No iteration: the solution is exact to round-off.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
+import numba as nb
 import numpy as np
 
-__all__ = ["KelvinSolution", "solve_tev", "solve_tev_lev", "bound_circulation"]
+__all__ = ["kelvin_tev", "kelvin_tev_lev", "bound_circulation"]
 
 
-def bound_circulation(a: np.ndarray, chord: float, u_ref: float) -> float:
+def bound_circulation(a, chord: float, u_ref: float) -> float:
     """Γ_b = π c U (A_0 + A_1/2), clockwise positive [length²/time]."""
     return math.pi * chord * u_ref * (a[0] + 0.5 * a[1])
 
 
-@dataclass(frozen=True)
-class KelvinSolution:
-    gamma_tev: float
-    gamma_lev: float
-    a: np.ndarray  # the Fourier coefficients A_0..A_M with the new vortices included
-
-
-def solve_tev(a0: np.ndarray, a_t: np.ndarray, s: float, chord: float, u_ref: float) -> KelvinSolution:
-    k = math.pi * chord * u_ref
+@nb.njit(cache=True)
+def kelvin_tev(a0, a_t, s, k):
+    """The 1×1 solve: Γ_t and A = A⁰ + Γ_t a_t. ``s`` = S, ``k`` = πcU."""
     gt = -(k * (a0[0] + 0.5 * a0[1]) + s) / (1.0 + k * (a_t[0] + 0.5 * a_t[1]))
-    return KelvinSolution(gt, 0.0, a0 + gt * a_t)
+    a = np.empty(a0.shape[0])
+    for j in range(a0.shape[0]):
+        a[j] = a0[j] + gt * a_t[j]
+    return gt, a
 
 
-def solve_tev_lev(a0, a_t, a_l, s, target_a0, chord, u_ref) -> KelvinSolution:
-    k = math.pi * chord * u_ref
-    m = np.array([[1.0 + k * (a_t[0] + 0.5 * a_t[1]), 1.0 + k * (a_l[0] + 0.5 * a_l[1])], [a_t[0], a_l[0]]])
-    rhs = np.array([-(k * (a0[0] + 0.5 * a0[1]) + s), target_a0 - a0[0]])
-    det = m[0, 0] * m[1, 1] - m[0, 1] * m[1, 0]
+@nb.njit(cache=True)
+def kelvin_tev_lev(a0, a_t, a_l, s, target_a0, k):
+    """The 2×2 solve with A_0 = ``target_a0`` (±LESP_crit): (solvable, det, Γ_t, Γ_l, A). Not solvable
+    when |det| ≤ 1e-300 or det is not finite (the LEV on top of the TEV); Γ_t = Γ_l = 0 then."""
+    m00 = 1.0 + k * (a_t[0] + 0.5 * a_t[1])
+    m01 = 1.0 + k * (a_l[0] + 0.5 * a_l[1])
+    m10 = a_t[0]
+    m11 = a_l[0]
+    r0 = -(k * (a0[0] + 0.5 * a0[1]) + s)
+    r1 = target_a0 - a0[0]
+    det = m00 * m11 - m01 * m10
     if not (abs(det) > 1e-300 and math.isfinite(det)):
-        raise FloatingPointError(f"Kelvin/LESP system is singular (det = {det!r}); LEV too close to the TEV?")
-    gt = (rhs[0] * m[1, 1] - m[0, 1] * rhs[1]) / det
-    gl = (m[0, 0] * rhs[1] - rhs[0] * m[1, 0]) / det
-    return KelvinSolution(gt, gl, a0 + gt * a_t + gl * a_l)
+        return False, det, 0.0, 0.0, a0.copy()
+    gt = (r0 * m11 - m01 * r1) / det
+    gl = (m00 * r1 - r0 * m10) / det
+    a = np.empty(a0.shape[0])
+    for j in range(a0.shape[0]):
+        a[j] = a0[j] + gt * a_t[j] + gl * a_l[j]
+    return True, det, gt, gl, a

@@ -31,9 +31,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numba as nb
 import numpy as np
 
-__all__ = ["LoadCoefficients", "pressure_loads", "closed_form_loads"]
+from .summation import pairwise_sum
+
+__all__ = ["LoadCoefficients", "pressure_loads", "closed_form_loads", "pressure_coefficients",
+           "closed_form_coefficients", "resolve"]
 
 
 @dataclass(frozen=True)
@@ -47,43 +51,60 @@ class LoadCoefficients:
     ch: float
 
 
-def _resolve(cn, cs, cxp, cm, ch, alpha) -> LoadCoefficients:
-    ca, sa = math.cos(alpha), math.sin(alpha)
+@nb.njit(cache=True)
+def resolve(cn, cs, cxp, cm, ch, ca, sa):
+    """(cn, cs, cx_pressure, cl, cd, cm, ch): the body-axis coefficients and their wind-axis
+    resolution at cos α = ``ca``, sin α = ``sa``."""
     cx = cs + cxp
-    cn, cx, cxp, cs, cm, ch = (float(v) for v in (cn, cx, cxp, cs, cm, ch))
-    return LoadCoefficients(cn, cs, cxp, cn * ca + cx * sa, cn * sa - cx * ca, cm, ch)
+    return cn, cs, cxp, cn * ca + cx * sa, cn * sa - cx * ca, cm, ch
 
 
-def pressure_loads(grid, a, a_dot, gamma_le_dot, v_t_q, eta_x_q, weight_q, alpha, chord, u_ref, pivot) -> LoadCoefficients:
-    """Loads by integrating Δp on the quadrature grid.
-
-    ``a``, ``a_dot``: A_n and dA_n/dt; ``gamma_le_dot``: dΓ_LE/dt [length²/time²]; ``v_t_q``: V_t at
-    the quadrature points [length/time]; ``eta_x_q``: camber slope there; ``weight_q``: the hinge-moment
-    weight (x_b − x)/c there; ``pivot``: x_p/c.
-    """
+@nb.njit(cache=True)
+def pressure_coefficients(gamma_sin_m, circ_m, w_q, sin_q, xc_q, a, a_dot, gamma_le_dot, v_t_q, eta_x_q, weight_q,
+                          ca, sa, chord, u_ref, pivot):
+    """:func:`pressure_loads` on the grid's arrays (``gamma_sin``, ``circ``, ``weight_q``, ``sin_q``,
+    ``xc_q``), compiled; returns the tuple of :func:`resolve`."""
     c, u = chord, u_ref
-    gamma_sin = 2.0 * u * (grid.gamma_sin @ a)                 # γ sin θ
-    phi_dot = c * u * (grid.circ @ a_dot) + gamma_le_dot       # ∂Φ/∂t
-    dp_sin = np.sqrt(1.0 + eta_x_q * eta_x_q) * v_t_q * gamma_sin + phi_dot * grid.sin_q  # (Δp/ρ) sin θ
-    wdp = grid.weight_q * dp_sin * (0.5 * c)                   # (Δp/ρ) dx at each point
+    gs_m = gamma_sin_m @ a
+    pd_m = circ_m @ a_dot
+    n = gs_m.shape[0]
+    wdp = np.empty(n)
+    wdp_x = np.empty(n)
+    wdp_m = np.empty(n)
+    wdp_h = np.empty(n)
+    for i in range(n):  # (explicit loops: the arithmetic of the array expressions, compiled faster)
+        gamma_sin = 2.0 * u * gs_m[i]                          # γ sin θ
+        phi_dot = c * u * pd_m[i] + gamma_le_dot               # ∂Φ/∂t
+        dp_sin = math.sqrt(1.0 + eta_x_q[i] * eta_x_q[i]) * v_t_q[i] * gamma_sin + phi_dot * sin_q[i]  # (Δp/ρ) sin θ
+        wdp[i] = w_q[i] * dp_sin * (0.5 * c)                   # (Δp/ρ) dx at each point
+        wdp_x[i] = wdp[i] * eta_x_q[i]
+        wdp_m[i] = wdp[i] * (pivot - xc_q[i])
+        wdp_h[i] = wdp[i] * weight_q[i]
     q = 0.5 * u * u                                            # per unit density
-    cn = wdp.sum() / (q * c)
-    cxp = (wdp * eta_x_q).sum() / (q * c)
-    cm = (wdp * (pivot - grid.xc_q)).sum() / (q * c)
-    ch = (wdp * weight_q).sum() / (q * c)
+    cn = pairwise_sum(wdp) / (q * c)
+    cxp = pairwise_sum(wdp_x) / (q * c)
+    cm = pairwise_sum(wdp_m) / (q * c)
+    ch = pairwise_sum(wdp_h) / (q * c)
     cs = 2.0 * math.pi * a[0] * a[0]
-    return _resolve(cn, cs, cxp, cm, ch, alpha)
+    return resolve(cn, cs, cxp, cm, ch, ca, sa)
 
 
-def closed_form_loads(grid, a, a_dot, gamma_le_dot, v_n, u_t_q, alpha, chord, u_ref, pivot, cm_a1_coeff) -> LoadCoefficients:
-    """Rigid flat plate closed forms. ``v_n`` = U cos α + ḣ sin α; ``u_t_q``: free-vortex chordwise
-    velocity at the quadrature points."""
+@nb.njit(cache=True)
+def closed_form_coefficients(gamma_sin_m, w_q, xc_q, a, a_dot, gamma_le_dot, v_n, u_t_q, ca, sa, chord, u_ref, pivot,
+                             cm_a1_coeff):
+    """:func:`closed_form_loads` on the grid's arrays (``gamma_sin``, ``weight_q``, ``xc_q``),
+    compiled; returns the tuple of :func:`resolve`."""
     c, u = chord, u_ref
     tp = 2.0 * math.pi
-    gamma_sin = 2.0 * u * (grid.gamma_sin @ a)
-    wg = grid.weight_q * u_t_q * gamma_sin * (0.5 * c)         # u_t γ dx
-    int_ut_gamma = wg.sum()
-    int_x_ut_gamma = (wg * grid.xc_q).sum() * c
+    gs_m = gamma_sin_m @ a
+    n = gs_m.shape[0]
+    wg = np.empty(n)
+    wg_x = np.empty(n)
+    for i in range(n):
+        wg[i] = w_q[i] * u_t_q[i] * (2.0 * u * gs_m[i]) * (0.5 * c)  # u_t γ dx
+        wg_x[i] = wg[i] * xc_q[i]
+    int_ut_gamma = pairwise_sum(wg)
+    int_x_ut_gamma = pairwise_sum(wg_x) * c
     cn = (tp * v_n / u * (a[0] + 0.5 * a[1])
           + tp * c / u * (0.75 * a_dot[0] + 0.25 * a_dot[1] + 0.125 * a_dot[2])
           + 2.0 / (u * u * c) * int_ut_gamma
@@ -94,4 +115,31 @@ def closed_form_loads(grid, a, a_dot, gamma_le_dot, v_n, u_t_q, alpha, chord, u_
              - gamma_le_dot / (u * u))
     cm = cn * pivot + cm_le
     cs = tp * a[0] * a[0]
-    return _resolve(cn, cs, 0.0, cm, 0.0, alpha)
+    return resolve(cn, cs, 0.0, cm, 0.0, ca, sa)
+
+
+def _f64(v):
+    return np.ascontiguousarray(v, dtype=np.float64)
+
+
+def pressure_loads(grid, a, a_dot, gamma_le_dot, v_t_q, eta_x_q, weight_q, alpha, chord, u_ref, pivot) -> LoadCoefficients:
+    """Loads by integrating Δp on the quadrature grid.
+
+    ``a``, ``a_dot``: A_n and dA_n/dt; ``gamma_le_dot``: dΓ_LE/dt [length²/time²]; ``v_t_q``: V_t at
+    the quadrature points [length/time]; ``eta_x_q``: camber slope there; ``weight_q``: the hinge-moment
+    weight (x_b − x)/c there; ``pivot``: x_p/c.
+    """
+    cn, cs, cxp, cl, cd, cm, ch = pressure_coefficients(
+        grid.gamma_sin, grid.circ, grid.weight_q, grid.sin_q, grid.xc_q, _f64(a), _f64(a_dot), float(gamma_le_dot),
+        _f64(v_t_q), _f64(eta_x_q), _f64(weight_q), math.cos(alpha), math.sin(alpha), float(chord), float(u_ref),
+        float(pivot))
+    return LoadCoefficients(cn, cs, cxp, cl, cd, cm, ch)
+
+
+def closed_form_loads(grid, a, a_dot, gamma_le_dot, v_n, u_t_q, alpha, chord, u_ref, pivot, cm_a1_coeff) -> LoadCoefficients:
+    """Rigid flat plate closed forms. ``v_n`` = U cos α + ḣ sin α; ``u_t_q``: free-vortex chordwise
+    velocity at the quadrature points."""
+    cn, cs, cxp, cl, cd, cm, ch = closed_form_coefficients(
+        grid.gamma_sin, grid.weight_q, grid.xc_q, _f64(a), _f64(a_dot), float(gamma_le_dot), float(v_n), _f64(u_t_q),
+        math.cos(alpha), math.sin(alpha), float(chord), float(u_ref), float(pivot), float(cm_a1_coeff))
+    return LoadCoefficients(cn, cs, cxp, cl, cd, cm, ch)

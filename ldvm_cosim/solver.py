@@ -20,6 +20,10 @@ the loads. The contract of ``step`` (numbered, as the rest of the package relies
 5. ``get_state()`` returns the whole state as bytes; ``set_state(blob)`` restores it; continuing from a
    restored state is bitwise identical to never having stopped.
 
+The arithmetic of a sub-step is compiled (:mod:`ldvm_cosim.substep`); this module keeps what is
+Python's business: the input checks, the sub-step interpolation, the camber deformation (pluggable),
+the state objects and the loads record.
+
 Before the first step the body is taken to have moved at the first state's rates (so a first step
 longer than ``config.dt`` interpolates linearly), unless ``reset(initial_state)`` gave the state at
 time 0.
@@ -28,7 +32,7 @@ time 0.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -37,15 +41,14 @@ from .chord import ChordGrid
 from .config import SolverConfig
 from .deformation import Flap, Rigid
 from .fastsum import fmm_self_induced_velocity
+from . import substep
 from .kernels import induced_velocity
-from .penetration import PlatePose, keep_sides
-from .kinematics import extrapolated_start, hermite_states, to_body, to_inertial
-from .lesp import bound_circulation, solve_tev, solve_tev_lev
-from .loads import closed_form_loads, pressure_loads
+from .kinematics import extrapolated_start, hermite_states, to_inertial
+from .lesp import bound_circulation
 from .state import BodyState, Loads
 from .statefile import pack, unpack
-from .wake import LEV, TEV, Wake
-from .wake_management import fade_weights, manage_wake
+from .wake import LEV, Wake
+from .wake_management import thresholds
 
 __all__ = ["AeroSolver", "MAX_SUBSTEPS"]
 
@@ -72,18 +75,6 @@ class _State:
     gamma_removed: float         # circulation of vortices removed by wake management
     lev_active: bool             # an LEV was shed in the last sub-step
     wake: Wake
-
-
-def _backward_rate(f1, f0, fm1, h2, h1, n_hist, order):
-    """df/dt at the newest point from values at t, t − h2, t − h2 − h1 (BDF1/BDF2, variable step)."""
-    if n_hist == 0:
-        return np.zeros_like(f1) if isinstance(f1, np.ndarray) else 0.0
-    if n_hist == 1 or order == 1:
-        return (f1 - f0) / h2
-    c1 = (2.0 * h2 + h1) / (h2 * (h2 + h1))
-    c0 = -(h2 + h1) / (h2 * h1)
-    cm1 = h2 / (h1 * (h2 + h1))
-    return c1 * f1 + c0 * f0 + cm1 * fm1
 
 
 class AeroSolver:
@@ -120,6 +111,12 @@ class AeroSolver:
         self._core4 = (config.core_radius * c) ** 4
         self._panel_core4 = np.full(config.n_nodes - 1, self._core4)
         self._closed_form = (not scheme.pressure_loads) and self.camber.is_flat and config.hinge is None
+        self._params = _substep_params(config, self._core4, self._closed_form)
+        self._grid_arrays = tuple(np.ascontiguousarray(m, dtype=np.float64) for m in (
+            g.project, g.project_nodes, g.interp, g.panel_circ, g.gamma_sin, g.circ, g.weight_q, g.sin_q, g.xc_q))
+        self._geometry = tuple(np.ascontiguousarray(v, dtype=np.float64) for v in (
+            self._x_rel_nodes, self._x_rel_q, self._x_rel_panel, self._eta_af_nodes, self._eta_af_q,
+            self._eta_af_panel, self._slope_af_q, self._weight_q, self._panel_core4))
         self.reset()
 
     # ------------------------------------------------------------------ public state access
@@ -225,30 +222,6 @@ class AeroSolver:
                  + eta_x * (u_fwd * ca + body.h_dot * sa - body.alpha_dot * eta))
         return eta, eta_x, w_kin
 
-    def _plate_core4_of(self, x, z, kind, x_te, z_te) -> np.ndarray:
-        """r_c⁴ of each free vortex for its velocity on the plate (see ``Scheme.plate_core_*``)."""
-        sch, c = self.config.scheme, self.config.chord
-        if sch.plate_core_tev_ratio > 0.0:
-            d = np.hypot(x - x_te, z - z_te)
-            rc_tev = np.maximum(sch.plate_core_tev * c, np.minimum(sch.plate_core_tev_max * c, sch.plate_core_tev_ratio * d))
-            c4_tev = rc_tev**4
-        else:
-            c4_tev = (sch.plate_core_tev * c) ** 4
-        return np.where(kind == LEV, (sch.plate_core_lev * c) ** 4, c4_tev)
-
-    def _inducing(self, wake: Wake, x_te: float) -> np.ndarray:
-        """The circulation each free vortex induces with (faded beyond ``wake.remove_beyond``)."""
-        w = fade_weights(wake, x_te, self.config.wake, self.config.chord)
-        return wake.gamma if w is None else wake.gamma * w
-
-    def _wake_fourier(self, wake: Wake, xn, zn, alpha, etax_q) -> np.ndarray:
-        """The free vortices' part of A_0…A_M for the plate at nodes (xn, zn)."""
-        g = self.grid
-        c4 = self._plate_core4_of(wake.x, wake.z, wake.kind, xn[-1], zn[-1])
-        ux, uz = induced_velocity(xn, zn, wake.x, wake.z, self._inducing(wake, xn[-1]), c4)
-        u_n, w_n = to_body(ux, uz, alpha)
-        return (g.project @ (etax_q * (g.interp @ u_n)) - g.project_nodes @ w_n) / self.config.u_ref
-
     def quasi_steady(self, body: BodyState) -> np.ndarray:
         """A_0…A_M of the body's motion alone, without free vortices: thin-aerofoil theory of the
         current camber line (e.g. a steady flap: A_0 = α + β(1 − θ_h/π) to first order)."""
@@ -291,157 +264,85 @@ class AeroSolver:
         return loads
 
     def _advance(self, st: _State, body: BodyState, dt: float, want_loads: bool = True):
-        cfg, g, scheme = self.config, self.grid, self.config.scheme
+        """One sub-step (contract item 4): the camber deformation here, the arithmetic compiled in
+        :mod:`ldvm_cosim.substep`; returns the new state and the loads (None unless ``want_loads``)."""
+        cfg, g = self.config, self.grid
         c, U = cfg.chord, cfg.u_ref
         t1 = st.time + dt
         uf1 = body.u if body.u is not None else U
         uf0 = (st.body.u if st.body.u is not None else U) if st.body is not None else uf1
         x_piv = st.x_pivot - 0.5 * (uf0 + uf1) * dt
-        alpha, ad, hd = body.alpha, body.alpha_dot, body.h_dot
+        alpha = body.alpha
         ca, sa = math.cos(alpha), math.sin(alpha)
-
-        # geometry at t1: camber line at the nodes and at the quadrature points
-        eta_d_n, _, _ = self.deformation.shape(g.xc, body)
-        eta_n = self._eta_af_nodes + c * eta_d_n
-        xn, zn = to_inertial(self._x_rel_nodes, eta_n, alpha, x_piv, body.h)
-        eta_q, etax_q, w_kin = self._kinematic_downwash(body, uf1)
-
-        # the existing wake's velocity at the nodes (body axes)
+        shape = self.deformation.shape
+        eta_d_n, _, rate_d_n = shape(g.xc, body)
+        eta_d_q, slope_d_q, rate_d_q = shape(g.xc_q, body)
+        eta_d_p = shape(g.xc_panel, body)[0]
         wake = st.wake
-        x_te, z_te = xn[-1], zn[-1]
-        ux, uz = induced_velocity(xn, zn, wake.x, wake.z, self._inducing(wake, x_te),
-                                  self._plate_core4_of(wake.x, wake.z, wake.kind, x_te, z_te))
-        u_n, w_n = to_body(ux, uz, alpha)
-
-        # Fourier coefficients of the body motion and the existing wake
-        a_base = (g.project @ (w_kin + etax_q * (g.interp @ u_n)) - g.project_nodes @ w_n) / U
-
-        def unit_influence(px, pz, kind):
-            px, pz = np.array([px]), np.array([pz])
-            vx, vz = induced_velocity(xn, zn, px, pz, np.ones(1),
-                                      self._plate_core4_of(px, pz, np.array([kind], dtype=np.int8), x_te, z_te))
-            ub, wb = to_body(vx, vz, alpha)
-            return ub, (g.project @ (etax_q * (g.interp @ ub)) - g.project_nodes @ wb) / U
-
-        # new TEV: placement, then Kelvin (1×1)
-        i_t = wake.last_of(TEV)
-        pt = None
-        if i_t >= 0:
-            f = scheme.tev_fraction
-            pt = (x_te + f * (wake.x[i_t] - x_te), z_te + f * (wake.z[i_t] - z_te))
-            if scheme.keep_sides and (pt[0] - x_te) * ca - (pt[1] - z_te) * sa <= 0.0:
-                # The last TEV was swept back over the aerofoil: a TEV placed towards it would sit on
-                # the plate, where the bound circulation cancels it (the Kelvin row's coefficient
-                # 1 + dΓ_b/dΓ_t → 0, and Γ_t blows up). Start again behind the trailing edge.
-                pt = None
-        if pt is None:
-            pt = (x_te + scheme.tev_first_offset * uf1 * dt, z_te)
-        ub_t, a_t = unit_influence(pt[0], pt[1], TEV)
-        s_free = wake.total_circulation() + st.gamma_removed
-        sol = solve_tev(a_base, a_t, s_free, c, U)
-
-        # LEV when the leading-edge suction exceeds its critical value (2×2)
-        shed = cfg.lesp_crit is not None and abs(sol.a[0]) > cfg.lesp_crit
-        ub_l = None
-        if shed:
-            x_le, z_le = xn[0], zn[0]
-            i_l = wake.last_of(LEV)
-            if st.lev_active and i_l >= 0:
-                pl = (x_le + (wake.x[i_l] - x_le) / 3.0, z_le + (wake.z[i_l] - z_le) / 3.0)
-            else:  # first LEV of an episode: half a step of the flow's motion relative to the LE
-                xr, er = self._x_rel_nodes[0], eta_n[0]
-                _, _, rate_le = self.deformation.shape(g.xc[:1], body)
-                er_dot = c * rate_le[0]
-                vx_le = -uf1 + ad * (-xr * sa + er * ca) + er_dot * sa
-                vz_le = hd + ad * (-xr * ca - er * sa) + er_dot * ca
-                pl = (x_le - 0.5 * dt * vx_le, z_le - 0.5 * dt * vz_le)
-            ub_l, a_l = unit_influence(pl[0], pl[1], LEV)
-            target = math.copysign(cfg.lesp_crit, sol.a[0])
-            sol = solve_tev_lev(a_base, a_t, a_l, s_free, target, c, U)
-            new = wake.appended([pt[0], pl[0]], [pt[1], pl[1]], [sol.gamma_tev, sol.gamma_lev], [TEV, LEV], t1)
-        else:
-            new = wake.appended(pt[0], pt[1], sol.gamma_tev, TEV, t1)
-        a = sol.a
-        if not np.all(np.isfinite(a)):
+        (status, det, new, a, gamma_tev, gamma_lev, shed, gamma_le, coef, xn, zn, eta_n, etax_q, xp, zp, gp, g_ind,
+         vx, vz) = substep.solve(
+            self._params, self._grid_arrays, self._geometry,
+            (wake.x, wake.z, wake.gamma, wake.kind, wake.birth, wake.vx, wake.vz),
+            (alpha, ca, sa, body.alpha_dot, body.h, body.h_dot, uf1, x_piv),
+            (eta_d_n, rate_d_n, eta_d_q, slope_d_q, rate_d_q, eta_d_p),
+            (st.a_prev, st.a_prev2, st.dt_prev, st.n_hist, st.gamma_le, st.gamma_le_prev, st.gamma_removed,
+             st.lev_active),
+            dt, t1, want_loads, substep.POW4)
+        if status == substep.SINGULAR:
+            raise FloatingPointError(f"Kelvin/LESP system is singular (det = {det!r}); LEV too close to the TEV?")
+        if status != substep.OK:
             raise FloatingPointError(f"step: the Fourier coefficients are not finite at t = {t1!r}")
-
-        # rates and loads
-        gamma_le = st.gamma_le + sol.gamma_lev
-        a_dot = _backward_rate(a, st.a_prev, st.a_prev2, dt, st.dt_prev, st.n_hist, scheme.rate_order)
-        gle_dot = 0.0
-        if scheme.lev_pressure_correction:
-            gle_dot = _backward_rate(gamma_le, st.gamma_le, st.gamma_le_prev, dt, st.dt_prev, st.n_hist, scheme.rate_order)
+        n_lev = int(np.count_nonzero(new[3] == LEV))
         loads = None
         if want_loads:
-            u_total = u_n + sol.gamma_tev * ub_t + (sol.gamma_lev * ub_l if ub_l is not None else 0.0)
-            u_q = g.interp @ u_total
-            if self._closed_form:
-                coef = closed_form_loads(g, a, a_dot, gle_dot, uf1 * ca + hd * sa, u_q, alpha, c, U, cfg.pivot,
-                                         scheme.cm_a1_coeff)
-            else:
-                v_t = uf1 * ca + hd * sa - ad * eta_q + u_q
-                coef = pressure_loads(g, a, a_dot, gle_dot, v_t, etax_q, self._weight_q, alpha, c, U, cfg.pivot)
+            cn, cs, _, cl, cd, cm, ch = coef
             qc = cfg.q_ref * c
-            loads = Loads(time=t1, step=st.step + 1, cl=coef.cl, cd=coef.cd, cm=coef.cm, ch=coef.ch, cn=coef.cn,
-                          cs=coef.cs, lesp=float(a[0]), gamma_bound=bound_circulation(a, c, U),
-                          n_tev=new.n_tev, n_lev=new.n_lev, lift=coef.cl * qc, drag=coef.cd * qc,
-                          moment=coef.cm * qc * c, hinge_moment=coef.ch * qc * c,
-                          gamma_tev=float(sol.gamma_tev), gamma_lev=float(sol.gamma_lev), lev_shed=bool(shed))
+            loads = Loads(time=t1, step=st.step + 1, cl=cl, cd=cd, cm=cm, ch=ch, cn=cn, cs=cs, lesp=float(a[0]),
+                          gamma_bound=bound_circulation(a, c, U), n_tev=len(new[0]) - n_lev, n_lev=n_lev,
+                          lift=cl * qc, drag=cd * qc, moment=cm * qc * c, hinge_moment=ch * qc * c,
+                          gamma_tev=float(gamma_tev), gamma_lev=float(gamma_lev), lev_shed=bool(shed))
 
-        # convection by the free vortices and the bound sheet (lumped at the panel midpoints)
-        eta_d_p, _, _ = self.deformation.shape(g.xc_panel, body)
-        xp, zp = to_inertial(self._x_rel_panel, self._eta_af_panel + c * eta_d_p, alpha, x_piv, body.h)
-        gp = c * U * (g.panel_circ @ a)
-        g_ind = self._inducing(new, x_te)
-        if cfg.fast_summation is not None and len(new) > cfg.fast_summation:
-            vx, vz = fmm_self_induced_velocity(new.x, new.z, g_ind, cfg.core_radius * c)
-            bx, bz = induced_velocity(new.x, new.z, xp, zp, gp, self._panel_core4)
+        if vx.shape[0] != new[0].shape[0]:  # fast summation: the FMM, then the bound sheet directly
+            vx, vz = fmm_self_induced_velocity(new[0], new[1], g_ind, cfg.core_radius * c)
+            bx, bz = induced_velocity(new[0], new[1], xp, zp, gp, self._panel_core4)
             vx += bx
             vz += bz
-        else:  # one pass over all sources: the free vortices, then the bound sheet's panels
-            vx, vz = induced_velocity(new.x, new.z, np.concatenate((new.x, xp)), np.concatenate((new.z, zp)),
-                                      np.concatenate((g_ind, gp)),
-                                      np.concatenate((np.full(len(new), self._core4), self._panel_core4)))
-        if scheme.convection == "ab2":
-            r = dt / st.dt_prev if st.dt_prev > 0 else 0.0
-            have = np.isfinite(new.vx)
-            ex = np.where(have, (1.0 + 0.5 * r) * vx - 0.5 * r * np.where(have, new.vx, 0.0), vx)
-            ez = np.where(have, (1.0 + 0.5 * r) * vz - 0.5 * r * np.where(have, new.vz, 0.0), vz)
+        check_sides = cfg.scheme.keep_sides and st.body is not None
+        if check_sides:
+            b0 = st.body
+            before = (self._x_rel_nodes, self._eta_af_nodes + c * shape(g.xc, b0)[0], math.cos(b0.alpha),
+                      math.sin(b0.alpha), st.x_pivot, b0.h)
         else:
-            ex, ez = vx, vz
-        x1, z1 = new.x + dt * ex, new.z + dt * ez
-        if scheme.keep_sides and st.body is not None and len(wake) > 0:
-            # the vortices that existed before this step: none may have passed through the aerofoil
-            m = len(wake)
-            eta_d0, _, _ = self.deformation.shape(g.xc, st.body)
-            before = PlatePose(self._x_rel_nodes, self._eta_af_nodes + c * eta_d0, st.body.alpha, st.x_pivot,
-                               st.body.h)
-            after = PlatePose(self._x_rel_nodes, eta_n, alpha, x_piv, body.h)
-            xk, zk, n_crossed = keep_sides(wake.x, wake.z, before, x1[:m], z1[:m], after)
-            if n_crossed:
-                x1 = np.concatenate((xk, x1[m:]))
-                z1 = np.concatenate((zk, z1[m:]))
-        moved = new.moved(x1, z1, vx, vz)
+            before = (self._x_rel_nodes, self._eta_af_nodes, 1.0, 0.0, 0.0, 0.0)  # not used
+        after = (self._x_rel_nodes, eta_n, ca, sa, x_piv, body.h)
+        moved, a_hist0, a_hist1, removed = substep.convect(
+            self._params, self._grid_arrays, new, vx, vz, dt, st.dt_prev, len(wake), wake.x, wake.z, before, after,
+            check_sides, xn, zn, ca, sa, etax_q, a, st.a_prev, substep.POW4)
         gamma_removed = st.gamma_removed
-        a_hist = (a, st.a_prev)
         if cfg.wake.active:
-            managed, removed = manage_wake(moved, x_te, z_te, cfg.wake, c, U)
-            if managed is not moved:
-                # The far wake changed between two steps; shift the Fourier history by the change it
-                # makes on the plate, so that dA/dt (the added-mass pressure) sees no artificial jump.
-                shift = (self._wake_fourier(managed, xn, zn, alpha, etax_q)
-                         - self._wake_fourier(moved, xn, zn, alpha, etax_q))
-                a_hist = (a + shift, st.a_prev + shift)
-                moved = managed
             gamma_removed += removed
-
-        st_new = replace(
-            st, time=t1, step=st.step + 1, x_pivot=x_piv, body=body, dt_prev=dt, dt_prev2=st.dt_prev,
-            n_hist=min(st.n_hist + 1, 2), a_now=a, a_prev=a_hist[0], a_prev2=a_hist[1], gamma_le=gamma_le,
-            gamma_le_prev=st.gamma_le, gamma_le_prev2=st.gamma_le_prev, gamma_removed=gamma_removed,
-            lev_active=bool(shed), wake=moved,
-        )
+        st_new = _State(t1, st.step + 1, x_piv, body, dt, st.dt_prev, min(st.n_hist + 1, 2), a, a_hist0, a_hist1,
+                        gamma_le, st.gamma_le, st.gamma_le_prev, gamma_removed, bool(shed), Wake(*moved))
         return st_new, loads
+
+
+def _substep_params(cfg: SolverConfig, core4: float, closed_form: bool) -> substep.Params:
+    """The run's constants for :mod:`ldvm_cosim.substep`."""
+    sch, c = cfg.scheme, cfg.chord
+    wm = thresholds(cfg.wake, c, cfg.u_ref)
+    return substep.Params(
+        chord=float(c), u_ref=float(cfg.u_ref), core4=float(core4), pivot=float(cfg.pivot),
+        tev_fraction=float(sch.tev_fraction), tev_first_offset=float(sch.tev_first_offset),
+        keep_sides=bool(sch.keep_sides), plate_core_ratio=float(sch.plate_core_tev_ratio),
+        plate_core_tev_c=float(sch.plate_core_tev * c), plate_core_tev_max_c=float(sch.plate_core_tev_max * c),
+        c4_tev_const=float((sch.plate_core_tev * c) ** 4), c4_lev=float((sch.plate_core_lev * c) ** 4),
+        lesp_on=cfg.lesp_crit is not None, lesp_crit=float(cfg.lesp_crit or 0.0), rate_order=int(sch.rate_order),
+        lev_pressure_correction=bool(sch.lev_pressure_correction), closed_form=bool(closed_form),
+        cm_a1_coeff=float(sch.cm_a1_coeff), ab2=sch.convection == "ab2",
+        remove_on=wm["remove_on"], fade_outer=float(wm["outer"]), fade_width=float(wm["width"]),
+        merge_on=wm["merge_on"], merge_start=float(wm["merge_start"]),
+        merge_tol=float(wm["merge_tol"]),
+        fast_summation=-1 if cfg.fast_summation is None else int(cfg.fast_summation))
 
 
 def _jsonable(d):

@@ -28,18 +28,22 @@ import math
 import numba as nb
 import numpy as np
 
+from .summation import pairwise_sum
 from .wake import Wake
 
-__all__ = ["manage_wake", "fade_weights"]
+__all__ = ["manage_wake", "manage", "fade", "thresholds"]
 
 
-def fade_weights(wake: Wake, x_te: float, settings, chord: float):
-    """w ∈ [0, 1] per vortex (None when removal is off): the fraction of its circulation that induces."""
-    if settings.remove_beyond is None or not len(wake):
-        return None
-    r = settings.remove_beyond * chord
-    s = np.clip((r * (1.0 + settings.fade) - (wake.x - x_te)) / (r * settings.fade), 0.0, 1.0)
-    return s * s * (3.0 - 2.0 * s)
+@nb.njit(cache=True)
+def fade(gamma, x, x_te, outer, width):
+    """The circulation each vortex induces with: Γ·w, w the smoothstep of s = clip((outer − (x − x_TE))
+    / width, 0, 1), w = s²(3 − 2s): 1 up to ``outer − width`` downstream of the TE, 0 from ``outer`` on
+    (``outer`` = R(1 + fade), ``width`` = R·fade, R = ``remove_beyond`` × chord)."""
+    out = np.empty(x.shape[0])
+    for i in range(x.shape[0]):
+        s = min(max((outer - (x[i] - x_te)) / width, 0.0), 1.0)
+        out[i] = gamma[i] * (s * s * (3.0 - 2.0 * s))
+    return out
 
 
 @nb.njit(cache=True)
@@ -76,20 +80,46 @@ def _merge_pass(x, z, g, kind, birth, vx, vz, x_te, z_te, start_dx, tol_v, d0):
     return keep
 
 
+@nb.njit(cache=True)
+def manage(x, z, g, kind, birth, vx, vz, x_te, z_te, remove_on, remove_at, merge_on, merge_start, merge_tol, chord):
+    """Removal (x − x_TE ≥ ``remove_at``) then merging (beyond ``merge_start``, Spalart's criterion
+    with ``merge_tol`` = tol·U·√c): the wake arrays after it, the circulation removed, and whether
+    anything changed. The inputs are not modified."""
+    removed = 0.0
+    changed = False
+    if remove_on and x.shape[0] > 0:
+        far = np.empty(x.shape[0], dtype=np.bool_)
+        for i in range(x.shape[0]):
+            far[i] = (x[i] - x_te) >= remove_at
+        if far.any():
+            removed = pairwise_sum(g[far])
+            keep = np.logical_not(far)
+            x, z, g, kind, birth, vx, vz = x[keep], z[keep], g[keep], kind[keep], birth[keep], vx[keep], vz[keep]
+            changed = True
+    if merge_on and x.shape[0] > 1:
+        xm, zm, gm, bm, vxm, vzm = x.copy(), z.copy(), g.copy(), birth.copy(), vx.copy(), vz.copy()
+        keep = _merge_pass(xm, zm, gm, kind, bm, vxm, vzm, x_te, z_te, merge_start, merge_tol, chord)
+        if not keep.all():
+            x, z, g, kind, birth, vx, vz = xm[keep], zm[keep], gm[keep], kind[keep], bm[keep], vxm[keep], vzm[keep]
+            changed = True
+    return x, z, g, kind, birth, vx, vz, removed, changed
+
+
+def thresholds(settings, chord: float, u_ref: float) -> dict:
+    """The distances and the tolerance of ``settings`` (a :class:`~ldvm_cosim.config.WakeManagement`)
+    in the solver's units, as :func:`fade` and :func:`manage` take them."""
+    r = (settings.remove_beyond or 0.0) * chord
+    return {"remove_on": settings.remove_beyond is not None, "outer": r * (1.0 + settings.fade),
+            "width": r * settings.fade, "merge_on": settings.merge_beyond is not None,
+            "merge_start": (settings.merge_beyond or 0.0) * chord,
+            "merge_tol": settings.merge_tolerance * u_ref * math.sqrt(chord)}
+
+
 def manage_wake(wake: Wake, x_te: float, z_te: float, settings, chord: float, u_ref: float) -> tuple[Wake, float]:
     """Apply removal and merging; returns the new wake (the same object if nothing changed) and
     the circulation removed from it."""
-    removed = 0.0
-    if settings.remove_beyond is not None and len(wake):
-        far = (wake.x - x_te) >= settings.remove_beyond * chord * (1.0 + settings.fade)
-        if far.any():
-            removed = float(np.sum(wake.gamma[far]))
-            wake = wake.subset(~far)
-    if settings.merge_beyond is not None and len(wake) > 1:
-        x, z, g = wake.x.copy(), wake.z.copy(), wake.gamma.copy()
-        birth, vx, vz = wake.birth.copy(), wake.vx.copy(), wake.vz.copy()
-        keep = _merge_pass(x, z, g, wake.kind, birth, vx, vz, x_te, z_te, settings.merge_beyond * chord,
-                           settings.merge_tolerance * u_ref * math.sqrt(chord), chord)
-        if not keep.all():
-            wake = Wake(x[keep], z[keep], g[keep], wake.kind[keep], birth[keep], vx[keep], vz[keep])
-    return wake, removed
+    t = thresholds(settings, chord, u_ref)
+    *arrays, removed, changed = manage(wake.x, wake.z, wake.gamma, wake.kind, wake.birth, wake.vx, wake.vz,
+                                       float(x_te), float(z_te), t["remove_on"], t["outer"], t["merge_on"],
+                                       t["merge_start"], t["merge_tol"], float(chord))
+    return (Wake(*arrays) if changed else wake), removed

@@ -1,5 +1,6 @@
 """Building LdvmAero.fmu: validation, the completed modelDescription, the CLI, the docs table."""
 
+import os
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
@@ -87,14 +88,16 @@ def test_contents_of_the_archive(fmu):
     assert "resources/ldvm_cosim/solver.py" in names          # the bundled package
     assert "resources/ldvm_cosim_fmu.json" in names
     assert "documentation/index.html" in names
-    assert not any("__pycache__" in n for n in names)
+    cache = [n for n in names if "__pycache__" in n]
+    assert all(n.endswith((".nbi", ".nbc")) for n in cache)  # numba's cache only, no bytecode
+    assert any("/substep.solve-" in n for n in cache) and any("/kernels._block-" in n for n in cache)
     assert "\nclass " not in slave  # the entry module (executed per instance) defines no class
 
 
 def test_guid_depends_on_content_only(tmp_path, fmu):
     from ldvm_cosim.fmu.build import build_fmu
 
-    again = build_fmu(tmp_path / "again.fmu")
+    again = build_fmu(tmp_path / "again.fmu", precompile=False)  # numba's cache is not content
     assert _md(again).get("guid") == _md(fmu).get("guid")
     plain = build_fmu(tmp_path / "plain.fmu", bundle_package=False)
     assert _md(plain).get("guid") != _md(fmu).get("guid")
@@ -105,7 +108,7 @@ def test_building_leaves_no_slave_module_behind(tmp_path):
     same process imports its own copy from resources/. Checked in a fresh interpreter: in this one an
     earlier test may have loaded an FMU, whose copies of those modules rightly stay."""
     code = ("import sys; from ldvm_cosim.fmu.build import IMPL_MODULE, SLAVE_MODULE, build_fmu; "
-            f"build_fmu({str(tmp_path / 'a.fmu')!r}); "
+            f"build_fmu({str(tmp_path / 'a.fmu')!r}, precompile=False); "
             "print([m for m in (SLAVE_MODULE, IMPL_MODULE) if m in sys.modules])")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr
@@ -146,3 +149,40 @@ def test_required_variables_exist():
 
     for name, (causality, type_name) in REQUIRED.items():
         assert (BY_NAME[name].causality, BY_NAME[name].type) == (causality, type_name)
+
+
+def test_a_fresh_extraction_compiles_nothing(tmp_path, fmu):
+    """The FMU ships the bundled solver's numba cache: a host that extracts it to a new folder and
+    steps it (sub-steps, LEVs, a saved and restored state) finds every compiled function there, so
+    numba writes nothing into the extraction's cache (a compile would add or rewrite an index)."""
+    folder = tmp_path / "x"
+    with zipfile.ZipFile(fmu) as z:
+        z.extractall(folder)
+    pycache = folder / "resources" / "ldvm_cosim" / "__pycache__"
+    before = {p.name: p.read_bytes() for p in pycache.iterdir()}
+    code = f"""
+import sys
+from fmpy import read_model_description
+from fmpy.fmi2 import FMU2Slave
+d = {str(folder)!r}
+md = read_model_description(d)
+s = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier="LdvmAero", instanceName="a")
+s.instantiate(); s.setupExperiment(startTime=0.0)
+vr = {{v.name: v.valueReference for v in md.modelVariables}}
+s.setReal([vr["lesp_crit"], vr["dt"]], [0.05, 0.015]); s.setBoolean([vr["lev_shedding"]], [True])
+s.enterInitializationMode(); s.exitInitializationMode()
+t = 0.0
+for k in range(40):
+    s.setReal([vr["alpha"], vr["alpha_dot"]], [0.3 * k / 40, 0.5])
+    s.doStep(t, 0.03 if k % 5 == 0 else 0.015); t += 0.03 if k % 5 == 0 else 0.015
+    if k == 20:
+        st = s.getFMUstate(); s.setFMUstate(st); s.freeFMUstate(st)
+assert "ldvm_cosim" in sys.modules and sys.modules["ldvm_cosim"].__file__.startswith(d), sys.modules["ldvm_cosim"].__file__
+s.terminate(); s.freeInstance()
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300,
+                         env={k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"})
+    assert out.returncode == 0, out.stderr[-3000:]
+    after = {p.name: p.read_bytes() for p in pycache.iterdir()}
+    assert sorted(after) == sorted(before), sorted(set(after) ^ set(before))
+    assert all(after[n] == before[n] for n in before), [n for n in before if after[n] != before[n]]

@@ -116,7 +116,10 @@ def test_code_hash_covers_every_module_the_solver_imports():
             continue
         seen.add(name)
         for node in ast.walk(ast.parse((root / name).read_text())):
-            if isinstance(node, ast.ImportFrom) and node.level == 1 and node.module:
-                todo.append(node.module.split(".")[0] + ".py")
+            if isinstance(node, ast.ImportFrom) and node.level == 1:
+                if node.module:  # from .module import name
+                    todo.append(node.module.split(".")[0] + ".py")
+                else:  # from . import module
+                    todo.extend(alias.name + ".py" for alias in node.names)
     assert seen <= set(_SOLVER_SOURCES), sorted(seen - set(_SOLVER_SOURCES))
     assert all((root / f).is_file() for f in _SOLVER_SOURCES)

@@ -43,6 +43,9 @@ def register(subparsers) -> None:
     b.add_argument("--no-bundle", action="store_true",
                    help="do not bundle the ldvm_cosim source into the FMU (the host's installed package is used)")
     b.add_argument("--no-validate", action="store_true", help="skip the validation")
+    b.add_argument("--no-precompile", action="store_true",
+                   help="do not ship numba's cache of the bundled solver (a fresh extraction then compiles it "
+                        "on its first step, about 15 s)")
     b.set_defaults(func=build)
 
     v = sub.add_parser("validate", help="validate an FMU",
@@ -69,7 +72,11 @@ def build(args) -> int:
         output.mkdir(parents=True, exist_ok=True)
     status = 0
     for model in models:
-        path = build_fmu(output, model=model, bundle_package=not args.no_bundle)
+        precompile = not getattr(args, "no_precompile", False)
+        if model == "aero" and precompile and not args.no_bundle:
+            print("building LdvmAero.fmu: compiling the bundled solver for its numba cache (about 20 s) ...",
+                  file=sys.stderr, flush=True)
+        path = build_fmu(output, model=model, bundle_package=not args.no_bundle, precompile=precompile)
         print(f"built {path} ({path.stat().st_size / 1024:.0f} KiB)")
         if not args.no_validate:
             status = max(status, _report(path))

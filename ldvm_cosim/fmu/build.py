@@ -113,9 +113,16 @@ def build_fmu(
     bundle_package: bool = True,
     slave_script: str | os.PathLike | None = None,
     validate: bool = False,
+    precompile: bool = True,
 ) -> Path:
     """Build the FMU of ``model`` ("aero", the default, or "section") and return its path (``dest``
     default: ``interface/build/LdvmAero.fmu`` or ``interface/build/LdvmSection.fmu``).
+
+    ``precompile`` (with ``bundle_package``, the aerofoil): compile the bundled solver once here and
+    ship numba's cache with it (``resources/ldvm_cosim/__pycache__``), so that a freshly extracted
+    FMU does not spend its first step compiling (15 s on the project's machine). The cache is keyed by
+    the sources' content, numba's version and the CPU: on another kind of machine numba compiles
+    once and caches in the extraction folder. The cache files do not enter the GUID.
 
     ``dest`` may be a file name ending in ``.fmu`` or an existing folder. Raises ``FileNotFoundError``
     if the slave module is missing and ``ValueError`` if the result does not validate (with
@@ -149,6 +156,8 @@ def build_fmu(
         if bundle_package:
             shutil.copytree(PACKAGE_DIR, stage / "ldvm_cosim", ignore=_IGNORE)
             project_files.append(stage / "ldvm_cosim")
+            if precompile and spec.key == "aero":
+                _precompile(stage)
         docs = _stage_documentation(tmp / "documentation", spec)
         raw = tmp / f"{spec.identifier}-raw.fmu"
         with _isolated_import_state((spec.slave_module, spec.impl_module)):
@@ -162,7 +171,7 @@ def build_fmu(
                             "canBeInstantiatedOnlyOncePerProcess", "canGetAndSetFMUstate", "canSerializeFMUstate")},
             )
         partial = dest.with_name(dest.name + ".part")
-        _finish(raw, partial, bundle_package, spec)
+        _finish(raw, partial, bundle_package, spec, stage)
         os.replace(partial, dest)
 
     if validate:
@@ -212,8 +221,48 @@ class _isolated_import_state:
         return False
 
 
-def _finish(raw: Path, out: Path, bundled: bool, spec: FmuModel) -> None:
-    """Copy ``raw`` to ``out`` with the completed modelDescription and the build information."""
+# Steps through every compiled path an FMU instance takes (rigid and flapped aerofoils, LEVs,
+# wake management, sub-steps, a state saved and restored), in a fresh interpreter that imports the
+# staged copy of the package: numba writes its cache next to those sources.
+_PRECOMPILE = """
+import math, sys
+from pathlib import Path
+import ldvm_cosim
+assert Path(ldvm_cosim.__file__).resolve().parent == Path(sys.argv[1]).resolve() / "ldvm_cosim", ldvm_cosim.__file__
+from ldvm_cosim import AeroSolver, BodyState, SolverConfig, WakeManagement
+wm = WakeManagement(remove_beyond=0.5, merge_beyond=0.2, merge_tolerance=1.0)
+for cfg in (SolverConfig(lesp_crit=0.05), SolverConfig(hinge=0.75, lesp_crit=0.05, wake=wm)):
+    s = AeroSolver(cfg)
+    for k in range(1, 60):
+        t = 0.015 * k
+        s.step(BodyState(alpha=0.3 * math.sin(2 * t), alpha_dot=0.6 * math.cos(2 * t), h=0.0, h_dot=0.0,
+                         beta=0.1 * math.sin(2 * t), beta_dot=0.2 * math.cos(2 * t)), 0.03 if k % 7 == 0 else 0.015)
+        if k == 30:
+            s.set_state(s.get_state())
+"""
+
+
+def _precompile(stage: Path) -> None:
+    """Fill the staged package's numba cache (see :func:`build_fmu`, ``precompile``)."""
+    import subprocess
+
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}  # the cache must go in-tree
+    env["PYTHONPATH"] = os.pathsep.join([str(stage), env.get("PYTHONPATH", "")]).rstrip(os.pathsep)
+    subprocess.run([sys.executable, "-c", _PRECOMPILE, str(stage)], env=env, cwd=str(stage), check=True,
+                   capture_output=True)
+
+
+def _numba_cache_files(stage: Path | None) -> list[tuple[str, bytes]]:
+    """(zip name, bytes) of the numba cache files of the staged package, if any."""
+    if stage is None or not (stage / "ldvm_cosim").is_dir():
+        return []
+    files = sorted(p for p in (stage / "ldvm_cosim").rglob("__pycache__/*") if p.suffix in (".nbi", ".nbc"))
+    return [(f"resources/{p.relative_to(stage).as_posix()}", p.read_bytes()) for p in files]
+
+
+def _finish(raw: Path, out: Path, bundled: bool, spec: FmuModel, stage: Path | None = None) -> None:
+    """Copy ``raw`` to ``out`` with the completed modelDescription, the build information and the
+    numba cache of the bundled package (not part of the content digest: it is derived from it)."""
     with zipfile.ZipFile(raw) as zin:
         entries = [(info, zin.read(info.filename)) for info in zin.infolist() if not info.is_dir()]
     digest = hashlib.sha256()
@@ -239,3 +288,5 @@ def _finish(raw: Path, out: Path, bundled: bool, spec: FmuModel) -> None:
             if zi.filename != "modelDescription.xml":
                 zout.writestr(zi.filename, data)
         zout.writestr(f"resources/{BUILD_INFO}", json.dumps(info, indent=2) + "\n")
+        for name, data in _numba_cache_files(stage):
+            zout.writestr(name, data)

@@ -116,7 +116,7 @@ def _flat_scalars(case: dict, prefix: str = "") -> dict:
 # The modules whose code decides a run's numbers: the solver and everything it imports from the
 # package (tests/test_sweep_results.py checks that list), the motions, the driver, and the cycle
 # analysis that picks the averaged cycles.
-_SOLVER_SOURCES = ("solver.py", "kernels.py", "loads.py", "lesp.py", "wake.py", "wake_management.py",
+_SOLVER_SOURCES = ("solver.py", "substep.py", "summation.py", "kernels.py", "loads.py", "lesp.py", "wake.py", "wake_management.py",
                    "penetration.py", "config.py", "chord.py", "camber.py", "deformation.py", "kinematics.py",
                    "state.py", "statefile.py", "fastsum.py", "motion.py", "simulate.py", "timeseries.py",
                    "analysis.py", "studies/cycles.py")

@@ -1,0 +1,448 @@
+"""One LDVM sub-step, compiled: the arithmetic of :meth:`AeroSolver._advance` (SPEC §3).
+
+The solver keeps what is Python's business (validating the input, the camber deformation, which is
+pluggable, the state objects, the loads record) and hands the numbers to two compiled functions:
+
+1. :func:`solve` — the geometry at t + dt, the free vortices' downwash on the plate, the new TEV and
+   Kelvin's theorem (1×1), the LEV and Kelvin with A_0 = ±LESP_crit (2×2) when |A_0| exceeds
+   LESP_crit, the rates and the load coefficients, and (direct summation) the convection
+   velocities of every free vortex;
+2. :func:`convect` — Adams–Bashforth or Euler convection, the vortices kept off the plate, and
+   the far-wake management with the shift of the Fourier history it makes on the plate.
+
+Between the two, fast summation (an FMM, Python) computes the velocities when it is on.
+
+**Same numbers as numpy.** Every expression is evaluated in the order the numpy formulation
+(``solver.py`` up to version 0.1 of this module, and ``loads.py``, ``lesp.py``) evaluated it, with no
+fast-math flags, so the results are the same to the bit: sums use numpy's pairwise summation
+(:func:`pairwise_sum`), matrix–vector products call BLAS as numpy does, and the fourth power of
+the plate cores is taken by numpy itself (its vectorised ``pow`` rounds differently from the C
+library's, so it is called back through ctypes: :data:`POW4`, the ``pow4`` argument). The tests compare the two formulations.
+
+Units and signs are the solver's: lengths in chords times ``chord``, time in the config's unit,
+circulation clockwise positive, x downstream, z up, α nose up.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import math
+from collections import namedtuple
+
+import numba as nb
+import numpy as np
+
+from .kernels import induce
+from .lesp import kelvin_tev, kelvin_tev_lev
+from .loads import closed_form_coefficients, pressure_coefficients
+from .penetration import _mirror_crossed
+from .summation import pairwise_sum
+from .wake_management import fade, manage
+
+__all__ = ["Params", "POW4", "solve", "convect", "OK", "NOT_FINITE", "SINGULAR"]
+
+# The compiled sub-step calls the parallel kernel from inside compiled code. When both come from
+# numba's cache, nothing has started numba's threading layer yet, and the first parallel region
+# would crash; asking for the thread count starts it (a public call, and cheap).
+nb.get_num_threads()
+
+# status codes of solve()
+OK, NOT_FINITE, SINGULAR = 0, 1, 2
+
+#: Everything constant in a run that the sub-step needs (built once by the solver).
+Params = namedtuple("Params", [
+    "chord", "u_ref", "core4", "pivot",
+    "tev_fraction", "tev_first_offset", "keep_sides",
+    "plate_core_ratio", "plate_core_tev_c", "plate_core_tev_max_c", "c4_tev_const", "c4_lev",
+    "lesp_on", "lesp_crit", "rate_order", "lev_pressure_correction", "closed_form", "cm_a1_coeff",
+    "ab2", "remove_on", "fade_outer", "fade_width", "merge_on", "merge_start", "merge_tol",
+    "fast_summation",
+])
+
+_TEV, _LEV = 0, 1
+
+
+# ---------------------------------------------------------------------------------------- helpers
+def _numpy_fourth_power(src: int, dst: int, n: int) -> None:
+    """dst[:n] = src[:n] ** 4 with numpy's pow (called back from compiled code through ctypes;
+    numba's object mode would do the same but cannot be cached)."""
+    a = np.frombuffer((ctypes.c_double * n).from_address(src))
+    b = np.frombuffer((ctypes.c_double * n).from_address(dst))
+    np.power(a, 4.0, out=b)
+
+
+#: The callback the compiled functions take as their ``pow4`` argument.
+POW4 = ctypes.CFUNCTYPE(None, ctypes.c_int64, ctypes.c_int64, ctypes.c_int64)(_numpy_fourth_power)
+
+
+@nb.njit(cache=True)
+def _fourth_power(r, pow4):
+    """r⁴ elementwise exactly as numpy computes ``r ** 4`` (its vectorised pow rounds differently
+    from the C library's, which numba would call)."""
+    out = np.empty_like(r)
+    if r.shape[0] > 0:
+        pow4(r.ctypes.data, out.ctypes.data, r.shape[0])
+    return out
+
+
+@nb.njit(cache=True)
+def _plate_core4(p, x, z, kind, x_te, z_te, pow4):
+    """r_c⁴ of each free vortex for its velocity on the plate (``Scheme.plate_core_*``)."""
+    n = x.shape[0]
+    if p.plate_core_ratio > 0.0:
+        rc = np.empty(n)
+        for i in range(n):
+            d = np.hypot(x[i] - x_te, z[i] - z_te)
+            rc[i] = max(p.plate_core_tev_c, min(p.plate_core_tev_max_c, p.plate_core_ratio * d))
+        c4 = _fourth_power(rc, pow4)
+    else:
+        c4 = np.full(n, p.c4_tev_const)
+    for i in range(n):
+        if kind[i] == _LEV:
+            c4[i] = p.c4_lev
+    return c4
+
+
+@nb.njit(cache=True)
+def _inducing(p, x, gamma, x_te):
+    """The circulation each free vortex induces with (faded beyond ``remove_beyond``)."""
+    if not p.remove_on or x.shape[0] == 0:
+        return gamma.copy()
+    return fade(gamma, x, x_te, p.fade_outer, p.fade_width)
+
+
+@nb.njit(cache=True)
+def _to_body(ux, uz, ca, sa):
+    n = ux.shape[0]
+    u = np.empty(n)
+    w = np.empty(n)
+    for i in range(n):
+        u[i] = ux[i] * ca - uz[i] * sa
+        w[i] = ux[i] * sa + uz[i] * ca
+    return u, w
+
+
+@nb.njit(cache=True)
+def _fourier_of(grid, u_b, w_b, etax_q, u_ref, w_q=None):
+    """A_0…A_M of a velocity (u_b, w_b) in body axes at the nodes, plus a normal velocity ``w_q`` at
+    the quadrature points if given: (project @ (w_q + η_x · (interp @ u)) − project_nodes @ w) / U."""
+    project, project_nodes, interp = grid[0], grid[1], grid[2]
+    u_q = interp @ u_b
+    v = np.empty(u_q.shape[0])
+    for i in range(u_q.shape[0]):
+        if w_q is None:
+            v[i] = etax_q[i] * u_q[i]
+        else:
+            v[i] = w_q[i] + etax_q[i] * u_q[i]
+    p1 = project @ v
+    p2 = project_nodes @ w_b
+    out = np.empty(p1.shape[0])
+    for j in range(p1.shape[0]):
+        out[j] = (p1[j] - p2[j]) / u_ref
+    return out
+
+
+@nb.njit(cache=True)
+def _wake_fourier(p, grid, x, z, gamma, kind, xn, zn, ca, sa, etax_q, pow4):
+    """The free vortices' part of A_0…A_M for the plate at nodes (xn, zn)."""
+    x_te, z_te = xn[xn.shape[0] - 1], zn[zn.shape[0] - 1]
+    c4 = _plate_core4(p, x, z, kind, x_te, z_te, pow4)
+    ux, uz = induce(xn, zn, x, z, _inducing(p, x, gamma, x_te), c4)
+    u_n, w_n = _to_body(ux, uz, ca, sa)
+    return _fourier_of(grid, u_n, w_n, etax_q, p.u_ref)
+
+
+@nb.njit(cache=True)
+def _unit_influence(p, grid, px, pz, kind, xn, zn, ca, sa, etax_q, pow4):
+    """Body-axis velocity at the nodes of a unit vortex at (px, pz), and its A_0…A_M."""
+    sx = np.array([px])
+    sz = np.array([pz])
+    sk = np.array([kind], dtype=np.int8)
+    c4 = _plate_core4(p, sx, sz, sk, xn[xn.shape[0] - 1], zn[zn.shape[0] - 1], pow4)
+    vx, vz = induce(xn, zn, sx, sz, np.ones(1), c4)
+    ub, wb = _to_body(vx, vz, ca, sa)
+    return ub, _fourier_of(grid, ub, wb, etax_q, p.u_ref)
+
+
+@nb.njit(cache=True)
+def _rate(f1, f0, fm1, h2, h1, n_hist, order):
+    """df/dt (elementwise) at the newest point from values at t, t − h2, t − h2 − h1."""
+    out = np.empty(f1.shape[0])
+    for i in range(f1.shape[0]):
+        out[i] = _rate_scalar(f1[i], f0[i], fm1[i], h2, h1, n_hist, order)
+    return out
+
+
+@nb.njit(cache=True)
+def _rate_scalar(f1, f0, fm1, h2, h1, n_hist, order):
+    """df/dt at the newest point from values at t, t − h2, t − h2 − h1 (BDF1/BDF2, variable step)."""
+    if n_hist == 0:
+        return 0.0
+    if n_hist == 1 or order == 1:
+        return (f1 - f0) / h2
+    c1 = (2.0 * h2 + h1) / (h2 * (h2 + h1))
+    c0 = -(h2 + h1) / (h2 * h1)
+    cm1 = h2 / (h1 * (h2 + h1))
+    return c1 * f1 + c0 * f0 + cm1 * fm1
+
+
+@nb.njit(cache=True)
+def _last_of(kind, k):
+    for i in range(kind.shape[0] - 1, -1, -1):
+        if kind[i] == k:
+            return i
+    return -1
+
+
+# ---------------------------------------------------------------------------------------- solve
+@nb.njit(cache=True)
+def solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, pow4):
+    """Kelvin/LESP solution, loads and convection velocities of one sub-step (see the module docstring).
+
+    ``grid`` (project, project_nodes, interp, panel_circ, gamma_sin, circ, weight_q, sin_q, xc_q);
+    ``geom`` (x_rel_nodes, x_rel_q, x_rel_panel, eta_af_nodes, eta_af_q, eta_af_panel, slope_af_q,
+    force_weight_q, panel_core4); ``wake`` (x, z, gamma, kind, birth, vx, vz) at the start;
+    ``body`` (α, cos α, sin α, α̇, h, ḣ, U_forward, x_pivot) at t1 = t + dt; ``deform`` (η_def/c, ∂η_def/∂t/c
+    at the nodes; η_def/c, ∂η_def/∂x, ∂η_def/∂t/c at the quadrature points; η_def/c at the panels);
+    ``hist`` (a_prev, a_prev2, dt_prev, n_hist, Γ_LE, Γ_LE,prev, Γ_removed, lev_active).
+
+    Returns (status, det, new wake arrays (7), a, Γ_TEV, Γ_LEV, shed, Γ_LE, load coefficients (cn,
+    cs, cx_pressure, cl, cd, cm, ch), xn, zn, η at the nodes, η_x at the quadrature points, panel x, z,
+    Γ, the inducing circulations, vx, vz). ``status`` is ``OK`` or the reason to refuse the step
+    (nothing is committed then); ``det`` is the 2×2 determinant (NaN when no LEV was shed).
+    """
+    c, U = p.chord, p.u_ref
+    alpha, ca, sa, ad, h, hd, uf1, x_piv = body
+    eta_d_n, rate_d_n, eta_d_q, slope_d_q, rate_d_q, eta_d_p = deform
+    a_prev, a_prev2, dt_prev, n_hist, gamma_le0, gamma_le_prev, gamma_removed, lev_active = hist
+    x_rel_nodes, x_rel_q, x_rel_panel, eta_af_nodes, eta_af_q, eta_af_panel, slope_af_q, force_w_q, panel_c4 = geom
+    wx, wz, wg, wk, wb, wvx, wvz = wake
+    m = wx.shape[0]
+
+    # geometry at t1: camber line at the nodes and at the quadrature points
+    # (explicit loops rather than array expressions: the same arithmetic, and numba compiles loops
+    # several times faster)
+    n_nodes = x_rel_nodes.shape[0]
+    eta_n = np.empty(n_nodes)
+    xn = np.empty(n_nodes)
+    zn = np.empty(n_nodes)
+    for i in range(n_nodes):
+        eta_n[i] = eta_af_nodes[i] + c * eta_d_n[i]
+        xn[i] = x_piv + x_rel_nodes[i] * ca + eta_n[i] * sa
+        zn[i] = h - x_rel_nodes[i] * sa + eta_n[i] * ca
+    n_q = x_rel_q.shape[0]
+    eta_q = np.empty(n_q)
+    etax_q = np.empty(n_q)
+    w_kin = np.empty(n_q)
+    s_kin = -uf1 * sa + hd * ca
+    s_tan = uf1 * ca + hd * sa
+    for i in range(n_q):  # W_kin = −U sin α + ḣ cos α − α̇ (x − x_p) + ∂η/∂t + ∂η/∂x (U cos α + ḣ sin α − α̇ η)
+        eta_q[i] = eta_af_q[i] + c * eta_d_q[i]
+        etax_q[i] = slope_af_q[i] + slope_d_q[i]
+        w_kin[i] = (s_kin - ad * x_rel_q[i] + c * rate_d_q[i]) + etax_q[i] * (s_tan - ad * eta_q[i])
+
+    # the existing wake's velocity at the nodes (body axes), and A_n of the motion and the wake
+    x_te, z_te = xn[n_nodes - 1], zn[n_nodes - 1]
+    c4 = _plate_core4(p, wx, wz, wk, x_te, z_te, pow4)
+    g_ind_wake = _inducing(p, wx, wg, x_te)
+    ux, uz = induce(xn, zn, wx, wz, g_ind_wake, c4)
+    u_n, w_n = _to_body(ux, uz, ca, sa)
+    a_base = _fourier_of(grid, u_n, w_n, etax_q, U, w_kin)
+
+    # new TEV: placement, then Kelvin (1×1)
+    i_t = _last_of(wk, _TEV)
+    placed = False
+    ptx, ptz = 0.0, 0.0
+    if i_t >= 0:
+        f = p.tev_fraction
+        ptx = x_te + f * (wx[i_t] - x_te)
+        ptz = z_te + f * (wz[i_t] - z_te)
+        placed = True
+        if p.keep_sides and (ptx - x_te) * ca - (ptz - z_te) * sa <= 0.0:
+            placed = False  # the last TEV was swept back over the aerofoil: start behind the TE
+    if not placed:
+        ptx = x_te + p.tev_first_offset * uf1 * dt
+        ptz = z_te
+    ub_t, a_t = _unit_influence(p, grid, ptx, ptz, _TEV, xn, zn, ca, sa, etax_q, pow4)
+    s_free = pairwise_sum(wg) + gamma_removed
+    k = math.pi * c * U
+    gt, a = kelvin_tev(a_base, a_t, s_free, k)
+    gl = 0.0
+
+    # LEV when the leading-edge suction exceeds its critical value (2×2)
+    shed = p.lesp_on and abs(a[0]) > p.lesp_crit
+    ub_l = np.zeros(0)
+    plx, plz = 0.0, 0.0
+    status = OK
+    det = math.nan
+    if shed:
+        x_le, z_le = xn[0], zn[0]
+        i_l = _last_of(wk, _LEV)
+        if lev_active and i_l >= 0:
+            plx = x_le + (wx[i_l] - x_le) / 3.0
+            plz = z_le + (wz[i_l] - z_le) / 3.0
+        else:  # first LEV of an episode: half a step of the flow's motion relative to the LE
+            xr, er = x_rel_nodes[0], eta_n[0]
+            er_dot = c * rate_d_n[0]
+            vx_le = -uf1 + ad * (-xr * sa + er * ca) + er_dot * sa
+            vz_le = hd + ad * (-xr * ca - er * sa) + er_dot * ca
+            plx = x_le - 0.5 * dt * vx_le
+            plz = z_le - 0.5 * dt * vz_le
+        ub_l, a_l = _unit_influence(p, grid, plx, plz, _LEV, xn, zn, ca, sa, etax_q, pow4)
+        solvable, det, gt, gl, a = kelvin_tev_lev(a_base, a_t, a_l, s_free, math.copysign(p.lesp_crit, a[0]), k)
+        if not solvable:
+            status = SINGULAR
+    if status == OK:
+        for j in range(a.shape[0]):
+            if not math.isfinite(a[j]):
+                status = NOT_FINITE
+
+    # the wake with the new vortices (no convection velocity yet)
+    n_new = 2 if shed else 1
+    n = m + n_new
+    nx_ = np.empty(n)
+    nz_ = np.empty(n)
+    ng = np.empty(n)
+    nk = np.empty(n, dtype=np.int8)
+    nb_ = np.empty(n)
+    nvx = np.empty(n)
+    nvz = np.empty(n)
+    nx_[:m] = wx
+    nz_[:m] = wz
+    ng[:m] = wg
+    nk[:m] = wk
+    nb_[:m] = wb
+    nvx[:m] = wvx
+    nvz[:m] = wvz
+    nx_[m] = ptx
+    nz_[m] = ptz
+    ng[m] = gt
+    nk[m] = _TEV
+    if shed:
+        nx_[m + 1] = plx
+        nz_[m + 1] = plz
+        ng[m + 1] = gl
+        nk[m + 1] = _LEV
+    nb_[m:] = t1
+    nvx[m:] = np.nan
+    nvz[m:] = np.nan
+
+    # rates and loads
+    gamma_le = gamma_le0 + gl
+    a_dot = _rate(a, a_prev, a_prev2, dt, dt_prev, n_hist, p.rate_order)
+    gle_dot = 0.0
+    if p.lev_pressure_correction:
+        gle_dot = _rate_scalar(gamma_le, gamma_le0, gamma_le_prev, dt, dt_prev, n_hist, p.rate_order)
+    coef = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    if want_loads and status == OK:
+        u_total = np.empty(n_nodes)
+        for i in range(n_nodes):
+            u_total[i] = u_n[i] + gt * ub_t[i] + (gl * ub_l[i] if shed else 0.0)
+        u_q = grid[2] @ u_total
+        if p.closed_form:
+            coef = closed_form_coefficients(grid[4], grid[6], grid[8], a, a_dot, gle_dot, uf1 * ca + hd * sa, u_q,
+                                            ca, sa, c, U, p.pivot, p.cm_a1_coeff)
+        else:
+            v_t = np.empty(n_q)
+            for i in range(n_q):
+                v_t[i] = s_tan - ad * eta_q[i] + u_q[i]
+            coef = pressure_coefficients(grid[4], grid[5], grid[6], grid[7], grid[8], a, a_dot, gle_dot, v_t, etax_q,
+                                         force_w_q, ca, sa, c, U, p.pivot)
+
+    # convection velocities: the free vortices and the bound sheet (lumped at the panel midpoints)
+    n_p = x_rel_panel.shape[0]
+    xp = np.empty(n_p)
+    zp = np.empty(n_p)
+    for i in range(n_p):
+        eta_p = eta_af_panel[i] + c * eta_d_p[i]
+        xp[i] = x_piv + x_rel_panel[i] * ca + eta_p * sa
+        zp[i] = h - x_rel_panel[i] * sa + eta_p * ca
+    gp = grid[3] @ a
+    for i in range(n_p):
+        gp[i] = c * U * gp[i]
+    g_ind = np.empty(n)
+    g_ind[:m] = g_ind_wake
+    g_ind[m:] = _inducing(p, nx_[m:], ng[m:], x_te)
+    vx = np.zeros(0)
+    vz = np.zeros(0)
+    direct = p.fast_summation < 0 or n <= p.fast_summation  # else the caller's FMM computes them
+    if direct and status == OK:  # one pass over all sources: the free vortices, then the panels
+        sx = np.empty(n + n_p)
+        sz = np.empty(n + n_p)
+        sg = np.empty(n + n_p)
+        sc = np.empty(n + n_p)
+        sx[:n] = nx_
+        sx[n:] = xp
+        sz[:n] = nz_
+        sz[n:] = zp
+        sg[:n] = g_ind
+        sg[n:] = gp
+        sc[:n] = p.core4
+        sc[n:] = panel_c4
+        vx, vz = induce(nx_, nz_, sx, sz, sg, sc)
+    return (status, det, (nx_, nz_, ng, nk, nb_, nvx, nvz), a, gt, gl, shed, gamma_le, coef,
+            xn, zn, eta_n, etax_q, xp, zp, gp, g_ind, vx, vz)
+
+
+# ---------------------------------------------------------------------------------------- convect
+@nb.njit(cache=True)
+def convect(p, grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, check_sides,
+            xn, zn, ca, sa, etax_q, a, a_prev, pow4):
+    """Move the free vortices by one sub-step, keep them off the plate, manage the far wake.
+
+    ``new``: the wake arrays after :func:`solve` (old vortices first, ``m_old`` of them, at x0, z0
+    before the step); ``vx, vz`` their velocities; ``before``/``after``: the aerofoil's pose
+    (x_rel, η, cos α, sin α, x_pivot, h) at the start and the end of the step; ``check_sides``:
+    whether to mirror vortices that crossed it. Returns (the moved wake arrays (7), a_hist0,
+    a_hist1, the circulation removed).
+    """
+    nx_, nz_, ng, nk, nb_, nvx, nvz = new
+    n = nx_.shape[0]
+    if p.ab2:
+        r = dt / dt_prev if dt_prev > 0 else 0.0
+        ex = np.empty(n)
+        ez = np.empty(n)
+        for i in range(n):
+            if math.isfinite(nvx[i]):
+                ex[i] = (1.0 + 0.5 * r) * vx[i] - 0.5 * r * nvx[i]
+            else:
+                ex[i] = vx[i]
+            if math.isfinite(nvx[i]):  # the same mask for z as for x (numpy: have = isfinite(vx))
+                ez[i] = (1.0 + 0.5 * r) * vz[i] - 0.5 * r * nvz[i]
+            else:
+                ez[i] = vz[i]
+    else:
+        ex, ez = vx, vz
+    x1 = np.empty(n)
+    z1 = np.empty(n)
+    for i in range(n):
+        x1[i] = nx_[i] + dt * ex[i]
+        z1[i] = nz_[i] + dt * ez[i]
+    if check_sides and m_old > 0:
+        # the vortices that existed before this step: none may have passed through the aerofoil
+        b_xrel, b_eta, b_ca, b_sa, b_xp, b_h = before
+        a_xrel, a_eta, a_ca, a_sa, a_xp, a_h = after
+        xs = x1[:m_old]
+        zs = z1[:m_old]
+        _mirror_crossed(x0, z0, b_xrel, b_eta, b_ca, b_sa, b_xp, b_h, xs, zs, a_xrel, a_eta, a_ca, a_sa, a_xp, a_h)
+    a_h0 = a
+    a_h1 = a_prev
+    removed = 0.0
+    x, z, g, kind, birth, mvx, mvz = x1, z1, ng, nk, nb_, vx, vz
+    if p.remove_on or p.merge_on:
+        x_te, z_te = xn[xn.shape[0] - 1], zn[zn.shape[0] - 1]
+        x, z, g, kind, birth, mvx, mvz, removed, changed = manage(
+            x1, z1, ng, nk, nb_, vx, vz, x_te, z_te, p.remove_on, p.fade_outer, p.merge_on, p.merge_start, p.merge_tol,
+            p.chord)
+        if changed:
+            # The far wake changed between two steps; shift the Fourier history by the change it
+            # makes on the plate, so that dA/dt (the added-mass pressure) sees no artificial jump.
+            f_managed = _wake_fourier(p, grid, x, z, g, kind, xn, zn, ca, sa, etax_q, pow4)
+            f_moved = _wake_fourier(p, grid, x1, z1, ng, nk, xn, zn, ca, sa, etax_q, pow4)
+            a_h0 = np.empty(a.shape[0])
+            a_h1 = np.empty(a.shape[0])
+            for j in range(a.shape[0]):
+                shift = f_managed[j] - f_moved[j]
+                a_h0[j] = a[j] + shift
+                a_h1[j] = a_prev[j] + shift
+    return (x, z, g, kind, birth, mvx, mvz), a_h0, a_h1, removed

@@ -1,0 +1,38 @@
+"""Write tests/data/step_reference.npz: loads and final wakes of four short runs, the reference that
+tests/test_substep.py holds the compiled sub-step to, bit for bit.
+
+It was made with the numpy formulation of the sub-step (commit 49c083e, before ldvm_cosim/substep.py):
+
+    git worktree add --detach /tmp/numpy-step 49c083e
+    python tests/data/make_step_reference.py /tmp/numpy-step tests/data/step_reference.npz
+"""
+
+import sys
+from pathlib import Path
+
+root, out = sys.argv[1], sys.argv[2]
+sys.path.insert(0, root)  # the code to run: the numpy formulation's checkout
+sys.path.insert(1, str(Path(__file__).parent))  # step_cases
+
+import numpy as np  # noqa: E402
+
+import ldvm_cosim  # noqa: E402
+from ldvm_cosim import AeroSolver  # noqa: E402
+from step_cases import CASES, FIELDS, motion  # noqa: E402
+
+assert ldvm_cosim.__file__.startswith(root), ldvm_cosim.__file__
+
+
+arrays = {}
+for name, (cfg, n, dt) in CASES.items():
+    s = AeroSolver(cfg)
+    rows = []
+    for k in range(1, n + 1):
+        loads = s.step(motion(k * dt), dt)
+        rows.append([getattr(loads, f) for f in FIELDS] + [loads.n_tev, loads.n_lev])
+    arrays[f"{name}/loads"] = np.array(rows, dtype=float)
+    for f in ("x", "z", "gamma", "birth", "vx", "vz"):
+        arrays[f"{name}/wake_{f}"] = getattr(s.wake, f)
+    arrays[f"{name}/fourier"] = s.fourier
+np.savez_compressed(out, **arrays)
+print(f"wrote {out}")

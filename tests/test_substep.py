@@ -1,0 +1,54 @@
+"""The compiled sub-step (ldvm_cosim/substep.py) against the numpy formulation it replaced, bit for
+bit, and its numpy-order pieces (pairwise sum, numpy's fourth power) on their own."""
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ldvm_cosim import AeroSolver
+from ldvm_cosim.substep import POW4, _fourth_power
+from ldvm_cosim.summation import pairwise_sum
+
+DATA = Path(__file__).parent / "data"
+sys.path.insert(0, str(DATA))
+from step_cases import CASES, FIELDS, motion as MOTION  # noqa: E402
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_compiled_substep_reproduces_the_numpy_formulation_bit_for_bit(name):
+    """Loads of every step, the final wake and the Fourier coefficients equal those the numpy
+    formulation of the step computed (tests/data/step_reference.npz, made at commit 49c083e): flat
+    plate with LEVs and far-wake management, the closed-form loads, a cambered foil with a flap and
+    sub-steps, and fast summation."""
+    ref = np.load(DATA / "step_reference.npz")
+    cfg, n, dt = CASES[name]
+    s = AeroSolver(cfg)
+    rows = []
+    for k in range(1, n + 1):
+        loads = s.step(MOTION(k * dt), dt)
+        rows.append([getattr(loads, f) for f in FIELDS] + [loads.n_tev, loads.n_lev])
+    np.testing.assert_array_equal(np.array(rows, dtype=float), ref[f"{name}/loads"])
+    for f in ("x", "z", "gamma", "birth", "vx", "vz"):
+        np.testing.assert_array_equal(getattr(s.wake, f), ref[f"{name}/wake_{f}"], err_msg=f)
+    np.testing.assert_array_equal(s.fourier, ref[f"{name}/fourier"])
+    assert ref[f"{name}/loads"][:, -1].max() > 0  # every case sheds LEVs
+
+
+def test_pairwise_sum_is_numpys_sum():
+    rng = np.random.default_rng(7)
+    for n in [*range(0, 300), 511, 1000, 1939, 4097, 100_000]:
+        a = rng.standard_normal(n) * 10.0 ** rng.integers(-6, 6, n)
+        assert pairwise_sum(a) == np.sum(a), n
+
+
+def test_fourth_power_is_numpys():
+    """The plate cores' r⁴ as numpy computes ``r ** 4`` (numpy's vectorised pow rounds differently
+    from the C library's pow, which numba would call: on this project's machine 5 % of these values
+    differ in the last bit)."""
+    rng = np.random.default_rng(8)
+    r = np.concatenate([rng.random(5000) * 0.05, 10.0 ** rng.uniform(-8, 1, 2000)])
+    np.testing.assert_array_equal(_fourth_power(r, POW4), r**4)
+    assert _fourth_power(r[:1].copy(), POW4)[0] == (r[:1] ** 4)[0]
+    assert _fourth_power(np.empty(0), POW4).shape == (0,)
