@@ -252,22 +252,25 @@ def recording_lockstep(snapshot_every: int = 10, runs: int = 3):
     return {"plain_s": min(t_plain), "recorded_s": min(t_rec), "overhead": min(t_rec) / min(t_plain) - 1.0}
 
 
-def reference_kernel_share(wake=None, repeat: int = 3):
-    """Where the reference case's time goes: its whole wall time, and the part spent in the calls to
-    the compiled induction kernel (each call timed; the best of ``repeat`` runs, after a warm-up)."""
-    import ldvm_cosim.solver as solver_module
+def reference_compiled_share(wake=None, repeat: int = 3):
+    """Where the reference case's time goes: its whole wall time, and the part spent inside the two
+    compiled calls of each sub-step (``substep.solve``, ``substep.convect``: the kernels, the solves,
+    the loads, the far wake), each call timed; the best of ``repeat`` runs, after a warm-up."""
+    import ldvm_cosim.substep as substep_module
 
-    shipped = solver_module.induced_velocity
+    shipped = substep_module.solve, substep_module.convect
     spent = [0.0, 0]
 
-    def timed(*args):
-        t0 = time.perf_counter()
-        out = shipped(*args)
-        spent[0] += time.perf_counter() - t0
-        spent[1] += 1
-        return out
+    def timed(fn):
+        def call(*args):
+            t0 = time.perf_counter()
+            out = fn(*args)
+            spent[0] += time.perf_counter() - t0
+            spent[1] += 1
+            return out
+        return call
 
-    solver_module.induced_velocity = timed
+    substep_module.solve, substep_module.convect = (timed(f) for f in shipped)
     try:
         reference_case(False, wake=wake)
         best = None
@@ -275,11 +278,57 @@ def reference_kernel_share(wake=None, repeat: int = 3):
             spent[:] = [0.0, 0]
             total, h = reference_case(False, wake=wake)
             if best is None or total < best["total_s"]:
-                best = {"total_s": total, "kernel_s": spent[0], "calls": spent[1], "steps": len(h)}
+                best = {"total_s": total, "compiled_s": spent[0], "calls": spent[1], "steps": len(h)}
     finally:
-        solver_module.induced_velocity = shipped
-    best["rest_us_per_step"] = 1e6 * (best["total_s"] - best["kernel_s"]) / best["steps"]
+        substep_module.solve, substep_module.convect = shipped
+    best["rest_us_per_step"] = 1e6 * (best["total_s"] - best["compiled_s"]) / best["steps"]
     return best
+
+
+def reference_step_breakdown(wake=REFERENCE_WAKE, repeat: int = 300):
+    """The pieces of one sub-step at the end of the managed reference case (one thread's worth of
+    work, each timed on its own, in µs): the whole step, the wake–wake pass, the plate pass of the
+    wake, and the far wake's Fourier on the plate (the shift needs it twice when the wake changed)."""
+    from ldvm_cosim import WakeManagement
+    from ldvm_cosim import substep as S
+    from ldvm_cosim.kernels import induce
+
+    kin = anderson(**REFERENCE, reading="pitch_amplitude")
+    motion = kin.motion()
+    dt = 2 * math.pi / kin.omega / 388
+    s = AeroSolver(SolverConfig(pivot=1 / 3, lesp_crit=0.19, dt=dt, wake=WakeManagement(**wake)))
+    s.reset(motion(0.0))
+    n = 5 * 388 - 1
+    for k in range(1, n):
+        s.step(motion(k * dt), dt)
+    w = s.wake
+    xn, zn = s.camber_line()
+    xn, zn = np.ascontiguousarray(xn), np.ascontiguousarray(zn)
+    etax = np.zeros(s.grid.xc_q.shape[0])
+    panels = s.config.n_nodes - 1
+    sx, sz = np.concatenate([w.x, xn[:panels]]), np.concatenate([w.z, zn[:panels]])
+    sg, sc = np.concatenate([w.gamma, np.zeros(panels)]), np.full(len(w) + panels, s._core4)
+    c4 = np.full(len(w), s._core4)
+
+    def timed(fn):
+        fn()
+        t0 = time.perf_counter()
+        for _ in range(repeat):
+            fn()
+        return 1e6 * (time.perf_counter() - t0) / repeat
+
+    def steps_on(count=repeat):
+        """The next ``count`` steps of the run (the wake stays at this size), per step."""
+        t0 = time.perf_counter()
+        for k in range(n, n + count):
+            s.step(motion(k * dt), dt)
+        return 1e6 * (time.perf_counter() - t0) / count
+
+    pieces = {"wake_pass_us": timed(lambda: induce(w.x, w.z, sx, sz, sg, sc)),
+              "plate_pass_us": timed(lambda: induce(xn, zn, w.x, w.z, w.gamma, c4)),
+              "wake_fourier_us": timed(lambda: S._wake_fourier(s._params, s._grid_arrays, w.x, w.z, w.gamma, w.kind,
+                                                               xn, zn, 1.0, 0.0, etax, S.POW4))}
+    return {"n_free": len(w), "step_us": steps_on(), **pieces}
 
 
 def reference_round_off_spread(members: int = 8, wake=None):
@@ -555,8 +604,10 @@ def main(argv=None):
                                 "managed_n_free_end": int(h_man["n_tev"][-1] + h_man["n_lev"][-1]),
                                 "managed_means": _reference_means(h_man), "exact_means": _reference_means(h)}
         results["reference"]["recording_lockstep"] = recording_lockstep()
-        results["reference"]["share"] = {"exact": reference_kernel_share(),
-                                         "managed": reference_kernel_share(REFERENCE_WAKE)}
+        results["reference"].pop("share", None)  # (the kernel-call share of the numpy formulation)
+        results["reference"]["breakdown"] = reference_step_breakdown()
+        results["reference"]["compiled_share"] = {"exact": reference_compiled_share(),
+                                                  "managed": reference_compiled_share(REFERENCE_WAKE)}
         members = 3 if args.quick else 8
         results["reference"]["spread"] = {"members": members, "exact": reference_round_off_spread(members),
                                           "managed": reference_round_off_spread(members, REFERENCE_WAKE)}
@@ -667,16 +718,21 @@ def write(r, path: Path):
                   "over cycles 2–4, exact → managed: "
                   + ", ".join(f"{q.upper() if q != 'eta' else 'η'} {ref['exact_means'][q]:.4f} → {ref['managed_means'][q]:.4f}"
                               for q in ("ct", "cp", "eta")) + "."]
-        sh = ref.get("share")
+        sh = ref.get("compiled_share")
         if sh:
             e, m_ = sh["exact"], sh["managed"]
-            lines += [f"- where the time goes (each call of the compiled kernel timed, the best of 3 runs): exact "
-                      f"{e['kernel_s']:.2f} s of {e['total_s']:.2f} s in the kernel, managed {m_['kernel_s']:.2f} s of "
-                      f"{m_['total_s']:.2f} s ({m_['calls'] / m_['steps']:.1f} calls a step). The rest is the step's Python "
-                      f"(geometry, projections, the 1×1 and 2×2 solves, loads, wake bookkeeping): "
-                      f"{e['rest_us_per_step']:.0f} µs a step (exact), {m_['rest_us_per_step']:.0f} µs (managed). Even with "
-                      "management, 0.5 s would need almost all of the step compiled: the kernel calls alone take "
-                      f"{m_['kernel_s']:.2f} s."]
+            lines += [f"- where the time goes (the two compiled calls of every sub-step timed, the best of 3 runs): exact "
+                      f"{e['compiled_s']:.2f} s of {e['total_s']:.2f} s compiled, managed {m_['compiled_s']:.2f} s of "
+                      f"{m_['total_s']:.2f} s. The rest is Python (input checks, the camber deformation, the state and "
+                      f"the loads record): {e['rest_us_per_step']:.0f} µs a step (exact), {m_['rest_us_per_step']:.0f} µs "
+                      f"(managed). With management the compiled part alone is {m_['compiled_s']:.2f} s."]
+        bd = ref.get("breakdown")
+        if bd:
+            lines += [f"- one sub-step at the end of the managed run ({bd['n_free']} free vortices; each piece timed on its "
+                      f"own): {bd['step_us']:.0f} µs in all, of which the wake–wake pass {bd['wake_pass_us']:.0f} µs, "
+                      f"the wake's pass over the plate nodes {bd['plate_pass_us']:.0f} µs, and the far wake's Fourier "
+                      f"coefficients on the plate {bd['wake_fourier_us']:.0f} µs, needed twice when a merge changed the wake "
+                      "(before and after: the shift that keeps dA/dt free of the merge's jump)."]
         sp = ref.get("spread")
         if sp:
             def ms(d, q):
