@@ -95,7 +95,11 @@ def simulate(config: SolverConfig | None, motion: Callable[[float], BodyState], 
     if progress:
         from tqdm import tqdm
 
+        from .substep import cache_is_warm
+
         bar = tqdm(total=n_steps, unit="step", leave=False, dynamic_ncols=True)
+        if not cache_is_warm():
+            bar.set_description_str("compiling the solver (first run only, about 15 s)")
     try:
         for k in range(1, n_steps + 1):
             body = motion(t_start + k * dt)
@@ -103,7 +107,9 @@ def simulate(config: SolverConfig | None, motion: Callable[[float], BodyState], 
             out.add(body, loads)
             if callback is not None:
                 callback(k, body, loads)
-            if bar is not None and (k % 50 == 0 or k == n_steps):
+            if bar is not None and (k % 50 == 0 or k == n_steps or k == 1):
+                if k == 1:
+                    bar.set_description_str("")
                 bar.update(k - bar.n)
     finally:
         if bar is not None:

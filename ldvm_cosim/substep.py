@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import ctypes
 import math
+import os
 from collections import namedtuple
 
 import numba as nb
@@ -39,7 +40,7 @@ from .penetration import _mirror_crossed
 from .summation import pairwise_sum
 from .wake_management import fade, manage
 
-__all__ = ["Params", "POW4", "solve", "convect", "OK", "NOT_FINITE", "SINGULAR"]
+__all__ = ["Params", "POW4", "solve", "convect", "cache_is_warm", "OK", "NOT_FINITE", "SINGULAR"]
 
 # The compiled sub-step calls the parallel kernel from inside compiled code. When both come from
 # numba's cache, nothing has started numba's threading layer yet, and the first parallel region
@@ -446,3 +447,13 @@ def convect(p, grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, che
                 a_h0[j] = a[j] + shift
                 a_h1[j] = a_prev[j] + shift
     return (x, z, g, kind, birth, mvx, mvz), a_h0, a_h1, removed
+
+
+def cache_is_warm() -> bool:
+    """Whether numba's cache on disk already holds the compiled sub-step. False means that the first
+    step will compile it (about 15 s on 2 cores, once); a progress display can say so. Reads numba's
+    cache bookkeeping, so it answers True (say nothing) whenever it cannot tell."""
+    try:
+        return all(os.path.exists(f._cache._cache_file._index_path) for f in (solve, convect))
+    except Exception:  # pragma: no cover - another numba's internals
+        return True

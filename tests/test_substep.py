@@ -52,3 +52,13 @@ def test_fourth_power_is_numpys():
     np.testing.assert_array_equal(_fourth_power(r, POW4), r**4)
     assert _fourth_power(r[:1].copy(), POW4)[0] == (r[:1] ** 4)[0]
     assert _fourth_power(np.empty(0), POW4).shape == (0,)
+
+
+def test_cache_is_warm_once_a_step_has_run():
+    """simulate()'s progress bar says "compiling the solver" while numba's cache lacks the sub-step."""
+    from ldvm_cosim import BodyState, SolverConfig
+    from ldvm_cosim.substep import cache_is_warm
+
+    AeroSolver(SolverConfig()).step(BodyState(alpha=0.01, alpha_dot=0.0, h=0.0, h_dot=0.0, beta=0.0, beta_dot=0.0),
+                                     0.015)
+    assert cache_is_warm()
