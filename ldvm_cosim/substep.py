@@ -12,12 +12,13 @@ pluggable, the state objects, the loads record) and hands the numbers to two com
 
 Between the two, fast summation (an FMM, Python) computes the velocities when it is on.
 
-**Same numbers as numpy.** Every expression is evaluated in the order the numpy formulation
-(``solver.py`` up to version 0.1 of this module, and ``loads.py``, ``lesp.py``) evaluated it, with no
-fast-math flags, so the results are the same to the bit: sums use numpy's pairwise summation
-(:func:`pairwise_sum`), matrix–vector products call BLAS as numpy does, and the fourth power of
-the plate cores is taken by numpy itself (its vectorised ``pow`` rounds differently from the C
-library's, so it is called back through ctypes: :data:`POW4`, the ``pow4`` argument). The tests compare the two formulations.
+**Same numbers as numpy.** Every expression is evaluated in the order the numpy formulation of the
+step evaluated it (``AeroSolver._advance``, ``loads.py`` and ``lesp.py`` up to commit 49c083e), with
+no fast-math flags, so the results are the same to the bit: sums use numpy's pairwise summation
+(:func:`~ldvm_cosim.summation.pairwise_sum`), matrix–vector products call BLAS as numpy does, and
+the fourth power of the plate cores is taken by numpy itself (its vectorised ``pow`` rounds
+differently from the C library's, so it is called back through ctypes: :data:`POW4`, the ``pow4``
+argument). ``tests/test_substep.py`` holds the step to that formulation's results.
 
 Units and signs are the solver's: lengths in chords times ``chord``, time in the config's unit,
 circulation clockwise positive, x downstream, z up, α nose up.

@@ -62,3 +62,23 @@ def test_cache_is_warm_once_a_step_has_run():
     AeroSolver(SolverConfig()).step(BodyState(alpha=0.01, alpha_dot=0.0, h=0.0, h_dot=0.0, beta=0.0, beta_dot=0.0),
                                      0.015)
     assert cache_is_warm()
+
+
+def test_a_fresh_process_with_the_cache_warm_runs_the_parallel_pass():
+    """The parallel wake pass called from inside the cached sub-step: a fresh interpreter that loads
+    everything from numba's cache (this process has compiled it) must start numba's threads itself
+    (without that, the first parallel region crashed the process)."""
+    import subprocess
+
+    code = ("import math\n"
+            "from ldvm_cosim import AeroSolver, BodyState, SolverConfig\n"
+            "s = AeroSolver(SolverConfig(lesp_crit=0.15))\n"
+            "for k in range(1, 301):\n"
+            "    t = 0.015 * k\n"
+            "    s.step(BodyState(alpha=0.3 * math.sin(t), alpha_dot=0.3 * math.cos(t), h=0.0, h_dot=0.0,"
+            " beta=0.0, beta_dot=0.0), 0.015)\n"
+            "print(len(s.wake))\n")
+    AeroSolver().step(MOTION(0.015), 0.015)  # the cache is warm
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, (out.returncode, out.stderr[-2000:])
+    assert int(out.stdout.split()[-1]) > 300  # past the parallel threshold (about 200 vortices)
