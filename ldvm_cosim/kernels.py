@@ -38,7 +38,7 @@ from llvmlite import ir
 from numba import types
 from numba.extending import intrinsic
 
-__all__ = ["induced_velocity", "induce", "self_induced_velocity", "induced_velocity_numpy", "BLOCK",
+__all__ = ["induced_velocity", "induce", "start_threads_for", "self_induced_velocity", "induced_velocity_numpy", "BLOCK",
            "PARALLEL_THRESHOLD", "WIDE_VECTORS_ATTRIBUTE"]
 
 INV_2PI = 1.0 / (2.0 * math.pi)
@@ -167,6 +167,18 @@ def induce(tx, tz, sx, sz, sg, sc4):
     else:
         _induce_serial(tx, tz, sx, sz, sg, sc4, out_u, out_w)
     return out_u, out_w
+
+
+def start_threads_for(n_targets: int, n_sources: int) -> None:
+    """Start numba's threading layer if a pass of this size will run in parallel.
+
+    The compiled sub-step calls the parallel pass from compiled code; while it was being written, a
+    process that loaded it from numba's cache once crashed in its first parallel region, before any
+    thread had been started. Starting them explicitly, just before they are needed, rules that out,
+    and keeps small runs free of worker threads (as they were when the parallel pass was only called
+    from Python). Cheap: a flag check once the threads run."""
+    if n_targets * n_sources >= PARALLEL_THRESHOLD and n_targets > BLOCK:
+        nb.get_num_threads()
 
 
 def _f64(a):

@@ -42,7 +42,7 @@ from .config import SolverConfig
 from .deformation import Flap, Rigid
 from .fastsum import fmm_self_induced_velocity
 from . import substep
-from .kernels import induced_velocity
+from .kernels import induced_velocity, start_threads_for
 from .kinematics import extrapolated_start, hermite_states, to_inertial
 from .lesp import bound_circulation
 from .state import BodyState, Loads
@@ -279,6 +279,8 @@ class AeroSolver:
         eta_d_q, slope_d_q, rate_d_q = shape(g.xc_q, body)
         eta_d_p = shape(g.xc_panel, body)[0]
         wake = st.wake
+        n_new = len(wake) + 2  # at most: the wake, a TEV and an LEV; the wake pass has the most pairs
+        start_threads_for(n_new, n_new + len(self._panel_core4))
         (status, det, new, a, gamma_tev, gamma_lev, shed, gamma_le, coef, xn, zn, eta_n, etax_q, xp, zp, gp, g_ind,
          vx, vz) = substep.solve(
             self._params, self._grid_arrays, self._geometry,

@@ -43,11 +43,6 @@ from .wake_management import fade, manage
 
 __all__ = ["Params", "POW4", "solve", "convect", "cache_is_warm", "OK", "NOT_FINITE", "SINGULAR"]
 
-# The compiled sub-step calls the parallel kernel from inside compiled code. When both come from
-# numba's cache, nothing has started numba's threading layer yet, and the first parallel region
-# would crash; asking for the thread count starts it (a public call, and cheap).
-nb.get_num_threads()
-
 # status codes of solve()
 OK, NOT_FINITE, SINGULAR = 0, 1, 2
 

@@ -66,8 +66,8 @@ def test_cache_is_warm_once_a_step_has_run():
 
 def test_a_fresh_process_with_the_cache_warm_runs_the_parallel_pass():
     """The parallel wake pass called from inside the cached sub-step: a fresh interpreter that loads
-    everything from numba's cache (this process has compiled it) must start numba's threads itself
-    (without that, the first parallel region crashed the process)."""
+    everything from numba's cache (this process has compiled it) steps past the parallel threshold
+    (about 200 vortices) and ends normally."""
     import subprocess
 
     code = ("import math\n"
