@@ -447,7 +447,7 @@ def convect(p, grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, che
 
 def cache_is_warm() -> bool:
     """Whether numba's cache on disk already holds the compiled sub-step. False means that the first
-    step will compile it (about 15 s on 2 cores, once); a progress display can say so. Reads numba's
+    step will compile it (15–20 s on 2 cores, once); a progress display can say so. Reads numba's
     cache bookkeeping, so it answers True (say nothing) whenever it cannot tell."""
     try:
         return all(os.path.exists(f._cache._cache_file._index_path) for f in (solve, convect))
