@@ -38,7 +38,7 @@ from llvmlite import ir
 from numba import types
 from numba.extending import intrinsic
 
-__all__ = ["induced_velocity", "induce", "start_threads_for", "self_induced_velocity", "induced_velocity_numpy", "BLOCK",
+__all__ = ["induced_velocity", "induce", "runs_parallel", "start_threads_for", "self_induced_velocity", "induced_velocity_numpy", "BLOCK",
            "PARALLEL_THRESHOLD", "WIDE_VECTORS_ATTRIBUTE"]
 
 INV_2PI = 1.0 / (2.0 * math.pi)
@@ -154,6 +154,12 @@ def _induce_parallel(tx, tz, sx, sz, sg, sc4, out_u, out_w):
 
 
 @nb.njit(cache=True)
+def runs_parallel(n_targets, n_sources):
+    """Whether a pass of this size uses both cores (the same bits either way)."""
+    return n_targets * n_sources >= PARALLEL_THRESHOLD and n_targets > BLOCK
+
+
+@nb.njit(cache=True)
 def induce(tx, tz, sx, sz, sg, sc4):
     """:func:`induced_velocity` for contiguous float64 arrays, callable from compiled code: the
     serial pass, or the parallel one above ``PARALLEL_THRESHOLD`` pairs (the same bits)."""
@@ -162,7 +168,7 @@ def induce(tx, tz, sx, sz, sg, sc4):
     out_w = np.zeros(n_t)
     if n_t == 0 or sx.shape[0] == 0:
         return out_u, out_w
-    if n_t * sx.shape[0] >= PARALLEL_THRESHOLD and n_t > BLOCK:
+    if runs_parallel(n_t, sx.shape[0]):
         _induce_parallel(tx, tz, sx, sz, sg, sc4, out_u, out_w)
     else:
         _induce_serial(tx, tz, sx, sz, sg, sc4, out_u, out_w)
@@ -177,7 +183,7 @@ def start_threads_for(n_targets: int, n_sources: int) -> None:
     thread had been started. Starting them explicitly, just before they are needed, rules that out,
     and keeps small runs free of worker threads (as they were when the parallel pass was only called
     from Python). Cheap: a flag check once the threads run."""
-    if n_targets * n_sources >= PARALLEL_THRESHOLD and n_targets > BLOCK:
+    if runs_parallel(n_targets, n_sources):
         nb.get_num_threads()
 
 

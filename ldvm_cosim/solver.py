@@ -294,9 +294,9 @@ class AeroSolver:
             raise FloatingPointError(f"Kelvin/LESP system is singular (det = {det!r}); LEV too close to the TEV?")
         if status != substep.OK:
             raise FloatingPointError(f"step: the Fourier coefficients are not finite at t = {t1!r}")
-        n_lev = int(np.count_nonzero(new[3] == LEV))
         loads = None
         if want_loads:
+            n_lev = int(np.count_nonzero(new[3] == LEV))
             cn, cs, _, cl, cd, cm, ch = coef
             qc = cfg.q_ref * c
             loads = Loads(time=t1, step=st.step + 1, cl=cl, cd=cd, cm=cm, ch=ch, cn=cn, cs=cs, lesp=float(a[0]),

@@ -109,6 +109,21 @@ def _inducing(p, x, gamma, x_te):
 
 
 @nb.njit(cache=True)
+def _camber_points(x_rel, eta_af, eta_d, c, ca, sa, x_piv, h):
+    """The deformed camber line η = η_af + c·η_def at body stations x − x_p = ``x_rel``, and its
+    inertial (X, Z) = (x_p + x_rel cos α + η sin α, h − x_rel sin α + η cos α)."""
+    n = x_rel.shape[0]
+    eta = np.empty(n)
+    x = np.empty(n)
+    z = np.empty(n)
+    for i in range(n):
+        eta[i] = eta_af[i] + c * eta_d[i]
+        x[i] = x_piv + x_rel[i] * ca + eta[i] * sa
+        z[i] = h - x_rel[i] * sa + eta[i] * ca
+    return eta, x, z
+
+
+@nb.njit(cache=True)
 def _to_body(ux, uz, ca, sa):
     n = ux.shape[0]
     u = np.empty(n)
@@ -140,12 +155,21 @@ def _fourier_of(grid, u_b, w_b, etax_q, u_ref, w_q=None):
 
 
 @nb.njit(cache=True)
-def _wake_fourier(p, grid, x, z, gamma, kind, xn, zn, ca, sa, etax_q, pow4):
-    """The free vortices' part of A_0…A_M for the plate at nodes (xn, zn)."""
+def _wake_at_nodes(p, x, z, gamma, kind, xn, zn, ca, sa, pow4):
+    """The free vortices' velocity at the plate nodes (xn, zn), body axes (u along the chord, w
+    normal), and the circulation each vortex induces with (faded far downstream)."""
     x_te, z_te = xn[xn.shape[0] - 1], zn[zn.shape[0] - 1]
     c4 = _plate_core4(p, x, z, kind, x_te, z_te, pow4)
-    ux, uz = induce(xn, zn, x, z, _inducing(p, x, gamma, x_te), c4)
+    g_ind = _inducing(p, x, gamma, x_te)
+    ux, uz = induce(xn, zn, x, z, g_ind, c4)
     u_n, w_n = _to_body(ux, uz, ca, sa)
+    return u_n, w_n, g_ind
+
+
+@nb.njit(cache=True)
+def _wake_fourier(p, grid, x, z, gamma, kind, xn, zn, ca, sa, etax_q, pow4):
+    """The free vortices' part of A_0…A_M for the plate at nodes (xn, zn)."""
+    u_n, w_n, _ = _wake_at_nodes(p, x, z, gamma, kind, xn, zn, ca, sa, pow4)
     return _fourier_of(grid, u_n, w_n, etax_q, p.u_ref)
 
 
@@ -220,13 +244,7 @@ def solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, pow4):
     # (explicit loops rather than array expressions: the same arithmetic, and numba compiles loops
     # several times faster)
     n_nodes = x_rel_nodes.shape[0]
-    eta_n = np.empty(n_nodes)
-    xn = np.empty(n_nodes)
-    zn = np.empty(n_nodes)
-    for i in range(n_nodes):
-        eta_n[i] = eta_af_nodes[i] + c * eta_d_n[i]
-        xn[i] = x_piv + x_rel_nodes[i] * ca + eta_n[i] * sa
-        zn[i] = h - x_rel_nodes[i] * sa + eta_n[i] * ca
+    eta_n, xn, zn = _camber_points(x_rel_nodes, eta_af_nodes, eta_d_n, c, ca, sa, x_piv, h)
     n_q = x_rel_q.shape[0]
     eta_q = np.empty(n_q)
     etax_q = np.empty(n_q)
@@ -240,10 +258,7 @@ def solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, pow4):
 
     # the existing wake's velocity at the nodes (body axes), and A_n of the motion and the wake
     x_te, z_te = xn[n_nodes - 1], zn[n_nodes - 1]
-    c4 = _plate_core4(p, wx, wz, wk, x_te, z_te, pow4)
-    g_ind_wake = _inducing(p, wx, wg, x_te)
-    ux, uz = induce(xn, zn, wx, wz, g_ind_wake, c4)
-    u_n, w_n = _to_body(ux, uz, ca, sa)
+    u_n, w_n, g_ind_wake = _wake_at_nodes(p, wx, wz, wg, wk, xn, zn, ca, sa, pow4)
     a_base = _fourier_of(grid, u_n, w_n, etax_q, U, w_kin)
 
     # new TEV: placement, then Kelvin (1×1)
@@ -348,12 +363,7 @@ def solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, pow4):
 
     # convection velocities: the free vortices and the bound sheet (lumped at the panel midpoints)
     n_p = x_rel_panel.shape[0]
-    xp = np.empty(n_p)
-    zp = np.empty(n_p)
-    for i in range(n_p):
-        eta_p = eta_af_panel[i] + c * eta_d_p[i]
-        xp[i] = x_piv + x_rel_panel[i] * ca + eta_p * sa
-        zp[i] = h - x_rel_panel[i] * sa + eta_p * ca
+    _, xp, zp = _camber_points(x_rel_panel, eta_af_panel, eta_d_p, c, ca, sa, x_piv, h)
     gp = grid[3] @ a
     for i in range(n_p):
         gp[i] = c * U * gp[i]
@@ -400,13 +410,11 @@ def convect(p, grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, che
         ex = np.empty(n)
         ez = np.empty(n)
         for i in range(n):
-            if math.isfinite(nvx[i]):
+            if math.isfinite(nvx[i]):  # a velocity from the last step (one mask for x and z)
                 ex[i] = (1.0 + 0.5 * r) * vx[i] - 0.5 * r * nvx[i]
-            else:
-                ex[i] = vx[i]
-            if math.isfinite(nvx[i]):  # the same mask for z as for x (numpy: have = isfinite(vx))
                 ez[i] = (1.0 + 0.5 * r) * vz[i] - 0.5 * r * nvz[i]
-            else:
+            else:  # shed in this step (or merged from one): Euler
+                ex[i] = vx[i]
                 ez[i] = vz[i]
     else:
         ex, ez = vx, vz

@@ -56,31 +56,6 @@ class Wake:
     def age(self, time: float) -> np.ndarray:
         return time - self.birth
 
-    def last_of(self, kind) -> int:
-        """Index of the most recently shed vortex of ``kind``, or −1."""
-        idx = np.flatnonzero(self.kind == kind)
-        return int(idx[-1]) if idx.size else -1
-
-    def appended(self, x, z, gamma, kind, birth) -> "Wake":
-        """A new wake with vortices added at the end (no convection velocity yet)."""
-        x = np.atleast_1d(np.asarray(x, dtype=float))
-        nan = np.full(x.shape, np.nan)
-        return Wake(
-            np.concatenate([self.x, x]),
-            np.concatenate([self.z, np.atleast_1d(np.asarray(z, dtype=float))]),
-            np.concatenate([self.gamma, np.atleast_1d(np.asarray(gamma, dtype=float))]),
-            np.concatenate([self.kind, np.atleast_1d(np.asarray(kind, dtype=np.int8))]),
-            np.concatenate([self.birth, np.full(x.shape, float(birth))]),
-            np.concatenate([self.vx, nan]),
-            np.concatenate([self.vz, nan]),
-        )
-
-    def moved(self, x, z, vx, vz) -> "Wake":
-        return Wake(x, z, self.gamma, self.kind, self.birth, vx, vz)
-
-    def subset(self, keep: np.ndarray) -> "Wake":
-        return Wake(*(getattr(self, f)[keep] for f in _FIELDS))
-
     def arrays(self) -> dict:
         return {f: getattr(self, f) for f in _FIELDS}
 
