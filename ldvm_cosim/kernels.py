@@ -188,7 +188,8 @@ def start_threads_for(n_targets: int, n_sources: int) -> None:
 
 
 def _f64(a):
-    return np.ascontiguousarray(a, dtype=np.float64)
+    """A writable, contiguous float64 array: the one array type the compiled passes are compiled for."""
+    return np.require(a, dtype=np.float64, requirements=("C", "W"))
 
 
 def induced_velocity(tx, tz, sx, sz, sg, sc4):

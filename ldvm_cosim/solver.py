@@ -112,9 +112,9 @@ class AeroSolver:
         self._panel_core4 = np.full(config.n_nodes - 1, self._core4)
         self._closed_form = (not scheme.pressure_loads) and self.camber.is_flat and config.hinge is None
         self._params = _substep_params(config, self._core4, self._closed_form)
-        self._grid_arrays = tuple(np.ascontiguousarray(m, dtype=np.float64) for m in (
+        self._grid_arrays = tuple(_f64(m) for m in (
             g.project, g.project_nodes, g.interp, g.panel_circ, g.gamma_sin, g.circ, g.weight_q, g.sin_q, g.xc_q))
-        self._geometry = tuple(np.ascontiguousarray(v, dtype=np.float64) for v in (
+        self._geometry = tuple(_f64(v) for v in (
             self._x_rel_nodes, self._x_rel_q, self._x_rel_panel, self._eta_af_nodes, self._eta_af_q,
             self._eta_af_panel, self._slope_af_q, self._weight_q, self._panel_core4))
         self.reset()
@@ -267,17 +267,21 @@ class AeroSolver:
         """One sub-step (contract item 4): the camber deformation here, the arithmetic compiled in
         :mod:`ldvm_cosim.substep`; returns the new state and the loads (None unless ``want_loads``)."""
         cfg, g = self.config, self.grid
-        c, U = cfg.chord, cfg.u_ref
+        c, U = cfg.chord, float(cfg.u_ref)
         t1 = st.time + dt
-        uf1 = body.u if body.u is not None else U
-        uf0 = (st.body.u if st.body.u is not None else U) if st.body is not None else uf1
+        # Every value handed to the compiled sub-step has one type whatever the caller passed
+        # (float64 scalars, writable contiguous float64 arrays): numba then compiles the sub-step
+        # once. (A second specialisation compiled by a later process made numba 0.68's cached code
+        # crash the process after it: an int h in one run, a float h in the next.)
+        uf1 = float(body.u) if body.u is not None else U
+        uf0 = (float(st.body.u) if st.body.u is not None else U) if st.body is not None else uf1
         x_piv = st.x_pivot - 0.5 * (uf0 + uf1) * dt
-        alpha = body.alpha
+        alpha, ad, h, hd = float(body.alpha), float(body.alpha_dot), float(body.h), float(body.h_dot)
         ca, sa = math.cos(alpha), math.sin(alpha)
         shape = self.deformation.shape
-        eta_d_n, _, rate_d_n = shape(g.xc, body)
-        eta_d_q, slope_d_q, rate_d_q = shape(g.xc_q, body)
-        eta_d_p = shape(g.xc_panel, body)[0]
+        eta_d_n, _, rate_d_n = (_f64(v) for v in shape(g.xc, body))
+        eta_d_q, slope_d_q, rate_d_q = (_f64(v) for v in shape(g.xc_q, body))
+        eta_d_p = _f64(shape(g.xc_panel, body)[0])
         wake = st.wake
         n_new = len(wake) + 2  # at most: the wake, a TEV and an LEV; the wake pass has the most pairs
         start_threads_for(n_new, n_new + len(self._panel_core4))
@@ -285,7 +289,7 @@ class AeroSolver:
          vx, vz) = substep.solve(
             self._params, self._grid_arrays, self._geometry,
             (wake.x, wake.z, wake.gamma, wake.kind, wake.birth, wake.vx, wake.vz),
-            (alpha, ca, sa, body.alpha_dot, body.h, body.h_dot, uf1, x_piv),
+            (alpha, ca, sa, ad, h, hd, uf1, x_piv),
             (eta_d_n, rate_d_n, eta_d_q, slope_d_q, rate_d_q, eta_d_p),
             (st.a_prev, st.a_prev2, st.dt_prev, st.n_hist, st.gamma_le, st.gamma_le_prev, st.gamma_removed,
              st.lev_active),
@@ -312,11 +316,11 @@ class AeroSolver:
         check_sides = cfg.scheme.keep_sides and st.body is not None
         if check_sides:
             b0 = st.body
-            before = (self._x_rel_nodes, self._eta_af_nodes + c * shape(g.xc, b0)[0], math.cos(b0.alpha),
-                      math.sin(b0.alpha), st.x_pivot, b0.h)
+            before = (self._x_rel_nodes, self._eta_af_nodes + c * _f64(shape(g.xc, b0)[0]), math.cos(b0.alpha),
+                      math.sin(b0.alpha), st.x_pivot, float(b0.h))
         else:
             before = (self._x_rel_nodes, self._eta_af_nodes, 1.0, 0.0, 0.0, 0.0)  # not used
-        after = (self._x_rel_nodes, eta_n, ca, sa, x_piv, body.h)
+        after = (self._x_rel_nodes, eta_n, ca, sa, x_piv, h)
         moved, a_hist0, a_hist1, removed = substep.convect(
             self._params, self._grid_arrays, new, vx, vz, dt, st.dt_prev, len(wake), wake.x, wake.z, before, after,
             check_sides, xn, zn, ca, sa, etax_q, a, st.a_prev, substep.POW4)
@@ -326,6 +330,11 @@ class AeroSolver:
         st_new = _State(t1, st.step + 1, x_piv, body, dt, st.dt_prev, min(st.n_hist + 1, 2), a, a_hist0, a_hist1,
                         gamma_le, st.gamma_le, st.gamma_le_prev, gamma_removed, bool(shed), Wake(*moved))
         return st_new, loads
+
+
+def _f64(values) -> np.ndarray:
+    """``values`` as a writable, contiguous float64 array (the array itself when it is one already)."""
+    return np.require(values, dtype=np.float64, requirements=("C", "W"))
 
 
 def _substep_params(cfg: SolverConfig, core4: float, closed_form: bool) -> substep.Params:

@@ -82,3 +82,29 @@ def test_a_fresh_process_with_the_cache_warm_runs_the_parallel_pass():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, (out.returncode, out.stderr[-2000:])
     assert int(out.stdout.split()[-1]) > 300  # past the parallel threshold (about 200 vortices)
+
+
+def test_the_compiled_step_is_compiled_once_whatever_the_callers_types():
+    """Ints or float32 in the body state, a flap or none, LEVs, far-wake management, the closed
+    forms, sub-steps, a restored state: the solver hands numba one set of types, so the compiled
+    sub-step has one specialisation. (With numba 0.68, a second specialisation compiled by a later
+    process left the cache in a state that crashed the process after it.)"""
+    from ldvm_cosim import BodyState, SolverConfig, WakeManagement, kernels, substep
+
+    configs = (SolverConfig(lesp_crit=0.1, u_ref=1), SolverConfig(hinge=0.75, lesp_crit=0.1, foil="NACA2412"),
+               SolverConfig(scheme="classic", wake=WakeManagement(remove_beyond=0.3, merge_beyond=0.1)))
+    states = (BodyState(alpha=0, alpha_dot=1, h=0, h_dot=0, beta=0, beta_dot=0),
+              BodyState(alpha=np.float32(0.2), alpha_dot=np.float64(0.1), h=1, h_dot=np.float32(0.5),
+                        beta=np.float32(0.1), beta_dot=0, u=1),
+              BodyState(alpha=0.3, alpha_dot=0.0, h=0.0, h_dot=0.0, beta=0.0, beta_dot=0.0))
+    for cfg in configs:
+        s = AeroSolver(cfg)
+        for k, b in enumerate(states * 4, start=1):
+            s.step(b, 0.03 if k % 3 == 0 else 0.015)
+            if k == 5:
+                s.set_state(s.get_state())
+    kernels.induced_velocity(np.ones(3, dtype=np.float32), [0.0, 1.0, 2.0], np.ones(2)[::1], np.zeros(2),
+                             np.ones(2), np.full(2, 1e-8))
+    assert len(substep.solve.signatures) == 1, substep.solve.signatures
+    assert len(substep.convect.signatures) == 1, substep.convect.signatures
+    assert len(kernels.induce.signatures) == 1, kernels.induce.signatures
