@@ -253,12 +253,15 @@ def recording_lockstep(snapshot_every: int = 10, runs: int = 3):
 
 
 def reference_compiled_share(wake=None, repeat: int = 3):
-    """Where the reference case's time goes: its whole wall time, and the part spent inside the two
-    compiled calls of each sub-step (``substep.solve``, ``substep.convect``: the kernels, the solves,
-    the loads, the far wake), each call timed; the best of ``repeat`` runs, after a warm-up."""
+    """Where the reference case's time goes: its whole wall time, and the part spent inside the
+    compiled calls of each sub-step (``substep.advance``; for large wakes ``substep.solve``, the
+    parallel pass and ``substep.convect``: the kernels, the solves, the loads, the far wake), each
+    call timed; the best of ``repeat`` runs, after a warm-up."""
+    import ldvm_cosim.solver as solver_module
     import ldvm_cosim.substep as substep_module
 
-    shipped = substep_module.solve, substep_module.convect
+    names = ("advance", "solve", "convect")
+    shipped = tuple(getattr(substep_module, n) for n in names) + (solver_module.induced_velocity,)
     spent = [0.0, 0]
 
     def timed(fn):
@@ -270,7 +273,12 @@ def reference_compiled_share(wake=None, repeat: int = 3):
             return out
         return call
 
-    substep_module.solve, substep_module.convect = (timed(f) for f in shipped)
+    def install(fns):
+        for n, f in zip(names, fns):
+            setattr(substep_module, n, f)
+        solver_module.induced_velocity = fns[-1]
+
+    install(tuple(timed(f) for f in shipped))
     try:
         reference_case(False, wake=wake)
         best = None
@@ -280,7 +288,7 @@ def reference_compiled_share(wake=None, repeat: int = 3):
             if best is None or total < best["total_s"]:
                 best = {"total_s": total, "compiled_s": spent[0], "calls": spent[1], "steps": len(h)}
     finally:
-        substep_module.solve, substep_module.convect = shipped
+        install(shipped)
     best["rest_us_per_step"] = 1e6 * (best["total_s"] - best["compiled_s"]) / best["steps"]
     return best
 
@@ -288,7 +296,7 @@ def reference_compiled_share(wake=None, repeat: int = 3):
 def reference_step_breakdown(wake=REFERENCE_WAKE, repeat: int = 300):
     """The pieces of one sub-step at the end of the managed reference case (one thread's worth of
     work, each timed on its own, in µs): the whole step, the wake–wake pass, the plate pass of the
-    wake, and the far wake's Fourier on the plate (the shift needs it twice when the wake changed)."""
+    wake, and the plate cores (np.hypot and numpy's pow for the vortices near the TE)."""
     from ldvm_cosim import WakeManagement
     from ldvm_cosim import substep as S
     from ldvm_cosim.kernels import induce
@@ -326,8 +334,8 @@ def reference_step_breakdown(wake=REFERENCE_WAKE, repeat: int = 300):
 
     pieces = {"wake_pass_us": timed(lambda: induce(w.x, w.z, sx, sz, sg, sc)),
               "plate_pass_us": timed(lambda: induce(xn, zn, w.x, w.z, w.gamma, c4)),
-              "wake_fourier_us": timed(lambda: S._wake_fourier(s._params, s._grid_arrays, w.x, w.z, w.gamma, w.kind,
-                                                               xn, zn, 1.0, 0.0, etax, S.POW4))}
+              "plate_cores_us": timed(lambda: S._plate_core4(S.Params(*s._params), w.x, w.z, w.kind, xn[-1], zn[-1],
+                                                             S.POW4))}
     return {"n_free": len(w), "step_us": steps_on(), **pieces}
 
 
@@ -565,7 +573,7 @@ def main(argv=None):
         results = json.loads(store.read_text())
     from ldvm_cosim.kernels import induced_velocity as _start_threads
 
-    _start_threads(*(np.ones(300),) * 6)  # start numba's threads, to name the layer
+    _start_threads(*(np.ones(700),) * 6)  # past the parallel threshold: starts numba's threads, to name the layer
     results["machine"] = (f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
                           f"numba {numba.__version__}, {numba.get_num_threads()} threads ({numba.threading_layer()} layer)")
     stamps = results.setdefault("stamps", {})
@@ -697,8 +705,17 @@ def write(r, path: Path):
         lines += ["## Reference case", "", *stamp("reference"),
                   "h0/c = 0.75, pitch amplitude 15°, ψ = 90°, St = 0.27, pivot c/3, flat plate, LESP_crit = 0.19, "
                   "5 cycles at 388 steps per cycle.", "",
-                  f"- steps: {ref['steps']}, free vortices at the end: {ref['n_free_end']}",
-                  f"- wall time after warm-up, recording off: **{ref['wall_s']:.3f} s** (target ≤ 0.5 s)",
+                  f"- steps: {ref['steps']}",
+                  f"- **with far-wake management** ({', '.join(f'{k}={v:g}' for k, v in REFERENCE_WAKE.items())}), "
+                  f"{ref['managed_n_free_end']} free vortices at the end (the several hundred of the target): "
+                  f"**{ref['managed_wall_s']:.3f} s** after warm-up, recording off (target ≤ 0.5 s). Cycle means over "
+                  "cycles 2–4, exact → managed: "
+                  + ", ".join(f"{q.upper() if q != 'eta' else 'η'} {ref['exact_means'][q]:.4f} → {ref['managed_means'][q]:.4f}"
+                              for q in ("ct", "cp", "eta")) + " (read against the round-off spread below).",
+                  f"- every vortex kept ({ref['n_free_end']} free vortices at the end: a TEV every step, and the LEVs): "
+                  f"**{ref['wall_s']:.3f} s**. The run needs {ref['pairs']:.2e} pair evaluations (Σ N² of the wake–wake "
+                  f"pass plus the plate passes); at the kernel's measured rate that alone is {ref['kernel_floor_s']:.2f} s, "
+                  "so 0.5 s would need 1e10 pairs/s: a wake of several hundred vortices needs the far-wake management.",
                   (f"- recording, snapshot every 10 steps, run in lockstep with a plain solver (each step of both "
                    f"timed, the best of 3 runs): plain {ref['recording_lockstep']['plain_s']:.3f} s, recorded "
                    f"{ref['recording_lockstep']['recorded_s']:.3f} s, overhead **{100 * ref['recording_lockstep']['overhead']:.1f} %** "
@@ -707,21 +724,12 @@ def write(r, path: Path):
                    "loads on this machine; the lockstep figure is the one to read)" if "recording_lockstep" in ref else
                    f"- recorded, snapshot every 10 steps: {ref['recorded_wall_s']:.3f} s, overhead "
                    f"**{100 * ref['recording_overhead']:.1f} %** (target ≤ 10 %)"),
-                  f"- peak memory of the reference case (VmHWM of a fresh process): {ref['peak_memory_mb']:.0f} MB",
-                  f"- why it misses 0.5 s: the run needs {ref['pairs']:.2e} pair evaluations (Σ N² of the wake–wake "
-                  f"pass plus the plate passes, N growing to {ref['n_free_end']}); at the kernel's measured rate that alone "
-                  f"is {ref['kernel_floor_s']:.2f} s. One TEV is shed per step, so 1,939 steps leave ≥ 1,939 free "
-                  "vortices, not the several hundred the target assumed; with every vortex kept, 0.5 s would need "
-                  "1e10 pairs/s.",
-                  f"- with wake management ({', '.join(f'{k}={v:g}' for k, v in REFERENCE_WAKE.items())}): "
-                  f"**{ref['managed_wall_s']:.3f} s**, {ref['managed_n_free_end']} free vortices at the end. Cycle means "
-                  "over cycles 2–4, exact → managed: "
-                  + ", ".join(f"{q.upper() if q != 'eta' else 'η'} {ref['exact_means'][q]:.4f} → {ref['managed_means'][q]:.4f}"
-                              for q in ("ct", "cp", "eta")) + "."]
+                  f"- peak memory of the reference case, every vortex kept (VmHWM of a fresh process): "
+                  f"{ref['peak_memory_mb']:.0f} MB"]
         sh = ref.get("compiled_share")
         if sh:
             e, m_ = sh["exact"], sh["managed"]
-            lines += [f"- where the time goes (the two compiled calls of every sub-step timed, the best of 3 runs): exact "
+            lines += [f"- where the time goes (the compiled calls of every sub-step timed, the best of 3 runs): exact "
                       f"{e['compiled_s']:.2f} s of {e['total_s']:.2f} s compiled, managed {m_['compiled_s']:.2f} s of "
                       f"{m_['total_s']:.2f} s. The rest is Python (input checks, the camber deformation, the state and "
                       f"the loads record): {e['rest_us_per_step']:.0f} µs a step (exact), {m_['rest_us_per_step']:.0f} µs "
@@ -730,9 +738,8 @@ def write(r, path: Path):
         if bd:
             lines += [f"- one sub-step at the end of the managed run ({bd['n_free']} free vortices; each piece timed on its "
                       f"own): {bd['step_us']:.0f} µs in all, of which the wake–wake pass {bd['wake_pass_us']:.0f} µs, "
-                      f"the wake's pass over the plate nodes {bd['plate_pass_us']:.0f} µs, and the far wake's Fourier "
-                      f"coefficients on the plate {bd['wake_fourier_us']:.0f} µs, needed twice when a merge changed the wake "
-                      "(before and after: the shift that keeps dA/dt free of the merge's jump)."]
+                      f"the wake's pass over the plate nodes {bd['plate_pass_us']:.0f} µs and the plate cores "
+                      f"{bd['plate_cores_us']:.0f} µs (a merge's Fourier shift now takes the merged vortices only)."]
         sp = ref.get("spread")
         if sp:
             def ms(d, q):

@@ -22,7 +22,13 @@ instructions of the loop. The blocks are shared among the threads.
 falls in and whichever thread runs the block, so the result is bitwise independent of the number
 of threads and of the arrays' alignment in memory. There is no "reassoc" fast-math flag.
 
-**Threads.** Numba chooses the threading layer (TBB when it is installed, else OpenMP, else its own
+**Threads.** The parallel pass is called from Python only (:func:`induced_velocity`), never from
+other compiled code: :func:`induce`, which the compiled sub-step calls, is the serial pass. Numba's
+cache can hold a function that calls a ``parallel=True`` function in a state that crashes a later
+process (numba issues 8578 and 10128: when the caller and its callees were compiled in different
+processes, here after an edit or a pull changed one source file and not the other).
+
+Numba chooses the threading layer (TBB when it is installed, else OpenMP, else its own
 workqueue; ``NUMBA_THREADING_LAYER`` overrides). The package leaves that choice alone: OpenMP wakes
 its threads faster on small wakes (see ``benchmarks/RESULTS.md``) but GNU OpenMP cannot be used in a
 child process forked after a parallel region, and a user's own ``multiprocessing`` pool forks.
@@ -38,13 +44,18 @@ from llvmlite import ir
 from numba import types
 from numba.extending import intrinsic
 
-__all__ = ["induced_velocity", "induce", "runs_parallel", "start_threads_for", "self_induced_velocity", "induced_velocity_numpy", "BLOCK",
+__all__ = ["induced_velocity", "induce", "runs_parallel", "self_induced_velocity", "induced_velocity_numpy", "BLOCK",
            "PARALLEL_THRESHOLD", "WIDE_VECTORS_ATTRIBUTE"]
 
 INV_2PI = 1.0 / (2.0 * math.pi)
 _TINY = 1e-300  # keeps q = r⁴ + r_c⁴ a normal number at r = r_c = 0; leaves every other q unchanged
 BLOCK = 64  # targets per block: 2 × 64 running sums and 2 × 64 coordinates, 2 KiB of L1
-PARALLEL_THRESHOLD = 40_000  # target × source pairs above which both cores are used
+LANES = 8  # doubles per AVX-512 vector (two AVX2 vectors): blocks are padded to a multiple of it
+# Target × source pairs from which induced_velocity uses both cores. Below it numba's TBB layer
+# wakes its second thread too late to gain anything: a whole step of the reference case ran 0.50 s
+# managed with 400k and 0.55–0.60 s with 40k (benchmarks/RESULTS.md); 2 threads gain 1.3–1.5× from
+# 600 vortices on.
+PARALLEL_THRESHOLD = 400_000
 
 # "contract" lets the compiler fuse a·b + c into one FMA (the same choice in the vector and the
 # scalar code, checked by the tests); "arcp" allows x/y → x·(1/y). No "reassoc": a sum regrouped
@@ -136,12 +147,36 @@ def _block(tx, tz, sx, sz, sg, sc4, out_u, out_w):
 
 
 @nb.njit(cache=True)
+def _any_block(tx, tz, sx, sz, sg, sc4, out_u, out_w):
+    """:func:`_block` for a block of any size. A size that is not a multiple of ``LANES`` is padded
+    with copies of the last target (their sums are discarded): the vectorised loop then has no
+    scalar remainder, which took as long as 64 targets in vectors (70 targets, 28 µs; 72, 20 µs).
+    Each real target's sum is the same either way, operation for operation."""
+    n = tx.shape[0]
+    m = (n + LANES - 1) // LANES * LANES
+    if m == n:
+        _block(tx, tz, sx, sz, sg, sc4, out_u, out_w)
+        return
+    px = np.empty(m)
+    pz = np.empty(m)
+    px[:n] = tx
+    pz[:n] = tz
+    px[n:] = tx[n - 1]
+    pz[n:] = tz[n - 1]
+    pu = np.empty(m)
+    pw = np.empty(m)
+    _block(px, pz, sx, sz, sg, sc4, pu, pw)
+    out_u[:] = pu[:n]
+    out_w[:] = pw[:n]
+
+
+@nb.njit(cache=True)
 def _induce_serial(tx, tz, sx, sz, sg, sc4, out_u, out_w):
     n = tx.shape[0]
     for b in range((n + BLOCK - 1) // BLOCK):
         a = b * BLOCK
         e = min(n, a + BLOCK)
-        _block(tx[a:e], tz[a:e], sx, sz, sg, sc4, out_u[a:e], out_w[a:e])
+        _any_block(tx[a:e], tz[a:e], sx, sz, sg, sc4, out_u[a:e], out_w[a:e])
 
 
 @nb.njit(parallel=True, cache=True)
@@ -150,41 +185,25 @@ def _induce_parallel(tx, tz, sx, sz, sg, sc4, out_u, out_w):
     for b in nb.prange((n + BLOCK - 1) // BLOCK):
         a = b * BLOCK
         e = min(n, a + BLOCK)
-        _block(tx[a:e], tz[a:e], sx, sz, sg, sc4, out_u[a:e], out_w[a:e])
+        _any_block(tx[a:e], tz[a:e], sx, sz, sg, sc4, out_u[a:e], out_w[a:e])
 
 
 @nb.njit(cache=True)
 def runs_parallel(n_targets, n_sources):
-    """Whether a pass of this size uses both cores (the same bits either way)."""
+    """Whether :func:`induced_velocity` uses both cores for a pass of this size (the same bits either way)."""
     return n_targets * n_sources >= PARALLEL_THRESHOLD and n_targets > BLOCK
 
 
 @nb.njit(cache=True)
 def induce(tx, tz, sx, sz, sg, sc4):
-    """:func:`induced_velocity` for contiguous float64 arrays, callable from compiled code: the
-    serial pass, or the parallel one above ``PARALLEL_THRESHOLD`` pairs (the same bits)."""
+    """The serial pass for contiguous float64 arrays, callable from compiled code: returns (u, w) at
+    the targets (see :func:`induced_velocity`)."""
     n_t = tx.shape[0]
     out_u = np.zeros(n_t)
     out_w = np.zeros(n_t)
-    if n_t == 0 or sx.shape[0] == 0:
-        return out_u, out_w
-    if runs_parallel(n_t, sx.shape[0]):
-        _induce_parallel(tx, tz, sx, sz, sg, sc4, out_u, out_w)
-    else:
+    if n_t > 0 and sx.shape[0] > 0:
         _induce_serial(tx, tz, sx, sz, sg, sc4, out_u, out_w)
     return out_u, out_w
-
-
-def start_threads_for(n_targets: int, n_sources: int) -> None:
-    """Start numba's threading layer if a pass of this size will run in parallel.
-
-    The compiled sub-step calls the parallel pass from compiled code; while it was being written, a
-    process that loaded it from numba's cache once crashed in its first parallel region, before any
-    thread had been started. Starting them explicitly, just before they are needed, rules that out,
-    and keeps small runs free of worker threads (as they were when the parallel pass was only called
-    from Python). Cheap: a flag check once the threads run."""
-    if runs_parallel(n_targets, n_sources):
-        nb.get_num_threads()
 
 
 def _f64(a):
@@ -196,10 +215,17 @@ def induced_velocity(tx, tz, sx, sz, sg, sc4):
     """Velocity (u, w) induced at targets (tx, tz) by sources (sx, sz, Γ = sg, r_c⁴ = sc4).
 
     All inputs are 1-D float64 arrays (sources of equal length). Returns two new float64 arrays
-    of the targets' length, in the inertial x (downstream) and z (up) directions. The serial and
-    the parallel paths give the same bits; which one runs depends on the problem size only.
+    of the targets' length, in the inertial x (downstream) and z (up) directions. Above
+    ``PARALLEL_THRESHOLD`` pairs the blocks of targets are shared among numba's threads; the serial
+    and the parallel passes give the same bits.
     """
-    return induce(*(_f64(a) for a in (tx, tz, sx, sz, sg, sc4)))
+    tx, tz, sx, sz, sg, sc4 = (_f64(a) for a in (tx, tz, sx, sz, sg, sc4))
+    if tx.shape[0] == 0 or sx.shape[0] == 0 or not runs_parallel(tx.shape[0], sx.shape[0]):
+        return induce(tx, tz, sx, sz, sg, sc4)
+    out_u = np.zeros(tx.shape[0])
+    out_w = np.zeros(tx.shape[0])
+    _induce_parallel(tx, tz, sx, sz, sg, sc4, out_u, out_w)
+    return out_u, out_w
 
 
 def self_induced_velocity(x, z, g, core4: float):

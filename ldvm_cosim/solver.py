@@ -42,7 +42,7 @@ from .config import SolverConfig
 from .deformation import Flap, Rigid
 from .fastsum import fmm_self_induced_velocity
 from . import substep
-from .kernels import induced_velocity, start_threads_for
+from .kernels import induced_velocity, runs_parallel
 from .kinematics import extrapolated_start, hermite_states, to_inertial
 from .lesp import bound_circulation
 from .state import BodyState, Loads
@@ -75,6 +75,7 @@ class _State:
     gamma_removed: float         # circulation of vortices removed by wake management
     lev_active: bool             # an LEV was shed in the last sub-step
     wake: Wake
+    eta_nodes: np.ndarray | None = None  # η at the nodes at ``time`` (derived from ``body``; None: not yet computed)
 
 
 class AeroSolver:
@@ -111,12 +112,17 @@ class AeroSolver:
         self._core4 = (config.core_radius * c) ** 4
         self._panel_core4 = np.full(config.n_nodes - 1, self._core4)
         self._closed_form = (not scheme.pressure_loads) and self.camber.is_flat and config.hinge is None
-        self._params = _substep_params(config, self._core4, self._closed_form)
+        self._params = tuple(_substep_params(config, self._core4, self._closed_form))  # a plain tuple: see substep
         self._grid_arrays = tuple(_f64(m) for m in (
             g.project, g.project_nodes, g.interp, g.panel_circ, g.gamma_sin, g.circ, g.weight_q, g.sin_q, g.xc_q))
         self._geometry = tuple(_f64(v) for v in (
             self._x_rel_nodes, self._x_rel_q, self._x_rel_panel, self._eta_af_nodes, self._eta_af_q,
             self._eta_af_panel, self._slope_af_q, self._weight_q, self._panel_core4))
+        # a rigid aerofoil's deformation is zero at every instant: its arrays are made once
+        self._rigid = None
+        if type(self.deformation) is Rigid:
+            n_n, n_q, n_p = len(g.xc), len(g.xc_q), len(g.xc_panel)
+            self._rigid = (np.zeros(n_n), np.zeros(n_n), np.zeros(n_q), np.zeros(n_q), np.zeros(n_q), np.zeros(n_p))
         self.reset()
 
     # ------------------------------------------------------------------ public state access
@@ -278,58 +284,78 @@ class AeroSolver:
         x_piv = st.x_pivot - 0.5 * (uf0 + uf1) * dt
         alpha, ad, h, hd = float(body.alpha), float(body.alpha_dot), float(body.h), float(body.h_dot)
         ca, sa = math.cos(alpha), math.sin(alpha)
-        shape = self.deformation.shape
-        eta_d_n, _, rate_d_n = (_f64(v) for v in shape(g.xc, body))
-        eta_d_q, slope_d_q, rate_d_q = (_f64(v) for v in shape(g.xc_q, body))
-        eta_d_p = _f64(shape(g.xc_panel, body)[0])
+        deform = self._rigid
+        if deform is None:
+            shape = self.deformation.shape
+            eta_d_n, _, rate_d_n = (_f64(v) for v in shape(g.xc, body))
+            eta_d_q, slope_d_q, rate_d_q = (_f64(v) for v in shape(g.xc_q, body))
+            deform = (eta_d_n, rate_d_n, eta_d_q, slope_d_q, rate_d_q, _f64(shape(g.xc_panel, body)[0]))
         wake = st.wake
-        n_new = len(wake) + 2  # at most: the wake, a TEV and an LEV; the wake pass has the most pairs
-        start_threads_for(n_new, n_new + len(self._panel_core4))
-        (status, det, new, a, gamma_tev, gamma_lev, shed, gamma_le, coef, xn, zn, eta_n, etax_q, xp, zp, gp, g_ind,
-         vx, vz) = substep.solve(
-            self._params, self._grid_arrays, self._geometry,
-            (wake.x, wake.z, wake.gamma, wake.kind, wake.birth, wake.vx, wake.vz),
-            (alpha, ca, sa, ad, h, hd, uf1, x_piv),
-            (eta_d_n, rate_d_n, eta_d_q, slope_d_q, rate_d_q, eta_d_p),
-            (st.a_prev, st.a_prev2, st.dt_prev, st.n_hist, st.gamma_le, st.gamma_le_prev, st.gamma_removed,
-             st.lev_active),
-            dt, t1, want_loads, substep.POW4)
-        if status == substep.SINGULAR:
-            raise FloatingPointError(f"Kelvin/LESP system is singular (det = {det!r}); LEV too close to the TEV?")
-        if status != substep.OK:
-            raise FloatingPointError(f"step: the Fourier coefficients are not finite at t = {t1!r}")
-        loads = None
-        if want_loads:
-            n_lev = int(np.count_nonzero(new[3] == LEV))
-            cn, cs, _, cl, cd, cm, ch = coef
-            qc = cfg.q_ref * c
-            loads = Loads(time=t1, step=st.step + 1, cl=cl, cd=cd, cm=cm, ch=ch, cn=cn, cs=cs, lesp=float(a[0]),
-                          gamma_bound=bound_circulation(a, c, U), n_tev=len(new[0]) - n_lev, n_lev=n_lev,
-                          lift=cl * qc, drag=cd * qc, moment=cm * qc * c, hinge_moment=ch * qc * c,
-                          gamma_tev=float(gamma_tev), gamma_lev=float(gamma_lev), lev_shed=bool(shed))
-
-        if vx.shape[0] != new[0].shape[0]:  # fast summation: the FMM, then the bound sheet directly
-            vx, vz = fmm_self_induced_velocity(new[0], new[1], g_ind, cfg.core_radius * c)
-            bx, bz = induced_velocity(new[0], new[1], xp, zp, gp, self._panel_core4)
-            vx += bx
-            vz += bz
+        wake_arrays = (wake.x, wake.z, wake.gamma, wake.kind, wake.birth, wake.vx, wake.vz)
+        body_args = (alpha, ca, sa, ad, h, hd, uf1, x_piv)
+        hist = (st.a_prev, st.a_prev2, st.dt_prev, st.n_hist, st.gamma_le, st.gamma_le_prev, st.gamma_removed,
+                st.lev_active)
         check_sides = cfg.scheme.keep_sides and st.body is not None
         if check_sides:
             b0 = st.body
-            before = (self._x_rel_nodes, self._eta_af_nodes + c * _f64(shape(g.xc, b0)[0]), math.cos(b0.alpha),
-                      math.sin(b0.alpha), st.x_pivot, float(b0.h))
+            eta0 = st.eta_nodes
+            if eta0 is None:
+                eta0 = self._eta_af_nodes + c * _f64(self.deformation.shape(g.xc, b0)[0])
+            before = (self._x_rel_nodes, eta0, math.cos(b0.alpha), math.sin(b0.alpha), st.x_pivot, float(b0.h))
         else:
             before = (self._x_rel_nodes, self._eta_af_nodes, 1.0, 0.0, 0.0, 0.0)  # not used
-        after = (self._x_rel_nodes, eta_n, ca, sa, x_piv, h)
-        moved, a_hist0, a_hist1, removed = substep.convect(
-            self._params, self._grid_arrays, new, vx, vz, dt, st.dt_prev, len(wake), wake.x, wake.z, before, after,
-            check_sides, xn, zn, ca, sa, etax_q, a, st.a_prev, substep.POW4)
+        m_max = len(wake) + 2  # at most: the wake, a TEV and an LEV
+        fs = cfg.fast_summation
+        if (fs is None or m_max <= fs) and not runs_parallel(m_max, m_max + len(self._panel_core4)):
+            # the whole sub-step in one compiled call (the serial direct pass)
+            (status, det, moved, a, a_hist0, a_hist1, removed, gamma_tev, gamma_lev, shed, gamma_le, coef, eta_n,
+             n_tev, n_lev) = substep.advance(self._params, self._grid_arrays, self._geometry, wake_arrays, body_args,
+                                             deform, hist, dt, t1, want_loads, check_sides, before, self._x_rel_nodes,
+                                             substep.POW4)
+            self._check(status, det, t1)
+        else:
+            # large wakes: the velocities from fast summation or the parallel pass (called from Python)
+            (status, det, new, a, gamma_tev, gamma_lev, shed, gamma_le, coef, xn, zn, eta_n, etax_q, xp, zp, gp, g_ind,
+             _, _) = substep.solve(self._params, self._grid_arrays, self._geometry, wake_arrays, body_args, deform,
+                                   hist, dt, t1, want_loads, False, substep.POW4)
+            self._check(status, det, t1)
+            n_lev = int(np.count_nonzero(new[3] == LEV))
+            n_tev = len(new[0]) - n_lev
+            if fs is not None and len(new[0]) > fs:  # the FMM, then the bound sheet directly
+                vx, vz = fmm_self_induced_velocity(new[0], new[1], g_ind, cfg.core_radius * c)
+                bx, bz = induced_velocity(new[0], new[1], xp, zp, gp, self._panel_core4)
+                vx += bx
+                vz += bz
+            else:  # one pass over all sources: the free vortices, then the panels
+                n = len(new[0])
+                vx, vz = induced_velocity(new[0], new[1], np.concatenate([new[0], xp]), np.concatenate([new[1], zp]),
+                                          np.concatenate([g_ind, gp]),
+                                          np.concatenate([np.full(n, self._core4), self._panel_core4]))
+            after = (self._x_rel_nodes, eta_n, ca, sa, x_piv, h)
+            moved, a_hist0, a_hist1, removed = substep.convect(
+                self._params, self._grid_arrays, new, vx, vz, dt, st.dt_prev, len(wake), wake.x, wake.z, before,
+                after, check_sides, xn, zn, ca, sa, etax_q, a, st.a_prev, substep.POW4)
+        loads = None
+        if want_loads:
+            cn, cs, _, cl, cd, cm, ch = coef
+            qc = cfg.q_ref * c
+            loads = Loads(time=t1, step=st.step + 1, cl=cl, cd=cd, cm=cm, ch=ch, cn=cn, cs=cs, lesp=float(a[0]),
+                          gamma_bound=bound_circulation(a, c, U), n_tev=n_tev, n_lev=n_lev,
+                          lift=cl * qc, drag=cd * qc, moment=cm * qc * c, hinge_moment=ch * qc * c,
+                          gamma_tev=float(gamma_tev), gamma_lev=float(gamma_lev), lev_shed=bool(shed))
         gamma_removed = st.gamma_removed
         if cfg.wake.active:
             gamma_removed += removed
         st_new = _State(t1, st.step + 1, x_piv, body, dt, st.dt_prev, min(st.n_hist + 1, 2), a, a_hist0, a_hist1,
-                        gamma_le, st.gamma_le, st.gamma_le_prev, gamma_removed, bool(shed), Wake(*moved))
+                        gamma_le, st.gamma_le, st.gamma_le_prev, gamma_removed, bool(shed), Wake(*moved), eta_n)
         return st_new, loads
+
+    @staticmethod
+    def _check(status: int, det: float, t1: float) -> None:
+        if status == substep.SINGULAR:
+            raise FloatingPointError(f"Kelvin/LESP system is singular (det = {det!r}); LEV too close to the TEV?")
+        if status != substep.OK:
+            raise FloatingPointError(f"step: the Fourier coefficients are not finite at t = {t1!r}")
 
 
 def _f64(values) -> np.ndarray:
@@ -341,12 +367,18 @@ def _substep_params(cfg: SolverConfig, core4: float, closed_form: bool) -> subst
     """The run's constants for :mod:`ldvm_cosim.substep`."""
     sch, c = cfg.scheme, cfg.chord
     wm = thresholds(cfg.wake, c, cfg.u_ref)
+    # plate cores beyond the distance where ratio · d > r_max (a relative margin of 5e-10 in d over
+    # the rounding of d² and of ratio · d): r_c = max(r_min, r_max), its fourth power by numpy's pow
+    ratio, r_min, r_max = float(sch.plate_core_tev_ratio), float(sch.plate_core_tev * c), float(sch.plate_core_tev_max * c)
+    far_d2 = (r_max / ratio) ** 2 * (1.0 + 1e-9) if ratio > 0.0 else math.inf
+    rc_far = max(r_min, r_max)
     return substep.Params(
         chord=float(c), u_ref=float(cfg.u_ref), core4=float(core4), pivot=float(cfg.pivot),
         tev_fraction=float(sch.tev_fraction), tev_first_offset=float(sch.tev_first_offset),
         keep_sides=bool(sch.keep_sides), plate_core_ratio=float(sch.plate_core_tev_ratio),
         plate_core_tev_c=float(sch.plate_core_tev * c), plate_core_tev_max_c=float(sch.plate_core_tev_max * c),
         c4_tev_const=float((sch.plate_core_tev * c) ** 4), c4_lev=float((sch.plate_core_lev * c) ** 4),
+        far_d2=far_d2, c4_far=float(np.power(np.array([rc_far]), 4.0)[0]),
         lesp_on=cfg.lesp_crit is not None, lesp_crit=float(cfg.lesp_crit or 0.0), rate_order=int(sch.rate_order),
         lev_pressure_correction=bool(sch.lev_pressure_correction), closed_form=bool(closed_form),
         cm_a1_coeff=float(sch.cm_a1_coeff), ab2=sch.convection == "ab2",

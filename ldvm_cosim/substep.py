@@ -1,16 +1,18 @@
 """One LDVM sub-step, compiled: the arithmetic of :meth:`AeroSolver._advance` (SPEC §3).
 
 The solver keeps what is Python's business (validating the input, the camber deformation, which is
-pluggable, the state objects, the loads record) and hands the numbers to two compiled functions:
+pluggable, the state objects, the loads record) and hands the numbers to compiled functions:
 
-1. :func:`solve` — the geometry at t + dt, the free vortices' downwash on the plate, the new TEV and
+1. :func:`_solve` — the geometry at t + dt, the free vortices' downwash on the plate, the new TEV and
    Kelvin's theorem (1×1), the LEV and Kelvin with A_0 = ±LESP_crit (2×2) when |A_0| exceeds
-   LESP_crit, the rates and the load coefficients, and (direct summation) the convection
+   LESP_crit, the rates and the load coefficients, and (serial direct pass) the convection
    velocities of every free vortex;
-2. :func:`convect` — Adams–Bashforth or Euler convection, the vortices kept off the plate, and
+2. :func:`_convect` — Adams–Bashforth or Euler convection, the vortices kept off the plate, and
    the far-wake management with the shift of the Fourier history it makes on the plate.
 
-Between the two, fast summation (an FMM, Python) computes the velocities when it is on.
+The entry points: :func:`advance` runs both in one call (small and medium wakes); for large wakes
+:func:`solve` and :func:`convect` are called separately, and in between Python computes the
+velocities with fast summation (an FMM) or the parallel direct pass.
 
 **Same numbers as numpy.** Every expression is evaluated in the order the numpy formulation of the
 step evaluated it (``AeroSolver._advance``, ``loads.py`` and ``lesp.py`` up to commit 49c083e), with
@@ -19,6 +21,12 @@ no fast-math flags, so the results are the same to the bit: sums use numpy's pai
 the fourth power of the plate cores is taken by numpy itself (its vectorised ``pow`` rounds
 differently from the C library's, so it is called back through ctypes: :data:`POW4`, the ``pow4``
 argument). ``tests/test_substep.py`` holds the step to that formulation's results.
+
+One deliberate difference, in the far-wake merging only: the Fourier shift a merge makes is the part
+of the merged vortices minus that of the vortices they replace (:func:`_merge_shift`), no longer the
+whole managed wake's part minus the whole moved wake's (two passes over the wake). The two are the
+same sum; they differ by round-off (1e-14 in A_n), and runs that merge differ from the numpy
+formulation's at that level. Removal alone never needed a shift (it is exactly zero).
 
 Units and signs are the solver's: lengths in chords times ``chord``, time in the config's unit,
 circulation clockwise positive, x downstream, z up, α nose up.
@@ -41,7 +49,7 @@ from .penetration import _mirror_crossed
 from .summation import pairwise_sum
 from .wake_management import fade, manage
 
-__all__ = ["Params", "POW4", "solve", "convect", "cache_is_warm", "OK", "NOT_FINITE", "SINGULAR"]
+__all__ = ["Params", "POW4", "advance", "solve", "convect", "cache_is_warm", "OK", "NOT_FINITE", "SINGULAR"]
 
 # status codes of solve()
 OK, NOT_FINITE, SINGULAR = 0, 1, 2
@@ -50,7 +58,7 @@ OK, NOT_FINITE, SINGULAR = 0, 1, 2
 Params = namedtuple("Params", [
     "chord", "u_ref", "core4", "pivot",
     "tev_fraction", "tev_first_offset", "keep_sides",
-    "plate_core_ratio", "plate_core_tev_c", "plate_core_tev_max_c", "c4_tev_const", "c4_lev",
+    "plate_core_ratio", "plate_core_tev_c", "plate_core_tev_max_c", "c4_tev_const", "c4_lev", "far_d2", "c4_far",
     "lesp_on", "lesp_crit", "rate_order", "lev_pressure_correction", "closed_form", "cm_a1_coeff",
     "ab2", "remove_on", "fade_outer", "fade_width", "merge_on", "merge_start", "merge_tol",
     "fast_summation",
@@ -84,14 +92,32 @@ def _fourth_power(r, pow4):
 
 @nb.njit(cache=True)
 def _plate_core4(p, x, z, kind, x_te, z_te, pow4):
-    """r_c⁴ of each free vortex for its velocity on the plate (``Scheme.plate_core_*``)."""
+    """r_c⁴ of each free vortex for its velocity on the plate (``Scheme.plate_core_*``): for a TEV
+    at distance d from the TE, r_c = max(r_min, min(r_max, ratio · d)).
+
+    Beyond d² = ``far_d2`` (a hair more than (r_max / ratio)²) ratio · d exceeds r_max whatever
+    the rounding, and r_c⁴ is the constant ``c4_far`` (computed by numpy): only the vortices near
+    the TE need the distance (np.hypot) and numpy's pow, which are most of the cost."""
     n = x.shape[0]
     if p.plate_core_ratio > 0.0:
-        rc = np.empty(n)
+        near = np.empty(n, dtype=np.int64)
+        n_near = 0
         for i in range(n):
-            d = np.hypot(x[i] - x_te, z[i] - z_te)
-            rc[i] = max(p.plate_core_tev_c, min(p.plate_core_tev_max_c, p.plate_core_ratio * d))
-        c4 = _fourth_power(rc, pow4)
+            dx = x[i] - x_te
+            dz = z[i] - z_te
+            if kind[i] != _LEV and not (dx * dx + dz * dz > p.far_d2):
+                near[n_near] = i
+                n_near += 1
+        c4 = np.full(n, p.c4_far)
+        if n_near > 0:
+            rc = np.empty(n_near)
+            for k in range(n_near):
+                i = near[k]
+                d = np.hypot(x[i] - x_te, z[i] - z_te)
+                rc[k] = max(p.plate_core_tev_c, min(p.plate_core_tev_max_c, p.plate_core_ratio * d))
+            c4_near = _fourth_power(rc, pow4)
+            for k in range(n_near):
+                c4[near[k]] = c4_near[k]
     else:
         c4 = np.full(n, p.c4_tev_const)
     for i in range(n):
@@ -155,32 +181,40 @@ def _fourier_of(grid, u_b, w_b, etax_q, u_ref, w_q=None):
 
 
 @nb.njit(cache=True)
-def _wake_at_nodes(p, x, z, gamma, kind, xn, zn, ca, sa, pow4):
+def _wake_at_nodes(p, x, z, gamma, c4, xn, zn, ca, sa):
     """The free vortices' velocity at the plate nodes (xn, zn), body axes (u along the chord, w
-    normal), and the circulation each vortex induces with (faded far downstream)."""
-    x_te, z_te = xn[xn.shape[0] - 1], zn[zn.shape[0] - 1]
-    c4 = _plate_core4(p, x, z, kind, x_te, z_te, pow4)
-    g_ind = _inducing(p, x, gamma, x_te)
+    normal), and the circulation each vortex induces with (faded far downstream); ``c4``: their
+    plate cores (:func:`_plate_core4`)."""
+    g_ind = _inducing(p, x, gamma, xn[xn.shape[0] - 1])
     ux, uz = induce(xn, zn, x, z, g_ind, c4)
     u_n, w_n = _to_body(ux, uz, ca, sa)
     return u_n, w_n, g_ind
 
 
 @nb.njit(cache=True)
-def _wake_fourier(p, grid, x, z, gamma, kind, xn, zn, ca, sa, etax_q, pow4):
-    """The free vortices' part of A_0…A_M for the plate at nodes (xn, zn)."""
-    u_n, w_n, _ = _wake_at_nodes(p, x, z, gamma, kind, xn, zn, ca, sa, pow4)
+def _merge_shift(p, grid, was, now, xn, zn, ca, sa, etax_q, pow4):
+    """What a merge changes in A_0…A_M for the plate at nodes (xn, zn): the part of the vortices
+    ``now`` minus that of the vortices ``was`` (:func:`~ldvm_cosim.wake_management.manage`); every
+    other vortex is the same before and after, and its part cancels."""
+    wx, wz, wg, wk = was
+    nx_, nz_, ng, nk = now
+    a, n = nx_.shape[0], nx_.shape[0] + wx.shape[0]
+    x, z, g = np.empty(n), np.empty(n), np.empty(n)
+    kind = np.empty(n, dtype=np.int8)
+    x[:a], z[:a], g[:a], kind[:a] = nx_, nz_, ng, nk
+    x[a:], z[a:], kind[a:] = wx, wz, wk
+    for i in range(wx.shape[0]):
+        g[a + i] = -wg[i]
+    c4 = _plate_core4(p, x, z, kind, xn[xn.shape[0] - 1], zn[zn.shape[0] - 1], pow4)
+    u_n, w_n, _ = _wake_at_nodes(p, x, z, g, c4, xn, zn, ca, sa)
     return _fourier_of(grid, u_n, w_n, etax_q, p.u_ref)
 
 
 @nb.njit(cache=True)
-def _unit_influence(p, grid, px, pz, kind, xn, zn, ca, sa, etax_q, pow4):
-    """Body-axis velocity at the nodes of a unit vortex at (px, pz), and its A_0…A_M."""
-    sx = np.array([px])
-    sz = np.array([pz])
-    sk = np.array([kind], dtype=np.int8)
-    c4 = _plate_core4(p, sx, sz, sk, xn[xn.shape[0] - 1], zn[zn.shape[0] - 1], pow4)
-    vx, vz = induce(xn, zn, sx, sz, np.ones(1), c4)
+def _unit_influence(p, grid, px, pz, c4, xn, zn, ca, sa, etax_q):
+    """Body-axis velocity at the nodes of a unit vortex at (px, pz) with plate core ``c4`` = r_c⁴,
+    and its A_0…A_M."""
+    vx, vz = induce(xn, zn, np.array([px]), np.array([pz]), np.ones(1), np.array([c4]))
     ub, wb = _to_body(vx, vz, ca, sa)
     return ub, _fourier_of(grid, ub, wb, etax_q, p.u_ref)
 
@@ -217,7 +251,7 @@ def _last_of(kind, k):
 
 # ---------------------------------------------------------------------------------------- solve
 @nb.njit(cache=True)
-def solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, pow4):
+def _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, pow4):
     """Kelvin/LESP solution, loads and convection velocities of one sub-step (see the module docstring).
 
     ``grid`` (project, project_nodes, interp, panel_circ, gamma_sin, circ, weight_q, sin_q, xc_q);
@@ -225,7 +259,10 @@ def solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, pow4):
     force_weight_q, panel_core4); ``wake`` (x, z, gamma, kind, birth, vx, vz) at the start;
     ``body`` (α, cos α, sin α, α̇, h, ḣ, U_forward, x_pivot) at t1 = t + dt; ``deform`` (η_def/c, ∂η_def/∂t/c
     at the nodes; η_def/c, ∂η_def/∂x, ∂η_def/∂t/c at the quadrature points; η_def/c at the panels);
-    ``hist`` (a_prev, a_prev2, dt_prev, n_hist, Γ_LE, Γ_LE,prev, Γ_removed, lev_active).
+    ``hist`` (a_prev, a_prev2, dt_prev, n_hist, Γ_LE, Γ_LE,prev, Γ_removed, lev_active);
+    ``with_velocities``: whether to compute the free vortices' convection velocities here (the
+    serial direct pass) or leave them to the caller (empty vx, vz: fast summation, or the parallel
+    pass, which is called from Python only; see :mod:`~ldvm_cosim.kernels`).
 
     Returns (status, det, new wake arrays (7), a, Γ_TEV, Γ_LEV, shed, Γ_LE, load coefficients (cn,
     cs, cx_pressure, cl, cd, cm, ch), xn, zn, η at the nodes, η_x at the quadrature points, panel x, z,
@@ -256,12 +293,8 @@ def solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, pow4):
         etax_q[i] = slope_af_q[i] + slope_d_q[i]
         w_kin[i] = (s_kin - ad * x_rel_q[i] + c * rate_d_q[i]) + etax_q[i] * (s_tan - ad * eta_q[i])
 
-    # the existing wake's velocity at the nodes (body axes), and A_n of the motion and the wake
+    # where the new TEV goes
     x_te, z_te = xn[n_nodes - 1], zn[n_nodes - 1]
-    u_n, w_n, g_ind_wake = _wake_at_nodes(p, wx, wz, wg, wk, xn, zn, ca, sa, pow4)
-    a_base = _fourier_of(grid, u_n, w_n, etax_q, U, w_kin)
-
-    # new TEV: placement, then Kelvin (1×1)
     i_t = _last_of(wk, _TEV)
     placed = False
     ptx, ptz = 0.0, 0.0
@@ -275,7 +308,20 @@ def solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, pow4):
     if not placed:
         ptx = x_te + p.tev_first_offset * uf1 * dt
         ptz = z_te
-    ub_t, a_t = _unit_influence(p, grid, ptx, ptz, _TEV, xn, zn, ca, sa, etax_q, pow4)
+
+    # the plate cores of the wake and the new TEV (one call of numpy's pow for all), the existing
+    # wake's velocity at the nodes (body axes), and A_n of the motion and the wake
+    cx = np.empty(m + 1)
+    cz = np.empty(m + 1)
+    ck = np.empty(m + 1, dtype=np.int8)
+    cx[:m], cz[:m], ck[:m] = wx, wz, wk
+    cx[m], cz[m], ck[m] = ptx, ptz, _TEV
+    c4_all = _plate_core4(p, cx, cz, ck, x_te, z_te, pow4)
+    u_n, w_n, g_ind_wake = _wake_at_nodes(p, wx, wz, wg, c4_all[:m].copy(), xn, zn, ca, sa)
+    a_base = _fourier_of(grid, u_n, w_n, etax_q, U, w_kin)
+
+    # new TEV: Kelvin (1×1)
+    ub_t, a_t = _unit_influence(p, grid, ptx, ptz, c4_all[m], xn, zn, ca, sa, etax_q)
     s_free = pairwise_sum(wg) + gamma_removed
     k = math.pi * c * U
     gt, a = kelvin_tev(a_base, a_t, s_free, k)
@@ -300,7 +346,7 @@ def solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, pow4):
             vz_le = hd + ad * (-xr * ca - er * sa) + er_dot * ca
             plx = x_le - 0.5 * dt * vx_le
             plz = z_le - 0.5 * dt * vz_le
-        ub_l, a_l = _unit_influence(p, grid, plx, plz, _LEV, xn, zn, ca, sa, etax_q, pow4)
+        ub_l, a_l = _unit_influence(p, grid, plx, plz, p.c4_lev, xn, zn, ca, sa, etax_q)
         solvable, det, gt, gl, a = kelvin_tev_lev(a_base, a_t, a_l, s_free, math.copysign(p.lesp_crit, a[0]), k)
         if not solvable:
             status = SINGULAR
@@ -372,8 +418,7 @@ def solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, pow4):
     g_ind[m:] = _inducing(p, nx_[m:], ng[m:], x_te)
     vx = np.zeros(0)
     vz = np.zeros(0)
-    direct = p.fast_summation < 0 or n <= p.fast_summation  # else the caller's FMM computes them
-    if direct and status == OK:  # one pass over all sources: the free vortices, then the panels
+    if with_velocities and status == OK:  # one pass over all sources: the free vortices, then the panels
         sx = np.empty(n + n_p)
         sz = np.empty(n + n_p)
         sg = np.empty(n + n_p)
@@ -393,8 +438,8 @@ def solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, pow4):
 
 # ---------------------------------------------------------------------------------------- convect
 @nb.njit(cache=True)
-def convect(p, grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, check_sides,
-            xn, zn, ca, sa, etax_q, a, a_prev, pow4):
+def _convect(p, grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, check_sides,
+             xn, zn, ca, sa, etax_q, a, a_prev, pow4):
     """Move the free vortices by one sub-step, keep them off the plate, manage the far wake.
 
     ``new``: the wake arrays after :func:`solve` (old vortices first, ``m_old`` of them, at x0, z0
@@ -436,21 +481,64 @@ def convect(p, grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, che
     x, z, g, kind, birth, mvx, mvz = x1, z1, ng, nk, nb_, vx, vz
     if p.remove_on or p.merge_on:
         x_te, z_te = xn[xn.shape[0] - 1], zn[zn.shape[0] - 1]
-        x, z, g, kind, birth, mvx, mvz, removed, changed = manage(
+        x, z, g, kind, birth, mvx, mvz, removed, _, was, now = manage(
             x1, z1, ng, nk, nb_, vx, vz, x_te, z_te, p.remove_on, p.fade_outer, p.merge_on, p.merge_start, p.merge_tol,
             p.chord)
-        if changed:
-            # The far wake changed between two steps; shift the Fourier history by the change it
-            # makes on the plate, so that dA/dt (the added-mass pressure) sees no artificial jump.
-            f_managed = _wake_fourier(p, grid, x, z, g, kind, xn, zn, ca, sa, etax_q, pow4)
-            f_moved = _wake_fourier(p, grid, x1, z1, ng, nk, xn, zn, ca, sa, etax_q, pow4)
+        if was[0].shape[0] > 0:
+            # Merging changed the far wake between two steps; shift the Fourier history by the change
+            # it makes on the plate, so that dA/dt (the added-mass pressure) sees no artificial jump.
+            # Removal needs no shift: a vortex is removed only where the fade has already taken
+            # what it induces to zero.
+            shift = _merge_shift(p, grid, was, now, xn, zn, ca, sa, etax_q, pow4)
             a_h0 = np.empty(a.shape[0])
             a_h1 = np.empty(a.shape[0])
             for j in range(a.shape[0]):
-                shift = f_managed[j] - f_moved[j]
-                a_h0[j] = a[j] + shift
-                a_h1[j] = a_prev[j] + shift
+                a_h0[j] = a[j] + shift[j]
+                a_h1[j] = a_prev[j] + shift[j]
     return (x, z, g, kind, birth, mvx, mvz), a_h0, a_h1, removed
+
+
+# ------------------------------------------------------------------------------ entry points
+# Called from Python. ``pt`` is the run's Params as a plain tuple: numba types a plain tuple in C
+# when a call is dispatched, a namedtuple in Python (1.8 µs more per call).
+@nb.njit(cache=True)
+def solve(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, pow4):
+    """:func:`_solve` (the caller convects: fast summation, or the parallel direct pass)."""
+    return _solve(Params(*pt), grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, pow4)
+
+
+@nb.njit(cache=True)
+def convect(pt, grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, check_sides,
+            xn, zn, ca, sa, etax_q, a, a_prev, pow4):
+    """:func:`_convect`."""
+    return _convect(Params(*pt), grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, check_sides,
+                    xn, zn, ca, sa, etax_q, a, a_prev, pow4)
+
+
+@nb.njit(cache=True)
+def advance(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sides, before, x_rel_nodes, pow4):
+    """One whole sub-step in one call when the convection velocities come from the serial direct
+    pass: :func:`_solve` then :func:`_convect` (``before`` as there; ``hist`` as in :func:`_solve`).
+
+    Returns (status, det, the moved wake arrays (7), a, a_hist0, a_hist1, the circulation removed,
+    Γ_TEV, Γ_LEV, shed, Γ_LE, the load coefficients, η at the nodes, the numbers of TEVs and LEVs
+    after shedding, before the far-wake management). When
+    ``status`` is not ``OK`` the wake is returned unmoved and nothing else is meaningful.
+    """
+    p = Params(*pt)
+    (status, det, new, a, gt, gl, shed, gamma_le, coef, xn, zn, eta_n, etax_q, _, _, _, _, vx, vz) = _solve(
+        p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, True, pow4)
+    n_lev = 0
+    for k in new[3]:
+        if k == _LEV:
+            n_lev += 1
+    if status != OK:
+        return status, det, new, a, a, a, 0.0, gt, gl, shed, gamma_le, coef, eta_n, new[3].shape[0] - n_lev, n_lev
+    alpha, ca, sa, ad, h, hd, uf1, x_piv = body
+    after = (x_rel_nodes, eta_n, ca, sa, x_piv, h)
+    moved, a_h0, a_h1, removed = _convect(p, grid, new, vx, vz, dt, hist[2], wake[0].shape[0], wake[0], wake[1],
+                                          before, after, check_sides, xn, zn, ca, sa, etax_q, a, hist[0], pow4)
+    return status, det, moved, a, a_h0, a_h1, removed, gt, gl, shed, gamma_le, coef, eta_n, new[3].shape[0] - n_lev, n_lev
 
 
 def cache_is_warm() -> bool:
@@ -458,6 +546,6 @@ def cache_is_warm() -> bool:
     step will compile it (15–20 s on 2 cores, once); a progress display can say so. Reads numba's
     cache bookkeeping, so it answers True (say nothing) whenever it cannot tell."""
     try:
-        return all(os.path.exists(f._cache._cache_file._index_path) for f in (solve, convect))
+        return all(os.path.exists(f._cache._cache_file._index_path) for f in (advance, solve, convect))
     except Exception:  # pragma: no cover - another numba's internals
         return True

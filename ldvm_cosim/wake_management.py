@@ -19,6 +19,8 @@ Both keep Kelvin's theorem exact:
   birth time. The circulation is unchanged, so nothing enters ``gamma_removed``.
 
 Merging is a single pass in shedding order (compiled), so its cost is linear in the wake size.
+:func:`manage` also returns the vortices a merge changed, as they were and as they are: what the
+plate sees of the merge is their difference alone (the solver shifts its Fourier history by it).
 """
 
 from __future__ import annotations
@@ -50,6 +52,7 @@ def fade(gamma, x, x_te, outer, width):
 def _merge_pass(x, z, g, kind, birth, vx, vz, x_te, z_te, start_dx, tol_v, d0):
     n = x.shape[0]
     keep = np.ones(n, dtype=np.bool_)
+    grew = np.zeros(n, dtype=np.bool_)  # the accumulators that took in another vortex
     last = np.full(2, -1, dtype=np.int64)  # index of the current accumulator per kind
     for i in range(n):
         if x[i] - x_te <= start_dx:
@@ -75,16 +78,57 @@ def _merge_pass(x, z, g, kind, birth, vx, vz, x_te, z_te, start_dx, tol_v, d0):
                 g[j] = gs
                 birth[j] = min(birth[j], birth[i])
                 keep[i] = False
+                grew[j] = True
                 continue
         last[k] = i
-    return keep
+    return keep, grew
+
+
+@nb.njit(cache=True)
+def _kept(mask, x, z, g, kind):
+    """The entries of (x, z, Γ, kind) where ``mask`` holds (one pass)."""
+    n = 0
+    for i in range(mask.shape[0]):
+        if mask[i]:
+            n += 1
+    ox, oz, og = np.empty(n), np.empty(n), np.empty(n)
+    ok = np.empty(n, dtype=np.int8)
+    k = 0
+    for i in range(mask.shape[0]):
+        if mask[i]:
+            ox[k], oz[k], og[k], ok[k] = x[i], z[i], g[i], kind[i]
+            k += 1
+    return ox, oz, og, ok
+
+
+@nb.njit(cache=True)
+def _kept_wake(mask, x, z, g, kind, birth, vx, vz):
+    """The wake arrays where ``mask`` holds."""
+    ox, oz, og, ok = _kept(mask, x, z, g, kind)
+    n = ox.shape[0]
+    ob, ovx, ovz = np.empty(n), np.empty(n), np.empty(n)
+    k = 0
+    for i in range(mask.shape[0]):
+        if mask[i]:
+            ob[k], ovx[k], ovz[k] = birth[i], vx[i], vz[i]
+            k += 1
+    return ox, oz, og, ok, ob, ovx, ovz
 
 
 @nb.njit(cache=True)
 def manage(x, z, g, kind, birth, vx, vz, x_te, z_te, remove_on, remove_at, merge_on, merge_start, merge_tol, chord):
     """Removal (x − x_TE ≥ ``remove_at``) then merging (beyond ``merge_start``, Spalart's criterion
-    with ``merge_tol`` = tol·U·√c): the wake arrays after it, the circulation removed, and whether
-    anything changed. The inputs are not modified."""
+    with ``merge_tol`` = tol·U·√c). The inputs are not modified. Returns
+
+    * the wake arrays after it (x, z, Γ, kind, birth, vx, vz),
+    * the circulation removed, and whether anything changed,
+    * ``was`` (x, z, Γ, kind): the vortices that merging changed, as they were (every vortex merged
+      into another, and each vortex that took one in, before it did),
+    * ``now`` (x, z, Γ, kind): those that took one in, as they are.
+
+    The wake after merging is the wake before it minus ``was`` plus ``now``. (A removed vortex is
+    in neither: beyond ``remove_at`` the fade has already taken its induced velocity to zero.)
+    """
     removed = 0.0
     changed = False
     if remove_on and x.shape[0] > 0:
@@ -93,16 +137,18 @@ def manage(x, z, g, kind, birth, vx, vz, x_te, z_te, remove_on, remove_at, merge
             far[i] = (x[i] - x_te) >= remove_at
         if far.any():
             removed = pairwise_sum(g[far])
-            keep = np.logical_not(far)
-            x, z, g, kind, birth, vx, vz = x[keep], z[keep], g[keep], kind[keep], birth[keep], vx[keep], vz[keep]
+            x, z, g, kind, birth, vx, vz = _kept_wake(np.logical_not(far), x, z, g, kind, birth, vx, vz)
             changed = True
     if merge_on and x.shape[0] > 1:
         xm, zm, gm, bm, vxm, vzm = x.copy(), z.copy(), g.copy(), birth.copy(), vx.copy(), vz.copy()
-        keep = _merge_pass(xm, zm, gm, kind, bm, vxm, vzm, x_te, z_te, merge_start, merge_tol, chord)
+        keep, grew = _merge_pass(xm, zm, gm, kind, bm, vxm, vzm, x_te, z_te, merge_start, merge_tol, chord)
         if not keep.all():
-            x, z, g, kind, birth, vx, vz = xm[keep], zm[keep], gm[keep], kind[keep], bm[keep], vxm[keep], vzm[keep]
-            changed = True
-    return x, z, g, kind, birth, vx, vz, removed, changed
+            was = _kept(np.logical_or(np.logical_not(keep), grew), x, z, g, kind)
+            now = _kept(grew, xm, zm, gm, kind)
+            x, z, g, kind, birth, vx, vz = _kept_wake(keep, xm, zm, gm, kind, bm, vxm, vzm)
+            return x, z, g, kind, birth, vx, vz, removed, True, was, now
+    none = (np.empty(0), np.empty(0), np.empty(0), np.empty(0, dtype=np.int8))
+    return x, z, g, kind, birth, vx, vz, removed, changed, none, none
 
 
 def thresholds(settings, chord: float, u_ref: float) -> dict:
@@ -119,7 +165,7 @@ def manage_wake(wake: Wake, x_te: float, z_te: float, settings, chord: float, u_
     """Apply removal and merging; returns the new wake (the same object if nothing changed) and
     the circulation removed from it."""
     t = thresholds(settings, chord, u_ref)
-    *arrays, removed, changed = manage(wake.x, wake.z, wake.gamma, wake.kind, wake.birth, wake.vx, wake.vz,
-                                       float(x_te), float(z_te), t["remove_on"], t["outer"], t["merge_on"],
-                                       t["merge_start"], t["merge_tol"], float(chord))
+    *arrays, removed, changed, _, _ = manage(wake.x, wake.z, wake.gamma, wake.kind, wake.birth, wake.vx, wake.vz,
+                                             float(x_te), float(z_te), t["remove_on"], t["outer"], t["merge_on"],
+                                             t["merge_start"], t["merge_tol"], float(chord))
     return (Wake(*arrays) if changed else wake), removed

@@ -153,15 +153,16 @@ def test_required_variables_exist():
 
 def test_a_fresh_extraction_compiles_nothing(tmp_path, fmu):
     """The FMU ships the bundled solver's numba cache: a host that extracts it to a new folder and
-    steps it (sub-steps, LEVs, a saved and restored state) finds every compiled function there, so
-    numba writes nothing into the extraction's cache (a compile would add or rewrite an index)."""
+    steps it (sub-steps, LEVs, a saved and restored state, a wake past the parallel pass's
+    threshold) finds every compiled function there, so numba writes nothing into the extraction's
+    cache (a compile would add or rewrite an index)."""
     folder = tmp_path / "x"
     with zipfile.ZipFile(fmu) as z:
         z.extractall(folder)
     pycache = folder / "resources" / "ldvm_cosim" / "__pycache__"
     before = {p.name: p.read_bytes() for p in pycache.iterdir()}
     code = f"""
-import sys
+import math, sys
 from fmpy import read_model_description
 from fmpy.fmi2 import FMU2Slave
 d = {str(folder)!r}
@@ -177,6 +178,12 @@ for k in range(40):
     s.doStep(t, 0.03 if k % 5 == 0 else 0.015); t += 0.03 if k % 5 == 0 else 0.015
     if k == 20:
         st = s.getFMUstate(); s.setFMUstate(st); s.freeFMUstate(st)
+k = 0
+while sum(s.getInteger([vr["n_tev"], vr["n_lev"]])) < 650 and k < 2000:
+    k += 1
+    s.setReal([vr["alpha"], vr["alpha_dot"]], [0.3 * math.sin(0.03 * k), 0.3 * math.cos(0.03 * k)])
+    s.doStep(t, 0.015); t += 0.015
+assert sum(s.getInteger([vr["n_tev"], vr["n_lev"]])) >= 650  # past the parallel threshold (400k pairs)
 assert "ldvm_cosim" in sys.modules and sys.modules["ldvm_cosim"].__file__.startswith(d), sys.modules["ldvm_cosim"].__file__
 s.terminate(); s.freeInstance()
 """

@@ -222,8 +222,9 @@ class _isolated_import_state:
 
 
 # Steps through every compiled path an FMU instance takes (rigid and flapped aerofoils, LEVs,
-# wake management, sub-steps, a state saved and restored), in a fresh interpreter that imports the
-# staged copy of the package: numba writes its cache next to those sources.
+# wake management, sub-steps, a state saved and restored, a wake large enough for the parallel
+# pass), in a fresh interpreter that imports the staged copy of the package: numba writes its cache
+# next to those sources.
 _PRECOMPILE = """
 import math, sys
 from pathlib import Path
@@ -239,6 +240,13 @@ for cfg in (SolverConfig(lesp_crit=0.05), SolverConfig(hinge=0.75, lesp_crit=0.0
                          beta=0.1 * math.sin(2 * t), beta_dot=0.2 * math.cos(2 * t)), 0.03 if k % 7 == 0 else 0.015)
         if k == 30:
             s.set_state(s.get_state())
+from ldvm_cosim.kernels import runs_parallel
+s = AeroSolver(SolverConfig(lesp_crit=0.05))
+k = 0
+while k < 2000 and not runs_parallel(len(s.wake) - 20, len(s.wake) - 20):
+    k += 1
+    s.step(BodyState(alpha=0.3 * math.sin(0.03 * k), alpha_dot=0.3 * math.cos(0.03 * k), h=0.0, h_dot=0.0,
+                     beta=0.0, beta_dot=0.0), 0.015)
 """
 
 

@@ -1,4 +1,4 @@
-"""Write tests/data/step_reference.npz: loads and final wakes of four short runs, the reference that
+"""Write tests/data/step_reference.npz: loads and final wakes of five short runs, the reference that
 tests/test_substep.py holds the compiled sub-step to, bit for bit.
 
 It was made with the numpy formulation of the sub-step (commit 49c083e, before ldvm_cosim/substep.py):

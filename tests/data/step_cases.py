@@ -1,4 +1,4 @@
-"""The four short runs of tests/data/step_reference.npz (see make_step_reference.py): public API only,
+"""The five short runs of tests/data/step_reference.npz (see make_step_reference.py): public API only,
 so that the numpy formulation's code can run them too."""
 
 import math
@@ -16,6 +16,8 @@ def motion(t):
 CASES = {
     "flat_lev_managed": (SolverConfig(pivot=1 / 3, lesp_crit=0.11, dt=0.015,
                                       wake=WakeManagement(remove_beyond=2.0, merge_beyond=1.0, merge_tolerance=1e-3)),
+                         300, 0.015),
+    "flat_lev_removal": (SolverConfig(pivot=1 / 3, lesp_crit=0.11, dt=0.015, wake=WakeManagement(remove_beyond=1.0)),
                          300, 0.015),
     "flat_closed_form_lev": (SolverConfig(pivot=0.25, lesp_crit=0.15, dt=0.015, scheme="classic"), 200, 0.015),
     "naca_flap_substeps": (SolverConfig(foil="NACA2412", pivot=0.25, hinge=0.7, lesp_crit=0.15, dt=0.01), 100, 0.03),
