@@ -44,8 +44,8 @@ from llvmlite import ir
 from numba import types
 from numba.extending import intrinsic
 
-__all__ = ["induced_velocity", "induce", "runs_parallel", "self_induced_velocity", "induced_velocity_numpy", "BLOCK",
-           "PARALLEL_THRESHOLD", "WIDE_VECTORS_ATTRIBUTE"]
+__all__ = ["induced_velocity", "induce", "runs_parallel", "self_induced_velocity", "induced_velocity_numpy",
+           "as_f64", "BLOCK", "PARALLEL_THRESHOLD", "WIDE_VECTORS_ATTRIBUTE"]
 
 INV_2PI = 1.0 / (2.0 * math.pi)
 _TINY = 1e-300  # keeps q = r⁴ + r_c⁴ a normal number at r = r_c = 0; leaves every other q unchanged
@@ -206,8 +206,9 @@ def induce(tx, tz, sx, sz, sg, sc4):
     return out_u, out_w
 
 
-def _f64(a):
-    """A writable, contiguous float64 array: the one array type the compiled passes are compiled for."""
+def as_f64(a):
+    """``a`` as a writable, contiguous float64 array (``a`` itself when it is one already): the one
+    array type the package's compiled functions are compiled for, so that numba compiles each once."""
     return np.require(a, dtype=np.float64, requirements=("C", "W"))
 
 
@@ -219,7 +220,7 @@ def induced_velocity(tx, tz, sx, sz, sg, sc4):
     ``PARALLEL_THRESHOLD`` pairs the blocks of targets are shared among numba's threads; the serial
     and the parallel passes give the same bits.
     """
-    tx, tz, sx, sz, sg, sc4 = (_f64(a) for a in (tx, tz, sx, sz, sg, sc4))
+    tx, tz, sx, sz, sg, sc4 = (as_f64(a) for a in (tx, tz, sx, sz, sg, sc4))
     if tx.shape[0] == 0 or sx.shape[0] == 0 or not runs_parallel(tx.shape[0], sx.shape[0]):
         return induce(tx, tz, sx, sz, sg, sc4)
     out_u = np.zeros(tx.shape[0])
@@ -237,8 +238,8 @@ def self_induced_velocity(x, z, g, core4: float):
     a symmetric pass written like this one runs at 0.98–1.04× its speed
     (``benchmarks/symmetric_pass.py``).
     """
-    x = _f64(x)
-    return induced_velocity(x, _f64(z), x, _f64(z), g, np.full(x.shape[0], float(core4)))
+    x = as_f64(x)
+    return induced_velocity(x, as_f64(z), x, as_f64(z), g, np.full(x.shape[0], float(core4)))
 
 
 def induced_velocity_numpy(tx, tz, sx, sz, sg, sc4):

@@ -34,6 +34,7 @@ from dataclasses import dataclass
 import numba as nb
 import numpy as np
 
+from .kernels import as_f64 as _f64
 from .summation import pairwise_sum
 
 __all__ = ["LoadCoefficients", "pressure_loads", "closed_form_loads", "pressure_coefficients",
@@ -116,10 +117,6 @@ def closed_form_coefficients(gamma_sin_m, w_q, xc_q, a, a_dot, gamma_le_dot, v_n
     cm = cn * pivot + cm_le
     cs = tp * a[0] * a[0]
     return resolve(cn, cs, 0.0, cm, 0.0, ca, sa)
-
-
-def _f64(v):
-    return np.ascontiguousarray(v, dtype=np.float64)
 
 
 def pressure_loads(grid, a, a_dot, gamma_le_dot, v_t_q, eta_x_q, weight_q, alpha, chord, u_ref, pivot) -> LoadCoefficients:

@@ -42,6 +42,7 @@ from .config import SolverConfig
 from .deformation import Flap, Rigid
 from .fastsum import fmm_self_induced_velocity
 from . import substep
+from .kernels import as_f64 as _f64
 from .kernels import induced_velocity, runs_parallel
 from .kinematics import extrapolated_start, hermite_states, to_inertial
 from .lesp import bound_circulation
@@ -326,11 +327,9 @@ class AeroSolver:
                 bx, bz = induced_velocity(new[0], new[1], xp, zp, gp, self._panel_core4)
                 vx += bx
                 vz += bz
-            else:  # one pass over all sources: the free vortices, then the panels
-                n = len(new[0])
-                vx, vz = induced_velocity(new[0], new[1], np.concatenate([new[0], xp]), np.concatenate([new[1], zp]),
-                                          np.concatenate([g_ind, gp]),
-                                          np.concatenate([np.full(n, self._core4), self._panel_core4]))
+            else:  # one pass over all sources, the free vortices then the panels (both cores)
+                vx, vz = induced_velocity(new[0], new[1], *substep.convection_sources(
+                    new[0], new[1], g_ind, xp, zp, gp, self._core4, self._panel_core4))
             after = (self._x_rel_nodes, eta_n, ca, sa, x_piv, h)
             moved, a_hist0, a_hist1, removed = substep.convect(
                 self._params, self._grid_arrays, new, vx, vz, dt, st.dt_prev, len(wake), wake.x, wake.z, before,
@@ -358,11 +357,6 @@ class AeroSolver:
             raise FloatingPointError(f"step: the Fourier coefficients are not finite at t = {t1!r}")
 
 
-def _f64(values) -> np.ndarray:
-    """``values`` as a writable, contiguous float64 array (the array itself when it is one already)."""
-    return np.require(values, dtype=np.float64, requirements=("C", "W"))
-
-
 def _substep_params(cfg: SolverConfig, core4: float, closed_form: bool) -> substep.Params:
     """The run's constants for :mod:`ldvm_cosim.substep`."""
     sch, c = cfg.scheme, cfg.chord
@@ -384,8 +378,7 @@ def _substep_params(cfg: SolverConfig, core4: float, closed_form: bool) -> subst
         cm_a1_coeff=float(sch.cm_a1_coeff), ab2=sch.convection == "ab2",
         remove_on=wm["remove_on"], fade_outer=float(wm["outer"]), fade_width=float(wm["width"]),
         merge_on=wm["merge_on"], merge_start=float(wm["merge_start"]),
-        merge_tol=float(wm["merge_tol"]),
-        fast_summation=-1 if cfg.fast_summation is None else int(cfg.fast_summation))
+        merge_tol=float(wm["merge_tol"]))
 
 
 def _jsonable(d):

@@ -49,7 +49,8 @@ from .penetration import _mirror_crossed
 from .summation import pairwise_sum
 from .wake_management import fade, manage
 
-__all__ = ["Params", "POW4", "advance", "solve", "convect", "cache_is_warm", "OK", "NOT_FINITE", "SINGULAR"]
+__all__ = ["Params", "POW4", "advance", "solve", "convect", "convection_sources", "cache_is_warm", "OK",
+           "NOT_FINITE", "SINGULAR"]
 
 # status codes of solve()
 OK, NOT_FINITE, SINGULAR = 0, 1, 2
@@ -61,7 +62,6 @@ Params = namedtuple("Params", [
     "plate_core_ratio", "plate_core_tev_c", "plate_core_tev_max_c", "c4_tev_const", "c4_lev", "far_d2", "c4_far",
     "lesp_on", "lesp_crit", "rate_order", "lev_pressure_correction", "closed_form", "cm_a1_coeff",
     "ab2", "remove_on", "fade_outer", "fade_width", "merge_on", "merge_start", "merge_tol",
-    "fast_summation",
 ])
 
 _TEV, _LEV = 0, 1
@@ -217,6 +217,27 @@ def _unit_influence(p, grid, px, pz, c4, xn, zn, ca, sa, etax_q):
     vx, vz = induce(xn, zn, np.array([px]), np.array([pz]), np.ones(1), np.array([c4]))
     ub, wb = _to_body(vx, vz, ca, sa)
     return ub, _fourier_of(grid, ub, wb, etax_q, p.u_ref)
+
+
+@nb.njit(cache=True)
+def convection_sources(x, z, g_ind, xp, zp, gp, core4, panel_c4):
+    """The sources that convect the free vortices, in one set of arrays (x, z, Γ, r_c⁴): the free
+    vortices (``g_ind``, the circulation each induces with; core r_c⁴ = ``core4``), then the bound
+    sheet lumped at the panel midpoints (``xp``, ``zp``, ``gp``, ``panel_c4``)."""
+    n, n_p = x.shape[0], xp.shape[0]
+    sx = np.empty(n + n_p)
+    sz = np.empty(n + n_p)
+    sg = np.empty(n + n_p)
+    sc = np.empty(n + n_p)
+    sx[:n] = x
+    sx[n:] = xp
+    sz[:n] = z
+    sz[n:] = zp
+    sg[:n] = g_ind
+    sg[n:] = gp
+    sc[:n] = core4
+    sc[n:] = panel_c4
+    return sx, sz, sg, sc
 
 
 @nb.njit(cache=True)
@@ -419,18 +440,7 @@ def _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_vel
     vx = np.zeros(0)
     vz = np.zeros(0)
     if with_velocities and status == OK:  # one pass over all sources: the free vortices, then the panels
-        sx = np.empty(n + n_p)
-        sz = np.empty(n + n_p)
-        sg = np.empty(n + n_p)
-        sc = np.empty(n + n_p)
-        sx[:n] = nx_
-        sx[n:] = xp
-        sz[:n] = nz_
-        sz[n:] = zp
-        sg[:n] = g_ind
-        sg[n:] = gp
-        sc[:n] = p.core4
-        sc[n:] = panel_c4
+        sx, sz, sg, sc = convection_sources(nx_, nz_, g_ind, xp, zp, gp, p.core4, panel_c4)
         vx, vz = induce(nx_, nz_, sx, sz, sg, sc)
     return (status, det, (nx_, nz_, ng, nk, nb_, nvx, nvz), a, gt, gl, shed, gamma_le, coef,
             xn, zn, eta_n, etax_q, xp, zp, gp, g_ind, vx, vz)
@@ -532,13 +542,14 @@ def advance(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_
     for k in new[3]:
         if k == _LEV:
             n_lev += 1
+    n_tev = new[3].shape[0] - n_lev
     if status != OK:
-        return status, det, new, a, a, a, 0.0, gt, gl, shed, gamma_le, coef, eta_n, new[3].shape[0] - n_lev, n_lev
+        return status, det, new, a, a, a, 0.0, gt, gl, shed, gamma_le, coef, eta_n, n_tev, n_lev
     alpha, ca, sa, ad, h, hd, uf1, x_piv = body
     after = (x_rel_nodes, eta_n, ca, sa, x_piv, h)
     moved, a_h0, a_h1, removed = _convect(p, grid, new, vx, vz, dt, hist[2], wake[0].shape[0], wake[0], wake[1],
                                           before, after, check_sides, xn, zn, ca, sa, etax_q, a, hist[0], pow4)
-    return status, det, moved, a, a_h0, a_h1, removed, gt, gl, shed, gamma_le, coef, eta_n, new[3].shape[0] - n_lev, n_lev
+    return status, det, moved, a, a_h0, a_h1, removed, gt, gl, shed, gamma_le, coef, eta_n, n_tev, n_lev
 
 
 def cache_is_warm() -> bool:
