@@ -10,7 +10,7 @@ The minimal public API (stable; add to it freely, rename none of it)::
 from .config import CLASSIC, CONVERGED, Scheme, SolverConfig, WakeManagement
 from .state import BodyState, Loads
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 __all__ = [
     "AeroSolver",

@@ -18,8 +18,8 @@ from __future__ import annotations
 
 import math
 
-import numba as nb
 import numpy as np
+from .jit import njit
 
 __all__ = ["fmm_self_induced_velocity", "available"]
 
@@ -34,7 +34,7 @@ def available() -> bool:
     return True
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def _near_correction(x, z, g, core4, cutoff, out_u, out_w):
     n = x.shape[0]
     xmin, zmin = x.min(), z.min()

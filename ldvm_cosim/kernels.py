@@ -43,6 +43,7 @@ import numpy as np
 from llvmlite import ir
 from numba import types
 from numba.extending import intrinsic
+from .jit import njit
 
 __all__ = ["induced_velocity", "induce", "runs_parallel", "self_induced_velocity", "induced_velocity_numpy",
            "as_f64", "BLOCK", "PARALLEL_THRESHOLD", "WIDE_VECTORS_ATTRIBUTE"]
@@ -109,7 +110,7 @@ def _prefer_wide_vectors(typingctx):
     return types.none(), codegen
 
 
-@nb.njit(fastmath=_FASTMATH, error_model="numpy", inline="always", cache=True)
+@njit(fastmath=_FASTMATH, error_model="numpy", inline="always", cache=True)
 def _rsqrt(q):
     """1/√q for a normal, positive float64 q, to within 2 ulp (measured over 10⁻³⁰⁰ ≤ q ≤ 10³⁰⁸)."""
     y = _float_of(_RSQRT_MAGIC - (_bits_of(q) >> 1))
@@ -121,7 +122,7 @@ def _rsqrt(q):
     return y
 
 
-@nb.njit(fastmath=_FASTMATH, error_model="numpy", cache=True)
+@njit(fastmath=_FASTMATH, error_model="numpy", cache=True)
 def _block(tx, tz, sx, sz, sg, sc4, out_u, out_w):
     """All sources on one block of targets; the inner loop (over the targets) is vectorised."""
     _prefer_wide_vectors()
@@ -146,7 +147,7 @@ def _block(tx, tz, sx, sz, sg, sc4, out_u, out_w):
         out_w[i] *= INV_2PI
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def _any_block(tx, tz, sx, sz, sg, sc4, out_u, out_w):
     """:func:`_block` for a block of any size. A size that is not a multiple of ``LANES`` is padded
     with copies of the last target (their sums are discarded): the vectorised loop then has no
@@ -170,7 +171,7 @@ def _any_block(tx, tz, sx, sz, sg, sc4, out_u, out_w):
     out_w[:] = pw[:n]
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def _induce_serial(tx, tz, sx, sz, sg, sc4, out_u, out_w):
     n = tx.shape[0]
     for b in range((n + BLOCK - 1) // BLOCK):
@@ -179,7 +180,7 @@ def _induce_serial(tx, tz, sx, sz, sg, sc4, out_u, out_w):
         _any_block(tx[a:e], tz[a:e], sx, sz, sg, sc4, out_u[a:e], out_w[a:e])
 
 
-@nb.njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True)
 def _induce_parallel(tx, tz, sx, sz, sg, sc4, out_u, out_w):
     n = tx.shape[0]
     for b in nb.prange((n + BLOCK - 1) // BLOCK):
@@ -188,13 +189,13 @@ def _induce_parallel(tx, tz, sx, sz, sg, sc4, out_u, out_w):
         _any_block(tx[a:e], tz[a:e], sx, sz, sg, sc4, out_u[a:e], out_w[a:e])
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def runs_parallel(n_targets, n_sources):
     """Whether :func:`induced_velocity` uses both cores for a pass of this size (the same bits either way)."""
     return n_targets * n_sources >= PARALLEL_THRESHOLD and n_targets > BLOCK
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def induce(tx, tz, sx, sz, sg, sc4):
     """The serial pass for contiguous float64 arrays, callable from compiled code: returns (u, w) at
     the targets (see :func:`induced_velocity`)."""

@@ -17,8 +17,8 @@ from __future__ import annotations
 
 import math
 
-import numba as nb
 import numpy as np
+from .jit import njit
 
 __all__ = ["kelvin_tev", "kelvin_tev_lev", "bound_circulation"]
 
@@ -28,7 +28,7 @@ def bound_circulation(a, chord: float, u_ref: float) -> float:
     return math.pi * chord * u_ref * (a[0] + 0.5 * a[1])
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def kelvin_tev(a0, a_t, s, k):
     """The 1×1 solve: Γ_t and A = A⁰ + Γ_t a_t. ``s`` = S, ``k`` = πcU."""
     gt = -(k * (a0[0] + 0.5 * a0[1]) + s) / (1.0 + k * (a_t[0] + 0.5 * a_t[1]))
@@ -38,7 +38,7 @@ def kelvin_tev(a0, a_t, s, k):
     return gt, a
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def kelvin_tev_lev(a0, a_t, a_l, s, target_a0, k):
     """The 2×2 solve with A_0 = ``target_a0`` (±LESP_crit): (solvable, det, Γ_t, Γ_l, A). Not solvable
     when |det| ≤ 1e-300 or det is not finite (the LEV on top of the TEV); Γ_t = Γ_l = 0 then."""

@@ -31,11 +31,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numba as nb
 import numpy as np
 
 from .kernels import as_f64 as _f64
 from .summation import pairwise_sum
+from .jit import njit
 
 __all__ = ["LoadCoefficients", "pressure_loads", "closed_form_loads", "pressure_coefficients",
            "closed_form_coefficients", "resolve"]
@@ -52,7 +52,7 @@ class LoadCoefficients:
     ch: float
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def resolve(cn, cs, cxp, cm, ch, ca, sa):
     """(cn, cs, cx_pressure, cl, cd, cm, ch): the body-axis coefficients and their wind-axis
     resolution at cos α = ``ca``, sin α = ``sa``."""
@@ -60,7 +60,7 @@ def resolve(cn, cs, cxp, cm, ch, ca, sa):
     return cn, cs, cxp, cn * ca + cx * sa, cn * sa - cx * ca, cm, ch
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def pressure_coefficients(gamma_sin_m, circ_m, w_q, sin_q, xc_q, a, a_dot, gamma_le_dot, v_t_q, eta_x_q, weight_q,
                           ca, sa, chord, u_ref, pivot):
     """:func:`pressure_loads` on the grid's arrays (``gamma_sin``, ``circ``, ``weight_q``, ``sin_q``,
@@ -90,7 +90,7 @@ def pressure_coefficients(gamma_sin_m, circ_m, w_q, sin_q, xc_q, a, a_dot, gamma
     return resolve(cn, cs, cxp, cm, ch, ca, sa)
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def closed_form_coefficients(gamma_sin_m, w_q, xc_q, a, a_dot, gamma_le_dot, v_n, u_t_q, ca, sa, chord, u_ref, pivot,
                              cm_a1_coeff):
     """:func:`closed_form_loads` on the grid's arrays (``gamma_sin``, ``weight_q``, ``xc_q``),

@@ -26,8 +26,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numba as nb
 import numpy as np
+from .jit import njit
 
 __all__ = ["PlatePose", "keep_sides"]
 
@@ -85,7 +85,7 @@ def _pose_args(p: PlatePose):
             math.cos(p.alpha), math.sin(p.alpha), float(p.x_pivot), float(p.h))
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def _camber_at(xr, x_rel, eta):
     """np.interp(xr, x_rel, eta) for x_rel[0] < xr < x_rel[-1], with numpy's arithmetic."""
     lo, hi = 0, x_rel.shape[0] - 1
@@ -99,7 +99,7 @@ def _camber_at(xr, x_rel, eta):
     return slope * (xr - x_rel[lo]) + eta[lo]
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def _mirror_crossed(x0, z0, b_xrel, b_eta, b_ca, b_sa, b_xp, b_h, x, z, a_xrel, a_eta, a_ca, a_sa, a_xp, a_h):
     """Mirror, in place in (x, z), every vortex that crossed; returns how many did. The arithmetic is
     ``PlatePose.offset`` / ``to_inertial`` term by term (no fused multiply-adds)."""

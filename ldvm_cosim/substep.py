@@ -39,7 +39,6 @@ import math
 import os
 from collections import namedtuple
 
-import numba as nb
 import numpy as np
 
 from .kernels import induce
@@ -48,6 +47,7 @@ from .loads import closed_form_coefficients, pressure_coefficients
 from .penetration import _mirror_crossed
 from .summation import pairwise_sum
 from .wake_management import fade, manage
+from .jit import njit
 
 __all__ = ["Params", "POW4", "advance", "solve", "convect", "convection_sources", "cache_is_warm", "OK",
            "NOT_FINITE", "SINGULAR"]
@@ -80,7 +80,7 @@ def _numpy_fourth_power(src: int, dst: int, n: int) -> None:
 POW4 = ctypes.CFUNCTYPE(None, ctypes.c_int64, ctypes.c_int64, ctypes.c_int64)(_numpy_fourth_power)
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def _fourth_power(r, pow4):
     """r⁴ elementwise exactly as numpy computes ``r ** 4`` (its vectorised pow rounds differently
     from the C library's, which numba would call)."""
@@ -90,7 +90,7 @@ def _fourth_power(r, pow4):
     return out
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def _plate_core4(p, x, z, kind, x_te, z_te, pow4):
     """r_c⁴ of each free vortex for its velocity on the plate (``Scheme.plate_core_*``): for a TEV
     at distance d from the TE, r_c = max(r_min, min(r_max, ratio · d)).
@@ -126,7 +126,7 @@ def _plate_core4(p, x, z, kind, x_te, z_te, pow4):
     return c4
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def _inducing(p, x, gamma, x_te):
     """The circulation each free vortex induces with (faded beyond ``remove_beyond``)."""
     if not p.remove_on or x.shape[0] == 0:
@@ -134,7 +134,7 @@ def _inducing(p, x, gamma, x_te):
     return fade(gamma, x, x_te, p.fade_outer, p.fade_width)
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def _camber_points(x_rel, eta_af, eta_d, c, ca, sa, x_piv, h):
     """The deformed camber line η = η_af + c·η_def at body stations x − x_p = ``x_rel``, and its
     inertial (X, Z) = (x_p + x_rel cos α + η sin α, h − x_rel sin α + η cos α)."""
@@ -149,7 +149,7 @@ def _camber_points(x_rel, eta_af, eta_d, c, ca, sa, x_piv, h):
     return eta, x, z
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def _to_body(ux, uz, ca, sa):
     n = ux.shape[0]
     u = np.empty(n)
@@ -160,7 +160,7 @@ def _to_body(ux, uz, ca, sa):
     return u, w
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def _fourier_of(grid, u_b, w_b, etax_q, u_ref, w_q=None):
     """A_0…A_M of a velocity (u_b, w_b) in body axes at the nodes, plus a normal velocity ``w_q`` at
     the quadrature points if given: (project @ (w_q + η_x · (interp @ u)) − project_nodes @ w) / U."""
@@ -180,7 +180,7 @@ def _fourier_of(grid, u_b, w_b, etax_q, u_ref, w_q=None):
     return out
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def _wake_at_nodes(p, x, z, gamma, c4, xn, zn, ca, sa):
     """The free vortices' velocity at the plate nodes (xn, zn), body axes (u along the chord, w
     normal), and the circulation each vortex induces with (faded far downstream); ``c4``: their
@@ -191,7 +191,7 @@ def _wake_at_nodes(p, x, z, gamma, c4, xn, zn, ca, sa):
     return u_n, w_n, g_ind
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def _merge_shift(p, grid, was, now, xn, zn, ca, sa, etax_q, pow4):
     """What a merge changes in A_0…A_M for the plate at nodes (xn, zn): the part of the vortices
     ``now`` minus that of the vortices ``was`` (:func:`~ldvm_cosim.wake_management.manage`); every
@@ -210,7 +210,7 @@ def _merge_shift(p, grid, was, now, xn, zn, ca, sa, etax_q, pow4):
     return _fourier_of(grid, u_n, w_n, etax_q, p.u_ref)
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def _unit_influence(p, grid, px, pz, c4, xn, zn, ca, sa, etax_q):
     """Body-axis velocity at the nodes of a unit vortex at (px, pz) with plate core ``c4`` = r_c⁴,
     and its A_0…A_M."""
@@ -219,7 +219,7 @@ def _unit_influence(p, grid, px, pz, c4, xn, zn, ca, sa, etax_q):
     return ub, _fourier_of(grid, ub, wb, etax_q, p.u_ref)
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def convection_sources(x, z, g_ind, xp, zp, gp, core4, panel_c4):
     """The sources that convect the free vortices, in one set of arrays (x, z, Γ, r_c⁴): the free
     vortices (``g_ind``, the circulation each induces with; core r_c⁴ = ``core4``), then the bound
@@ -240,7 +240,7 @@ def convection_sources(x, z, g_ind, xp, zp, gp, core4, panel_c4):
     return sx, sz, sg, sc
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def _rate(f1, f0, fm1, h2, h1, n_hist, order):
     """df/dt (elementwise) at the newest point from values at t, t − h2, t − h2 − h1."""
     out = np.empty(f1.shape[0])
@@ -249,7 +249,7 @@ def _rate(f1, f0, fm1, h2, h1, n_hist, order):
     return out
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def _rate_scalar(f1, f0, fm1, h2, h1, n_hist, order):
     """df/dt at the newest point from values at t, t − h2, t − h2 − h1 (BDF1/BDF2, variable step)."""
     if n_hist == 0:
@@ -262,7 +262,7 @@ def _rate_scalar(f1, f0, fm1, h2, h1, n_hist, order):
     return c1 * f1 + c0 * f0 + cm1 * fm1
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def _last_of(kind, k):
     for i in range(kind.shape[0] - 1, -1, -1):
         if kind[i] == k:
@@ -271,7 +271,7 @@ def _last_of(kind, k):
 
 
 # ---------------------------------------------------------------------------------------- solve
-@nb.njit(cache=True)
+@njit(cache=True)
 def _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, pow4):
     """Kelvin/LESP solution, loads and convection velocities of one sub-step (see the module docstring).
 
@@ -447,7 +447,7 @@ def _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_vel
 
 
 # ---------------------------------------------------------------------------------------- convect
-@nb.njit(cache=True)
+@njit(cache=True)
 def _convect(p, grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, check_sides,
              xn, zn, ca, sa, etax_q, a, a_prev, pow4):
     """Move the free vortices by one sub-step, keep them off the plate, manage the far wake.
@@ -511,13 +511,13 @@ def _convect(p, grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, ch
 # ------------------------------------------------------------------------------ entry points
 # Called from Python. ``pt`` is the run's Params as a plain tuple: numba types a plain tuple in C
 # when a call is dispatched, a namedtuple in Python (1.8 µs more per call).
-@nb.njit(cache=True)
+@njit(cache=True)
 def solve(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, pow4):
     """:func:`_solve` (the caller convects: fast summation, or the parallel direct pass)."""
     return _solve(Params(*pt), grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, pow4)
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def convect(pt, grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, check_sides,
             xn, zn, ca, sa, etax_q, a, a_prev, pow4):
     """:func:`_convect`."""
@@ -525,7 +525,7 @@ def convect(pt, grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, ch
                     xn, zn, ca, sa, etax_q, a, a_prev, pow4)
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def advance(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sides, before, x_rel_nodes, pow4):
     """One whole sub-step in one call when the convection velocities come from the serial direct
     pass: :func:`_solve` then :func:`_convect` (``before`` as there; ``hist`` as in :func:`_solve`).

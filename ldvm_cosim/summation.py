@@ -4,13 +4,13 @@ float64 array, to the bit (numba's own ``np.sum`` adds left to right, which roun
 
 from __future__ import annotations
 
-import numba as nb
 import numpy as np
+from .jit import njit
 
 __all__ = ["pairwise_sum"]
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def _block_sum(a, lo, n):
     """numpy's sum of a[lo:lo + n] for n ≤ 128: 8 partial sums, combined pairwise, then the rest."""
     if n < 8:
@@ -40,7 +40,7 @@ def _block_sum(a, lo, n):
     return res
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def pairwise_sum(a):
     """Σ a in numpy's order (``np.sum`` of a contiguous float64 array: blocks of up to 128 elements
     summed by :func:`_block_sum`, larger ranges halved at a multiple of 8 and the halves added), so

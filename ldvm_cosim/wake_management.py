@@ -27,16 +27,16 @@ from __future__ import annotations
 
 import math
 
-import numba as nb
 import numpy as np
 
 from .summation import pairwise_sum
 from .wake import Wake
+from .jit import njit
 
 __all__ = ["manage_wake", "manage", "fade", "thresholds"]
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def fade(gamma, x, x_te, outer, width):
     """The circulation each vortex induces with: Γ·w, w the smoothstep of s = clip((outer − (x − x_TE))
     / width, 0, 1), w = s²(3 − 2s): 1 up to ``outer − width`` downstream of the TE, 0 from ``outer`` on
@@ -48,7 +48,7 @@ def fade(gamma, x, x_te, outer, width):
     return out
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def _merge_pass(x, z, g, kind, birth, vx, vz, x_te, z_te, start_dx, tol_v, d0):
     n = x.shape[0]
     keep = np.ones(n, dtype=np.bool_)
@@ -84,7 +84,7 @@ def _merge_pass(x, z, g, kind, birth, vx, vz, x_te, z_te, start_dx, tol_v, d0):
     return keep, grew
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def _kept(mask, x, z, g, kind):
     """The entries of (x, z, Γ, kind) where ``mask`` holds (one pass)."""
     n = 0
@@ -101,7 +101,7 @@ def _kept(mask, x, z, g, kind):
     return ox, oz, og, ok
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def _kept_wake(mask, x, z, g, kind, birth, vx, vz):
     """The wake arrays where ``mask`` holds."""
     ox, oz, og, ok = _kept(mask, x, z, g, kind)
@@ -115,7 +115,7 @@ def _kept_wake(mask, x, z, g, kind, birth, vx, vz):
     return ox, oz, og, ok, ob, ovx, ovz
 
 
-@nb.njit(cache=True)
+@njit(cache=True)
 def manage(x, z, g, kind, birth, vx, vz, x_te, z_te, remove_on, remove_at, merge_on, merge_start, merge_tol, chord):
     """Removal (x − x_TE ≥ ``remove_at``) then merging (beyond ``merge_start``, Spalart's criterion
     with ``merge_tol`` = tol·U·√c). The inputs are not modified. Returns

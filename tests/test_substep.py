@@ -162,7 +162,7 @@ def test_processes_that_share_the_cache_after_an_edit_run_normally(tmp_path):
 
     shutil.copytree(Path(ldvm_cosim.__file__).parent, tmp_path / "ldvm_cosim",
                     ignore=shutil.ignore_patterns("__pycache__"))
-    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}  # the cache next to the copy
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"))  # one cache for the three processes
     env["PYTHONPATH"] = str(tmp_path)
 
     def run():

@@ -130,6 +130,8 @@ def build_fmu(
     """
     from pythonfmu.builder import FmuBuilder
 
+    from ..jit import IN_TREE_MARKER
+
     spec = _model(model)
     script = Path(slave_script) if slave_script is not None else interface_dir() / f"{spec.slave_module}.py"
     if not script.is_file():
@@ -155,6 +157,10 @@ def build_fmu(
         project_files = [stage / impl.name]
         if bundle_package:
             shutil.copytree(PACKAGE_DIR, stage / "ldvm_cosim", ignore=_IGNORE)
+            # The bundle keeps numba's cache in its own folders (an extraction folder is the FMU's
+            # own), not in the user's cache: that is where the precompiled cache ships.
+            (stage / "ldvm_cosim" / IN_TREE_MARKER).write_text(
+                "numba caches this bundled copy of ldvm_cosim in its own __pycache__ folders\n", encoding="utf-8")
             project_files.append(stage / "ldvm_cosim")
             if precompile and spec.key == "aero":
                 _precompile(stage)
@@ -254,7 +260,7 @@ def _precompile(stage: Path) -> None:
     """Fill the staged package's numba cache (see :func:`build_fmu`, ``precompile``)."""
     import subprocess
 
-    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}  # the cache must go in-tree
+    env = dict(os.environ)  # the staged package is marked in-tree (IN_TREE_MARKER): the cache goes there
     env["PYTHONPATH"] = os.pathsep.join([str(stage), env.get("PYTHONPATH", "")]).rstrip(os.pathsep)
     subprocess.run([sys.executable, "-c", _PRECOMPILE, str(stage)], env=env, cwd=str(stage), check=True,
                    capture_output=True)

@@ -118,7 +118,7 @@ def _flat_scalars(case: dict, prefix: str = "") -> dict:
 # analysis that picks the averaged cycles.
 _SOLVER_SOURCES = ("solver.py", "substep.py", "summation.py", "kernels.py", "loads.py", "lesp.py", "wake.py", "wake_management.py",
                    "penetration.py", "config.py", "chord.py", "camber.py", "deformation.py", "kinematics.py",
-                   "state.py", "statefile.py", "fastsum.py", "motion.py", "simulate.py", "timeseries.py",
+                   "state.py", "statefile.py", "fastsum.py", "jit.py", "motion.py", "simulate.py", "timeseries.py",
                    "analysis.py", "studies/cycles.py")
 _code_hash = None
 
