@@ -29,10 +29,10 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
 from ldvm_cosim import AeroSolver, SolverConfig  # noqa: E402
-from ldvm_cosim.kernels import induced_velocity, induced_velocity_numpy  # noqa: E402
+from ldvm_cosim.aero.kernels import induced_velocity, induced_velocity_numpy  # noqa: E402
 from ldvm_cosim.motion import anderson  # noqa: E402
 from ldvm_cosim.simulate import simulate  # noqa: E402
-from ldvm_cosim.wake import LEV, TEV, Wake  # noqa: E402
+from ldvm_cosim.aero.wake import LEV, TEV, Wake  # noqa: E402
 
 REFERENCE = dict(h0=0.75, alpha0=math.radians(15), psi=math.radians(90), strouhal=0.27)
 
@@ -108,7 +108,7 @@ def _block_at_default_width():
     from numba import types as nbtypes
     from numba.extending import intrinsic
 
-    from ldvm_cosim import kernels
+    from ldvm_cosim.aero import kernels
 
     @intrinsic
     def no_request(typingctx):
@@ -123,7 +123,7 @@ def _block_at_default_width():
 def bench_vector_width(n_sources=20000, repeat=20):
     """One thread, one block of 64 targets against ``n_sources`` sources: the kernel as shipped
     (widest vectors) against the same code at the compiler's default width, in one run."""
-    from ldvm_cosim.kernels import BLOCK, _block
+    from ldvm_cosim.aero.kernels import BLOCK, _block
 
     rng = np.random.default_rng(2)
     tx, tz = rng.random(BLOCK), rng.random(BLOCK)
@@ -148,7 +148,7 @@ def bench_vector_width(n_sources=20000, repeat=20):
 _LAYER_CHILD = textwrap.dedent("""
     import json, sys, time
     import numpy as np, numba
-    from ldvm_cosim.kernels import _induce_parallel
+    from ldvm_cosim.aero.kernels import _induce_parallel
     rng = np.random.default_rng(0)
     rows = []
     for n in (300, 1000, 3000):
@@ -257,8 +257,8 @@ def reference_compiled_share(wake=None, repeat: int = 3):
     compiled calls of each sub-step (``substep.advance``; for large wakes ``substep.solve``, the
     parallel pass and ``substep.convect``: the kernels, the solves, the loads, the far wake), each
     call timed; the best of ``repeat`` runs, after a warm-up."""
-    import ldvm_cosim.solver as solver_module
-    import ldvm_cosim.substep as substep_module
+    import ldvm_cosim.aero.solver as solver_module
+    import ldvm_cosim.aero.substep as substep_module
 
     names = ("advance", "solve", "convect")
     shipped = tuple(getattr(substep_module, n) for n in names) + (solver_module.induced_velocity,)
@@ -298,8 +298,8 @@ def reference_step_breakdown(wake=REFERENCE_WAKE, repeat: int = 300):
     work, each timed on its own, in µs): the whole step, the wake–wake pass, the plate pass of the
     wake, and the plate cores (np.hypot and numpy's pow for the vortices near the TE)."""
     from ldvm_cosim import WakeManagement
-    from ldvm_cosim import substep as S
-    from ldvm_cosim.kernels import induce
+    from ldvm_cosim.aero import substep as S
+    from ldvm_cosim.aero.kernels import induce
 
     kin = anderson(**REFERENCE, reading="pitch_amplitude")
     motion = kin.motion()
@@ -517,8 +517,8 @@ def bench_fast_summation(cases):
     10× longer: (5000, 30) → (50000, 300) is the realistic growth. The fixed-length row (50000, 30) is
     10× denser: its exact near field (pairs within 20 cores) grows with N², not N.
     """
-    from ldvm_cosim.fastsum import fmm_self_induced_velocity
-    from ldvm_cosim.kernels import self_induced_velocity
+    from ldvm_cosim.aero.fastsum import fmm_self_induced_velocity
+    from ldvm_cosim.aero.kernels import self_induced_velocity
 
     rng = np.random.default_rng(2)
     rows = []
@@ -571,7 +571,7 @@ def main(argv=None):
     results = {}
     if args.only and store.exists():  # keep the sections not run now, with their own stamps
         results = json.loads(store.read_text())
-    from ldvm_cosim.kernels import induced_velocity as _start_threads
+    from ldvm_cosim.aero.kernels import induced_velocity as _start_threads
 
     _start_threads(*(np.ones(700),) * 6)  # past the parallel threshold: starts numba's threads, to name the layer
     results["machine"] = (f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores, "

@@ -20,7 +20,7 @@ import time
 import numba as nb
 import numpy as np
 
-from ldvm_cosim.kernels import BLOCK, INV_2PI, _FASTMATH, _TINY, _block, _prefer_wide_vectors, _rsqrt, induced_velocity
+from ldvm_cosim.aero.kernels import BLOCK, INV_2PI, _FASTMATH, _TINY, _block, _prefer_wide_vectors, _rsqrt, induced_velocity
 
 
 @nb.njit(fastmath=_FASTMATH, error_model="numpy")

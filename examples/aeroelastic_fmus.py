@@ -59,7 +59,7 @@ def libcosim_run(n: int) -> np.ndarray:
 
 
 def main() -> None:
-    from ldvm_cosim.solver import AeroSolver
+    from ldvm_cosim.aero.solver import AeroSolver
 
     params = component_parameters(SSD)
     aero_p, section_p = params["aero"], params["section"]

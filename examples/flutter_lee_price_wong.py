@@ -16,7 +16,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).parent))
 from flutter_sections import LPW  # noqa: E402
 
-from ldvm_cosim.config import WakeManagement  # noqa: E402
+from ldvm_cosim.aero.config import WakeManagement  # noqa: E402
 from ldvm_cosim.flutter.time_domain import find_flutter_speed  # noqa: E402
 
 VARIANTS = {

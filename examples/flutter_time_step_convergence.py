@@ -16,7 +16,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).parent))
 from flutter_sections import SECTIONS  # noqa: E402
 
-from ldvm_cosim.config import WakeManagement  # noqa: E402
+from ldvm_cosim.aero.config import WakeManagement  # noqa: E402
 from ldvm_cosim.coupling import CouplingDiverged  # noqa: E402
 from ldvm_cosim.flutter import flutter_exact  # noqa: E402
 from ldvm_cosim.flutter.time_domain import coupled_run, growth_rate  # noqa: E402

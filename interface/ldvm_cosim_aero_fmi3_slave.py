@@ -22,7 +22,7 @@ from ldvm_cosim.fmu.slave_support import AdapterForwarding, guard, make_emit, ne
 from ldvm_cosim.fmu.variables import UNITS, VARIABLES
 
 try:  # see ldvm_cosim_aero_impl: import now, report a failure at exitInitializationMode
-    import ldvm_cosim.solver  # noqa: F401
+    import ldvm_cosim.aero.solver  # noqa: F401
 except BaseException:
     pass
 try:

@@ -23,7 +23,7 @@ from ldvm_cosim.fmu.variables import VARIABLES
 # reported where the FMI can report it: exitInitializationMode logs it and every doStep fails
 # with it (an exception here would leave pythonfmu 0.7.0 with an unusable instance).
 try:
-    import ldvm_cosim.solver  # noqa: F401
+    import ldvm_cosim.aero.solver  # noqa: F401
 except BaseException:
     pass
 try:

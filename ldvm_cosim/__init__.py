@@ -7,8 +7,8 @@ The minimal public API (stable; add to it freely, rename none of it)::
     loads = solver.step(BodyState(alpha=0.01), dt=0.015)   # body state at the END of the step
 """
 
-from .config import CLASSIC, CONVERGED, Scheme, SolverConfig, WakeManagement
-from .state import BodyState, Loads
+from .aero.config import CLASSIC, CONVERGED, Scheme, SolverConfig, WakeManagement
+from .aero.state import BodyState, Loads
 
 __version__ = "0.2.0"
 
@@ -28,7 +28,7 @@ __all__ = [
 
 def __getattr__(name):  # lazy: importing the package does not compile the numba kernels
     if name == "AeroSolver":
-        from .solver import AeroSolver
+        from .aero.solver import AeroSolver
 
         return AeroSolver
     if name == "simulate":

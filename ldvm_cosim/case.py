@@ -24,7 +24,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
-from .config import SolverConfig, WakeManagement
+from .aero.config import SolverConfig, WakeManagement
 from .motion import Motion, motion_from_dict
 
 __all__ = ["Case", "load_case", "parse_case", "demo_case_text"]

@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from .state import BodyState
+from .aero.state import BodyState
 
 __all__ = ["Motion", "Constant", "Harmonic", "Eldredge", "Tabulated", "anderson", "AndersonKinematics",
            "trailing_edge_excursion", "STROUHAL_BASES", "READINGS", "motion_from_dict"]

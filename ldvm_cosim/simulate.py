@@ -13,8 +13,8 @@ from typing import Callable
 
 import numpy as np
 
-from .config import SolverConfig
-from .state import BodyState, Loads
+from .aero.config import SolverConfig
+from .aero.state import BodyState, Loads
 from .timeseries import TimeSeries
 
 __all__ = ["History", "simulate", "INPUT_FIELDS", "LOAD_FIELDS"]
@@ -28,7 +28,7 @@ class History(TimeSeries):
     """Time histories of a run: ``columns[name]`` is a float64 array per step (``t`` first).
 
     Columns: t, the inputs (alpha, alpha_dot, h, h_dot, beta, beta_dot) and every field of
-    :class:`~ldvm_cosim.state.Loads`. Access as ``hist["cl"]`` or ``hist.cl``.
+    :class:`~ldvm_cosim.aero.state.Loads`. Access as ``hist["cl"]`` or ``hist.cl``.
     """
 
     config: SolverConfig | None = None
@@ -69,7 +69,7 @@ def simulate(config: SolverConfig | None, motion: Callable[[float], BodyState], 
     The step k (1-based) ends at t = t_start + k·dt, where t_start is the solver's time at the start.
     A fresh solver is first told the body state at t_start (``reset(motion(t_start))``).
     """
-    from .solver import AeroSolver
+    from .aero.solver import AeroSolver
 
     if solver is None:
         solver = stepper.solver if stepper is not None and hasattr(stepper, "solver") else AeroSolver(config)
@@ -95,7 +95,7 @@ def simulate(config: SolverConfig | None, motion: Callable[[float], BodyState], 
     if progress:
         from tqdm import tqdm
 
-        from .substep import cache_is_warm
+        from .aero.substep import cache_is_warm
 
         bar = tqdm(total=n_steps, unit="step", leave=False, dynamic_ncols=True)
         if not cache_is_warm():

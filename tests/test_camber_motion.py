@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from ldvm_cosim import AeroSolver, BodyState, SolverConfig
-from ldvm_cosim.camber import CoordinateCamber, Naca4, camber_from_spec
+from ldvm_cosim.aero.camber import CoordinateCamber, Naca4, camber_from_spec
 from ldvm_cosim.motion import Eldredge, Harmonic, Tabulated, anderson, motion_from_dict
 
 

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from ldvm_cosim import BodyState
-from ldvm_cosim.config import WakeManagement
+from ldvm_cosim.aero.config import WakeManagement
 from ldvm_cosim.coupling import CouplingDiverged, CouplingHistory
 from ldvm_cosim.flutter import flutter_exact
 from ldvm_cosim.flutter.time_domain import (coupled_run, find_flutter_speed, growth_rate, limit_cycle,

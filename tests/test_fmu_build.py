@@ -85,7 +85,7 @@ def test_contents_of_the_archive(fmu):
     assert "binaries/linux64/LdvmAero.so" in names
     assert "resources/slavemodule.txt" in names
     assert "resources/ldvm_cosim_aero_impl.py" in names
-    assert "resources/ldvm_cosim/solver.py" in names          # the bundled package
+    assert "resources/ldvm_cosim/aero/solver.py" in names          # the bundled package
     assert "resources/ldvm_cosim_fmu.json" in names
     assert "documentation/index.html" in names
     cache = [n for n in names if "__pycache__" in n]

@@ -62,7 +62,7 @@ def full(table, given):
 
 
 def python_pair():
-    from ldvm_cosim.solver import AeroSolver
+    from ldvm_cosim.aero.solver import AeroSolver
 
     return AeroSolver(solver_config(full(av.VARIABLES, AERO))), typical_section(full(sv.VARIABLES, SECTION))
 

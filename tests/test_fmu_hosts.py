@@ -37,7 +37,7 @@ def system(fmu, tmp_path):
 
 
 def _reference(states, h):
-    from ldvm_cosim.solver import AeroSolver
+    from ldvm_cosim.aero.solver import AeroSolver
 
     solver = AeroSolver(SolverConfig(hinge=0.75, pivot=0.25, dt=0.015))
     solver.reset(states[0])
@@ -120,7 +120,7 @@ def test_c_host_runs_the_fmu(fmu, tmp_path):
 
 
 def _reference_flat(states, h):
-    from ldvm_cosim.solver import AeroSolver
+    from ldvm_cosim.aero.solver import AeroSolver
 
     solver = AeroSolver(SolverConfig(dt=0.015))
     solver.reset(states[0])

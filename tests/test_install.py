@@ -75,7 +75,7 @@ def test_a_read_only_install_runs_the_demo_and_nothing_is_written_under_it(insta
 
 
 def test_the_cache_folder_follows_the_platform_and_numba_cache_dir(monkeypatch, tmp_path):
-    from ldvm_cosim import jit
+    from ldvm_cosim.aero import jit
 
     monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
@@ -87,12 +87,12 @@ def test_the_cache_folder_follows_the_platform_and_numba_cache_dir(monkeypatch, 
 
 def test_a_bundled_copy_keeps_its_cache_in_tree(tmp_path):
     """The FMU's copy of the package carries the marker: numba caches it in its own folders."""
-    from ldvm_cosim import jit
+    from ldvm_cosim.aero import jit
 
     copy = tmp_path / "ldvm_cosim"
     shutil.copytree(Path(jit.__file__).parent, copy, ignore=shutil.ignore_patterns("__pycache__"))
     (copy / jit.IN_TREE_MARKER).write_text("bundle\n")
-    code = ("import ldvm_cosim.jit as j, ldvm_cosim.summation as s, numpy as np; assert j.cache_dir() is None; "
+    code = ("import ldvm_cosim.aero.jit as j, ldvm_cosim.aero.summation as s, numpy as np; assert j.cache_dir() is None; "
             "s.pairwise_sum(np.ones(3))")
     env = dict(os.environ, PYTHONPATH=str(tmp_path), NUMBA_CACHE_DIR=str(tmp_path / "elsewhere"))
     out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True,

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from ldvm_cosim import AeroSolver, SolverConfig, WakeManagement
-from ldvm_cosim.kernels import induced_velocity, induced_velocity_numpy, self_induced_velocity
+from ldvm_cosim.aero.kernels import induced_velocity, induced_velocity_numpy, self_induced_velocity
 from ldvm_cosim.motion import anderson
-from ldvm_cosim.wake import Wake
-from ldvm_cosim.wake_management import manage_wake
+from ldvm_cosim.aero.wake import Wake
+from ldvm_cosim.aero.wake_management import manage_wake
 
 
 def cloud(n, seed=0):
@@ -100,7 +100,7 @@ def test_managed_run_keeps_kelvin_exact_and_bounds_the_wake():
 
 
 def test_fast_summation_matches_direct_summation():
-    from ldvm_cosim.fastsum import fmm_self_induced_velocity
+    from ldvm_cosim.aero.fastsum import fmm_self_induced_velocity
 
     rng = np.random.default_rng(7)
     n = 6000
@@ -156,7 +156,7 @@ def _host_has_avx512f() -> bool:
 def test_kernel_asks_for_the_widest_vectors():
     """The block kernel carries the 512-bit vector preference into LLVM, and its machine code uses
     512-bit registers exactly when the CPU has AVX-512 (compiled afresh: cached code has no text)."""
-    from ldvm_cosim import kernels
+    from ldvm_cosim.aero import kernels
 
     fresh = numba.njit(fastmath=kernels._FASTMATH, error_model="numpy")(kernels._block.py_func)
     x, z, g = cloud(64)

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from ldvm_cosim import AeroSolver, BodyState, SolverConfig
-from ldvm_cosim.chord import ChordGrid
-from ldvm_cosim.loads import closed_form_loads, pressure_loads
+from ldvm_cosim.aero.chord import ChordGrid
+from ldvm_cosim.aero.loads import closed_form_loads, pressure_loads
 
 
 def test_pressure_integral_equals_closed_forms_on_a_flat_plate():

@@ -10,7 +10,7 @@ import pytest
 from ldvm_cosim import AeroSolver, BodyState, Loads, SolverConfig, __version__
 from ldvm_cosim.recording import IncompleteRecordingError, Recorder, read_recording, recover
 from ldvm_cosim.recording import schema
-from ldvm_cosim.wake import LEV, TEV
+from ldvm_cosim.aero.wake import LEV, TEV
 
 CONFIG = SolverConfig(hinge=0.75, lesp_crit=0.11, pivot=1 / 3)
 N_STEPS = 200

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from ldvm_cosim import AeroSolver, SolverConfig, WakeManagement
-from ldvm_cosim.config import CLASSIC
+from ldvm_cosim.aero.config import CLASSIC
 from ldvm_cosim.motion import anderson
-from ldvm_cosim.penetration import PlatePose, keep_sides
+from ldvm_cosim.aero.penetration import PlatePose, keep_sides
 
 X_REL = np.linspace(-1 / 3, 2 / 3, 11)  # a unit-chord flat plate pivoting at c/3
 

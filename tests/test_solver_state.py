@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from ldvm_cosim import AeroSolver, BodyState, SolverConfig
-from ldvm_cosim.kinematics import hermite_states
+from ldvm_cosim.aero.kinematics import hermite_states
 from ldvm_cosim.motion import Harmonic
 from ldvm_cosim.simulate import simulate
 

@@ -1,4 +1,4 @@
-"""The compiled sub-step (ldvm_cosim/substep.py) against the numpy formulation it replaced, bit for
+"""The compiled sub-step (ldvm_cosim/aero/substep.py) against the numpy formulation it replaced, bit for
 bit, and its numpy-order pieces (pairwise sum, numpy's fourth power) on their own."""
 
 import sys
@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from ldvm_cosim import AeroSolver
-from ldvm_cosim.substep import POW4, _fourth_power
-from ldvm_cosim.summation import pairwise_sum
+from ldvm_cosim.aero.substep import POW4, _fourth_power
+from ldvm_cosim.aero.summation import pairwise_sum
 
 DATA = Path(__file__).parent / "data"
 sys.path.insert(0, str(DATA))
@@ -69,8 +69,8 @@ def test_the_merge_shift_is_the_whole_wakes_difference():
     the difference of the whole managed and the whole unmanaged wake's Fourier coefficients (the
     numpy formulation's way) to round-off."""
     from ldvm_cosim import WakeManagement
-    from ldvm_cosim import substep as S
-    from ldvm_cosim.wake_management import manage
+    from ldvm_cosim.aero import substep as S
+    from ldvm_cosim.aero.wake_management import manage
 
     cfg, _, dt = CASES["flat_lev_managed"]
     s = AeroSolver(cfg.replace(wake=WakeManagement()))  # no management: the wake grows
@@ -118,7 +118,7 @@ def test_fourth_power_is_numpys():
 def test_cache_is_warm_once_a_step_has_run():
     """simulate()'s progress bar says "compiling the solver" while numba's cache lacks the sub-step."""
     from ldvm_cosim import BodyState, SolverConfig
-    from ldvm_cosim.substep import cache_is_warm
+    from ldvm_cosim.aero.substep import cache_is_warm
 
     AeroSolver(SolverConfig()).step(BodyState(alpha=0.01, alpha_dot=0.0, h=0.0, h_dot=0.0, beta=0.0, beta_dot=0.0),
                                      0.015)
@@ -131,7 +131,7 @@ from pathlib import Path
 import ldvm_cosim
 assert Path(ldvm_cosim.__file__).parent.parent == Path(sys.argv[1]), ldvm_cosim.__file__
 from ldvm_cosim import AeroSolver, BodyState, SolverConfig
-from ldvm_cosim.kernels import runs_parallel
+from ldvm_cosim.aero.kernels import runs_parallel
 s = AeroSolver(SolverConfig(lesp_crit=0.15))
 k = 0
 while not runs_parallel(len(s.wake), len(s.wake)) and k < 2000:
@@ -182,7 +182,8 @@ def test_the_compiled_step_is_compiled_once_whatever_the_callers_types():
     forms, sub-steps, a restored state: the solver hands numba one set of types, so the compiled
     sub-step has one specialisation. (With numba 0.68, a second specialisation compiled by a later
     process left the cache in a state that crashed the process after it.)"""
-    from ldvm_cosim import BodyState, SolverConfig, WakeManagement, kernels, substep
+    from ldvm_cosim import BodyState, SolverConfig, WakeManagement
+    from ldvm_cosim.aero import kernels, substep
 
     configs = (SolverConfig(lesp_crit=0.1, u_ref=1), SolverConfig(hinge=0.75, lesp_crit=0.1, foil="NACA2412"),
                SolverConfig(scheme="classic", wake=WakeManagement(remove_beyond=0.3, merge_beyond=0.1)))

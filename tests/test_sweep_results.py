@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+from pathlib import Path
 
 from ldvm_cosim.sweep import ResultsTable, ResultsWriter, read_results
 from ldvm_cosim.sweep.results import journal_path
@@ -101,25 +102,37 @@ def test_table_filters_sort_and_write(tmp_path):
 
 def test_code_hash_covers_every_module_the_solver_imports():
     """A row's ``code`` must change when any code that decides its numbers changes: every module of
-    the package that the solver imports, directly or through another one, is hashed."""
+    the package that the solver or the driver imports, directly or through another one, is hashed."""
     import ast
-    from pathlib import Path
+    from pathlib import PurePosixPath
 
     import ldvm_cosim
-    from ldvm_cosim.sweep.evaluate import _SOLVER_SOURCES
+    from ldvm_cosim.sweep.evaluate import solver_sources
 
     root = Path(ldvm_cosim.__file__).parent
-    seen, todo = set(), ["solver.py", "simulate.py"]
+    sources = solver_sources()
+
+    def module_file(package: PurePosixPath, dotted: str) -> str:
+        path = package.joinpath(*dotted.split(".")) if dotted else package
+        return (path.as_posix() + "/__init__.py") if (root / path).is_dir() else path.as_posix() + ".py"
+
+    seen, todo = set(), ["aero/solver.py", "simulate.py"]
     while todo:
         name = todo.pop()
-        if name in seen:
+        if name in seen or not (root / name).is_file():  # `from . import name` of a non-module
             continue
         seen.add(name)
+        here = PurePosixPath(name).parent
         for node in ast.walk(ast.parse((root / name).read_text())):
-            if isinstance(node, ast.ImportFrom) and node.level == 1:
+            if isinstance(node, ast.ImportFrom) and node.level >= 1:
+                package = here
+                for _ in range(node.level - 1):
+                    package = package.parent
                 if node.module:  # from .module import name
-                    todo.append(node.module.split(".")[0] + ".py")
+                    todo.append(module_file(package, node.module))
                 else:  # from . import module
-                    todo.extend(alias.name + ".py" for alias in node.names)
-    assert seen <= set(_SOLVER_SOURCES), sorted(seen - set(_SOLVER_SOURCES))
-    assert all((root / f).is_file() for f in _SOLVER_SOURCES)
+                    todo.extend(module_file(package, alias.name) for alias in node.names)
+    seen = {s for s in seen if s != "__init__.py" and not s.endswith("/__init__.py") or s.startswith("aero/")}
+    assert {"aero/kernels.py", "aero/substep.py", "timeseries.py"} <= seen
+    assert seen <= set(sources), sorted(seen - set(sources))
+    assert all((root / f).is_file() for f in sources)

@@ -8,7 +8,7 @@ import json
 def register(sub) -> None:
     p = sub.add_parser("cache", help="show or clear the compiled solver's cache (numba)",
                        description="Print the folder that holds numba's cache of the compiled solver "
-                                   "(per user; see ldvm_cosim.jit) with its size. --clear deletes it: "
+                                   "(per user; see ldvm_cosim.aero.jit) with its size. --clear deletes it: "
                                    "the next run compiles again (15-20 s). Clear it after editing a "
                                    "compiled module by hand.")
     p.add_argument("--clear", action="store_true", help="delete the cache")
@@ -17,7 +17,7 @@ def register(sub) -> None:
 
 
 def _main(args) -> int:
-    from ..jit import cache_dir, clear_cache
+    from ..aero.jit import cache_dir, clear_cache
 
     folder = cache_dir()
     if args.clear:

@@ -58,7 +58,7 @@ def execute(case: Case, progress: bool = True, live: bool = False) -> dict:
     """Run the case through ``simulate`` (wrapped by the recorder / live viewer when asked)."""
     from ..analysis import cycle_analysis
     from ..simulate import simulate
-    from ..solver import AeroSolver
+    from ..aero.solver import AeroSolver
 
     solver = AeroSolver(case.config)
     stepper = None

@@ -20,7 +20,7 @@ from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
-from ..state import BodyState
+from ..aero.state import BodyState
 from .history import CouplingHistory, HistoryCollector
 
 __all__ = ["AeroComponent", "StructureComponent", "CouplingDiverged", "Master"]

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..state import BodyState
+from ..aero.state import BodyState
 from .components import Master
 from .predictors import LoadPredictor
 

@@ -45,7 +45,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..state import BodyState, Loads
+from ..aero.state import BodyState, Loads
 from .history import MOTION_FIELDS
 
 __all__ = ["AeroFmu", "SectionFmu"]

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..state import BodyState
+from ..aero.state import BodyState
 from ..timeseries import TimeSeries
 
 __all__ = ["CouplingHistory", "HistoryCollector", "MOTION_FIELDS", "LOAD_FIELDS", "INFO_FIELDS"]

@@ -27,7 +27,7 @@ import warnings
 
 import numpy as np
 
-from ..state import BodyState
+from ..aero.state import BodyState
 from .components import Master, motion_vector
 from .predictors import LoadPredictor
 from .relaxation import relaxation_from_spec

@@ -34,9 +34,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..config import SolverConfig, WakeManagement
+from ..aero.config import SolverConfig, WakeManagement
 from ..coupling import CouplingDiverged, CouplingHistory, ExplicitStaggered, ImplicitIterative
-from ..state import BodyState
+from ..aero.state import BodyState
 from ..structure.parameters import SectionParameters
 from ..structure.section import TypicalSection, speed_index_to_omega_alpha
 
@@ -111,7 +111,7 @@ def coupled_run(params: SectionParameters, speed_index: float, *, dt: float, dur
     (``meta``: speed_index, omega_alpha, dt, master, lesp_crit) and the section (for ω_α and the
     scaling). Raises :class:`~ldvm_cosim.coupling.CouplingDiverged` if the run blows up.
     """
-    from ..solver import AeroSolver
+    from ..aero.solver import AeroSolver
 
     if master not in ("implicit", "explicit"):
         raise ValueError(f"master = {master!r}: must be 'implicit' or 'explicit'")

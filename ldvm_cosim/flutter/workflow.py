@@ -49,8 +49,8 @@ else:  # pragma: no cover
 
 import numpy as np
 
-from ..config import WakeManagement
-from ..state import BodyState
+from ..aero.config import WakeManagement
+from ..aero.state import BodyState
 from ..structure.parameters import SectionParameters
 from ..structure.section import Spring
 

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import operator
 
-from ..state import BodyState
+from ..aero.state import BodyState
 from .adapter_base import DISCARD, ERROR, OK, STEPPING, TERMINATED, WARNING, AdapterBase
 from .adapter_base import describe as _describe
 from .fmustate import FmuState
@@ -77,7 +77,7 @@ class AeroAdapter(AdapterBase):
         try:
             config = solver_config(self.parameters())
             recording = recording_options(self.parameters())
-            from ..solver import AeroSolver
+            from ..aero.solver import AeroSolver
 
             solver = AeroSolver(config)
             initial = self.body_state()
@@ -190,7 +190,7 @@ class AeroAdapter(AdapterBase):
             if state.solver_blob is not None:
                 config = solver_config(self.parameters(state.values))
                 if solver is None or solver.config != config:
-                    from ..solver import AeroSolver
+                    from ..aero.solver import AeroSolver
 
                     solver = AeroSolver(config)
                 solver.set_state(state.solver_blob)

@@ -130,7 +130,7 @@ def build_fmu(
     """
     from pythonfmu.builder import FmuBuilder
 
-    from ..jit import IN_TREE_MARKER
+    from ..aero.jit import IN_TREE_MARKER
 
     spec = _model(model)
     script = Path(slave_script) if slave_script is not None else interface_dir() / f"{spec.slave_module}.py"
@@ -246,7 +246,7 @@ for cfg in (SolverConfig(lesp_crit=0.05), SolverConfig(hinge=0.75, lesp_crit=0.0
                          beta=0.1 * math.sin(2 * t), beta_dot=0.2 * math.cos(2 * t)), 0.03 if k % 7 == 0 else 0.015)
         if k == 30:
             s.set_state(s.get_state())
-from ldvm_cosim.kernels import runs_parallel
+from ldvm_cosim.aero.kernels import runs_parallel
 s = AeroSolver(SolverConfig(lesp_crit=0.05))
 k = 0
 while k < 2000 and not runs_parallel(len(s.wake) - 20, len(s.wake) - 20):

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 
-from ..state import BodyState
+from ..aero.state import BodyState
 
 __all__ = ["section_parameters", "springs", "initial_state", "typical_section", "hold_loads"]
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..state import BodyState
+from ..aero.state import BodyState
 from .variables import INPUT_NAMES
 
 __all__ = ["built_fmu", "reference_run", "harmonic_motion"]
@@ -51,7 +51,7 @@ def reference_run(config, times, signals, fields=("cl", "cd", "cm", "ch", "lesp"
     """Loads of the Python API for the motion ``signals`` at the communication points ``times``:
     ``reset`` to the state at times[0], then ``step(state(t_{k+1}), t_{k+1} − t_k)``. Returns a
     list of tuples of ``fields``, one per step."""
-    from ..solver import AeroSolver
+    from ..aero.solver import AeroSolver
 
     def state(k):
         return BodyState(*(float(signals[n][k]) if n in signals else 0.0 for n in INPUT_NAMES))

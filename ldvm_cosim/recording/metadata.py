@@ -79,6 +79,6 @@ def run_metadata(extra: dict | None) -> dict[str, str] | None:
 
 def config_from_metadata(record: dict[str, str]):
     """Rebuild the ``SolverConfig`` from a ``config`` metadata record."""
-    from ..config import SolverConfig
+    from ..aero.config import SolverConfig
 
     return SolverConfig.from_dict(json.loads(record["json"]))

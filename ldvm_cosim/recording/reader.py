@@ -180,7 +180,7 @@ class Recording:
     @property
     def config(self):
         """The run's ``SolverConfig``."""
-        from ..config import SolverConfig
+        from ..aero.config import SolverConfig
 
         return SolverConfig.from_dict(self.config_dict)
 

@@ -104,7 +104,7 @@ _SCALAR_TYPES = {
     "uint32": descriptor_pb2.FieldDescriptorProto.TYPE_UINT32,
     "bool": descriptor_pb2.FieldDescriptorProto.TYPE_BOOL,
 }
-_KIND_VALUES = (("TEV", 0), ("LEV", 1))  # equal to ldvm_cosim.wake.TEV / LEV
+_KIND_VALUES = (("TEV", 0), ("LEV", 1))  # equal to ldvm_cosim.aero.wake.TEV / LEV
 
 
 def _add_message(fdp, name: str, table) -> None:

@@ -51,8 +51,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from ..state import BodyState
-from ..statefile import pack, unpack
+from ..aero.state import BodyState
+from ..aero.statefile import pack, unpack
 from .parameters import SectionParameters
 
 __all__ = ["Spring", "TypicalSection", "check_aerofoil_matches", "speed_index_to_omega_alpha"]

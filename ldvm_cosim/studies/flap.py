@@ -184,7 +184,7 @@ def wake_pictures(table: ResultsTable, out_dir, lesp_crit="auto", cycles: int = 
     """
     import tempfile
 
-    from ..config import SolverConfig
+    from ..aero.config import SolverConfig
     from ..sweep.evaluate import build_case
     from .wake import record_case, wake_figure
 

@@ -21,7 +21,7 @@ def record_case(config, motion, n_steps: int, path: str | Path, snapshot_every: 
     """Simulate ``motion`` for ``n_steps`` with a recorder writing wake snapshots to ``path``."""
     from ..recording import Recorder
     from ..simulate import simulate
-    from ..solver import AeroSolver
+    from ..aero.solver import AeroSolver
 
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

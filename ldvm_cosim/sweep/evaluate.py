@@ -113,14 +113,20 @@ def _flat_scalars(case: dict, prefix: str = "") -> dict:
     return out
 
 
-# The modules whose code decides a run's numbers: the solver and everything it imports from the
-# package (tests/test_sweep_results.py checks that list), the motions, the driver, and the cycle
-# analysis that picks the averaged cycles.
-_SOLVER_SOURCES = ("solver.py", "substep.py", "summation.py", "kernels.py", "loads.py", "lesp.py", "wake.py", "wake_management.py",
-                   "penetration.py", "config.py", "chord.py", "camber.py", "deformation.py", "kinematics.py",
-                   "state.py", "statefile.py", "fastsum.py", "jit.py", "motion.py", "simulate.py", "timeseries.py",
-                   "analysis.py", "studies/cycles.py")
+# The code that decides a run's numbers: the solver core (every module of ``aero/``), the motions,
+# the driver, and the cycle analysis that picks the averaged cycles
+# (tests/test_sweep_results.py checks that this covers everything the solver imports).
+_DRIVER_SOURCES = ("motion.py", "simulate.py", "timeseries.py", "analysis.py", "studies/cycles.py")
 _code_hash = None
+
+
+def solver_sources() -> list[str]:
+    """The files (relative to the package folder) whose code decides a run's numbers."""
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parent.parent
+    core = sorted(p.relative_to(root).as_posix() for p in (root / "aero").glob("*.py"))
+    return [*core, *_DRIVER_SOURCES]
 
 
 def solver_code_hash() -> str:
@@ -133,7 +139,7 @@ def solver_code_hash() -> str:
 
         root = Path(__file__).resolve().parent.parent
         h = hashlib.sha256()
-        for name in _SOLVER_SOURCES:
+        for name in solver_sources():
             f = root / name
             if f.exists():
                 h.update(name.encode() + b"\0" + f.read_bytes())

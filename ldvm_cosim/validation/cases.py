@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..analysis import cycle_analysis, first_harmonic
-from ..config import SolverConfig
+from ..aero.config import SolverConfig
 from ..motion import Constant, Harmonic
 from ..simulate import History, simulate
 from ..theory.garrick import garrick_plunge

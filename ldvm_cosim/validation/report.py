@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from ..analysis import cycle_analysis
-from ..config import CLASSIC, CONVERGED, SolverConfig
+from ..aero.config import CLASSIC, CONVERGED, SolverConfig
 from ..motion import anderson
 from ..simulate import simulate
 from ..theory.garrick import garrick_plunge

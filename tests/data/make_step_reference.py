@@ -1,7 +1,7 @@
 """Write tests/data/step_reference.npz: loads and final wakes of five short runs, the reference that
 tests/test_substep.py holds the compiled sub-step to, bit for bit.
 
-It was made with the numpy formulation of the sub-step (commit 49c083e, before ldvm_cosim/substep.py):
+It was made with the numpy formulation of the sub-step (commit 49c083e, before ldvm_cosim/aero/substep.py):
 
     git worktree add --detach /tmp/numpy-step 49c083e
     python tests/data/make_step_reference.py /tmp/numpy-step tests/data/step_reference.npz

@@ -5,7 +5,7 @@ flexible foil, say) needs no change in the solver:
 
 * ``breaks`` — chord fractions x/c where ∂η/∂x may jump (quadrature is split there);
 * ``shape(xc, body)`` → (η/c, ∂η/∂x, ∂η/∂t / c) at chord fractions ``xc`` for the body state
-  ``body`` (a :class:`~ldvm_cosim.state.BodyState`); ∂η/∂t is in 1/time units times c, so the
+  ``body`` (a :class:`~ldvm_cosim.aero.state.BodyState`); ∂η/∂t is in 1/time units times c, so the
   solver multiplies η and ∂η/∂t by the chord;
 * ``force_weight(xc)`` → the weight w(x)/c of the generalised force conjugate to the deformation
   coordinate: the hinge moment is ∫ Δp w dx with w = (x_b − x) aft of the hinge.

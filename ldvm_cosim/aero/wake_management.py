@@ -152,7 +152,7 @@ def manage(x, z, g, kind, birth, vx, vz, x_te, z_te, remove_on, remove_at, merge
 
 
 def thresholds(settings, chord: float, u_ref: float) -> dict:
-    """The distances and the tolerance of ``settings`` (a :class:`~ldvm_cosim.config.WakeManagement`)
+    """The distances and the tolerance of ``settings`` (a :class:`~ldvm_cosim.aero.config.WakeManagement`)
     in the solver's units, as :func:`fade` and :func:`manage` take them."""
     r = (settings.remove_beyond or 0.0) * chord
     return {"remove_on": settings.remove_beyond is not None, "outer": r * (1.0 + settings.fade),

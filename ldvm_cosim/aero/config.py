@@ -35,11 +35,11 @@ class Scheme:
       the chord nodes across the slope jump (False, classic).
     * ``convection`` — "ab2" (second-order Adams–Bashforth) or "euler" (classic forward Euler).
     * ``lev_pressure_correction`` — include in the unsteady pressure the circulation that the
-      leading-edge shear layer carries away (see ``ldvm_cosim.loads``).
+      leading-edge shear layer carries away (see ``ldvm_cosim.aero.loads``).
     * ``pressure_loads`` — loads from the pressure integral (True) or from the flat-plate closed forms
       (False, classic; only meaningful for a rigid flat plate).
     * ``keep_sides`` — keep free vortices off the aerofoil (True): one that passed through it during
-      a step is mirrored back about the camber line (``ldvm_cosim.penetration``), and a new TEV whose
+      a step is mirrored back about the camber line (``ldvm_cosim.aero.penetration``), and a new TEV whose
       placement towards the previous one would put it over the plate starts again behind the
       trailing edge. False (classic): vortices may cross the plate, as in the published codes.
     """
@@ -106,7 +106,7 @@ class WakeManagement:
     * ``merge_beyond`` — free vortices farther than this [chords] downstream of the TE may be merged
       with a neighbour of the same kind and sign (``None``: never merge).
     * ``merge_tolerance`` — Spalart's criterion constant: two vortices merge when
-      |Γ1 Γ2| / |Γ1 + Γ2| · |r1 − r2| / (d0 + |r_mid − r_TE|)^e < tol · U c (see ``ldvm_cosim.wake``).
+      |Γ1 Γ2| / |Γ1 + Γ2| · |r1 − r2| / (d0 + |r_mid − r_TE|)^e < tol · U c (see ``ldvm_cosim.aero.wake``).
     """
 
     remove_beyond: float | None = None
@@ -145,7 +145,7 @@ class SolverConfig:
     * ``scheme`` — "converged" (default), "classic", or a :class:`Scheme`.
     * ``wake`` — :class:`WakeManagement` (off by default).
     * ``fast_summation`` — above this many free vortices the wake–wake pass uses the fast multipole
-      method (``ldvm_cosim.fastsum``, needs ``pyfmmlib``; about 1e-7 relative error); ``None``: always
+      method (``ldvm_cosim.aero.fastsum``, needs ``pyfmmlib``; about 1e-7 relative error); ``None``: always
       direct summation (the default, bitwise reproducible).
     * ``alpha_limit`` / ``beta_limit`` — largest |α| / |β| accepted [rad] (80° / 60°).
     """

@@ -20,7 +20,7 @@ the loads. The contract of ``step`` (numbered, as the rest of the package relies
 5. ``get_state()`` returns the whole state as bytes; ``set_state(blob)`` restores it; continuing from a
    restored state is bitwise identical to never having stopped.
 
-The arithmetic of a sub-step is compiled (:mod:`ldvm_cosim.substep`); this module keeps what is
+The arithmetic of a sub-step is compiled (:mod:`ldvm_cosim.aero.substep`); this module keeps what is
 Python's business: the input checks, the sub-step interpolation, the camber deformation (pluggable),
 the state objects and the loads record.
 
@@ -189,7 +189,7 @@ class AeroSolver:
         return float(x), float(z)
 
     def get_state(self) -> bytes:
-        """The whole state as bytes (see :mod:`ldvm_cosim.statefile`)."""
+        """The whole state as bytes (see :mod:`ldvm_cosim.aero.statefile`)."""
         st = self._st
         b = st.body
         body = [math.nan] * 7 if b is None else [b.alpha, b.alpha_dot, b.h, b.h_dot, b.beta, b.beta_dot,
@@ -272,7 +272,7 @@ class AeroSolver:
 
     def _advance(self, st: _State, body: BodyState, dt: float, want_loads: bool = True):
         """One sub-step (contract item 4): the camber deformation here, the arithmetic compiled in
-        :mod:`ldvm_cosim.substep`; returns the new state and the loads (None unless ``want_loads``)."""
+        :mod:`ldvm_cosim.aero.substep`; returns the new state and the loads (None unless ``want_loads``)."""
         cfg, g = self.config, self.grid
         c, U = cfg.chord, float(cfg.u_ref)
         t1 = st.time + dt
@@ -358,7 +358,7 @@ class AeroSolver:
 
 
 def _substep_params(cfg: SolverConfig, core4: float, closed_form: bool) -> substep.Params:
-    """The run's constants for :mod:`ldvm_cosim.substep`."""
+    """The run's constants for :mod:`ldvm_cosim.aero.substep`."""
     sch, c = cfg.scheme, cfg.chord
     wm = thresholds(cfg.wake, c, cfg.u_ref)
     # plate cores beyond the distance where ratio · d > r_max (a relative margin of 5e-10 in d over

@@ -17,7 +17,7 @@ velocities with fast summation (an FMM) or the parallel direct pass.
 **Same numbers as numpy.** Every expression is evaluated in the order the numpy formulation of the
 step evaluated it (``AeroSolver._advance``, ``loads.py`` and ``lesp.py`` up to commit 49c083e), with
 no fast-math flags, so the results are the same to the bit: sums use numpy's pairwise summation
-(:func:`~ldvm_cosim.summation.pairwise_sum`), matrix–vector products call BLAS as numpy does, and
+(:func:`~ldvm_cosim.aero.summation.pairwise_sum`), matrix–vector products call BLAS as numpy does, and
 the fourth power of the plate cores is taken by numpy itself (its vectorised ``pow`` rounds
 differently from the C library's, so it is called back through ctypes: :data:`POW4`, the ``pow4``
 argument). ``tests/test_substep.py`` holds the step to that formulation's results.
@@ -194,7 +194,7 @@ def _wake_at_nodes(p, x, z, gamma, c4, xn, zn, ca, sa):
 @njit(cache=True)
 def _merge_shift(p, grid, was, now, xn, zn, ca, sa, etax_q, pow4):
     """What a merge changes in A_0…A_M for the plate at nodes (xn, zn): the part of the vortices
-    ``now`` minus that of the vortices ``was`` (:func:`~ldvm_cosim.wake_management.manage`); every
+    ``now`` minus that of the vortices ``was`` (:func:`~ldvm_cosim.aero.wake_management.manage`); every
     other vortex is the same before and after, and its part cancels."""
     wx, wz, wg, wk = was
     nx_, nz_, ng, nk = now
@@ -283,7 +283,7 @@ def _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_vel
     ``hist`` (a_prev, a_prev2, dt_prev, n_hist, Γ_LE, Γ_LE,prev, Γ_removed, lev_active);
     ``with_velocities``: whether to compute the free vortices' convection velocities here (the
     serial direct pass) or leave them to the caller (empty vx, vz: fast summation, or the parallel
-    pass, which is called from Python only; see :mod:`~ldvm_cosim.kernels`).
+    pass, which is called from Python only; see :mod:`~ldvm_cosim.aero.kernels`).
 
     Returns (status, det, new wake arrays (7), a, Γ_TEV, Γ_LEV, shed, Γ_LE, load coefficients (cn,
     cs, cx_pressure, cl, cd, cm, ch), xn, zn, η at the nodes, η_x at the quadrature points, panel x, z,
