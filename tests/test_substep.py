@@ -172,7 +172,7 @@ def test_processes_that_share_the_cache_after_an_edit_run_normally(tmp_path):
         return int(out.stdout.split()[-1])
 
     assert run() >= 600  # past the parallel threshold (400k pairs)
-    with open(tmp_path / "ldvm_cosim" / "substep.py", "a") as f:
+    with open(tmp_path / "ldvm_cosim" / "aero" / "substep.py", "a") as f:
         f.write("# edited\n")
     assert run() == run() >= 600
 

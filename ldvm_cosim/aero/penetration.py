@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 from .jit import njit
 
-__all__ = ["PlatePose", "keep_sides"]
+__all__ = ["PlatePose", "keep_sides", "mirror_crossed"]
 
 
 @dataclass(frozen=True)
@@ -73,7 +73,7 @@ def keep_sides(x0, z0, before: PlatePose, x1, z1, after: PlatePose):
     modified (new arrays are returned when anything moved).
     """
     x, z = np.array(x1, dtype=np.float64), np.array(z1, dtype=np.float64)
-    n = _mirror_crossed(np.ascontiguousarray(x0, dtype=np.float64), np.ascontiguousarray(z0, dtype=np.float64),
+    n = mirror_crossed(np.ascontiguousarray(x0, dtype=np.float64), np.ascontiguousarray(z0, dtype=np.float64),
                         *_pose_args(before), x, z, *_pose_args(after))
     if n == 0:
         return x1, z1, 0
@@ -100,7 +100,7 @@ def _camber_at(xr, x_rel, eta):
 
 
 @njit(cache=True)
-def _mirror_crossed(x0, z0, b_xrel, b_eta, b_ca, b_sa, b_xp, b_h, x, z, a_xrel, a_eta, a_ca, a_sa, a_xp, a_h):
+def mirror_crossed(x0, z0, b_xrel, b_eta, b_ca, b_sa, b_xp, b_h, x, z, a_xrel, a_eta, a_ca, a_sa, a_xp, a_h):
     """Mirror, in place in (x, z), every vortex that crossed; returns how many did. The arithmetic is
     ``PlatePose.offset`` / ``to_inertial`` term by term (no fused multiply-adds)."""
     n_crossed = 0

@@ -40,15 +40,13 @@ from .camber import camber_from_spec
 from .chord import ChordGrid
 from .config import SolverConfig
 from .deformation import Flap, Rigid
-from .fastsum import fmm_self_induced_velocity
 from . import substep
 from .kernels import as_f64 as _f64
-from .kernels import induced_velocity, runs_parallel
 from .kinematics import extrapolated_start, hermite_states, to_inertial
 from .lesp import bound_circulation
 from .state import BodyState, Loads
 from .statefile import pack, unpack
-from .wake import LEV, Wake
+from .wake import Wake
 from .wake_management import thresholds
 
 __all__ = ["AeroSolver", "MAX_SUBSTEPS"]
@@ -77,6 +75,14 @@ class _State:
     lev_active: bool             # an LEV was shed in the last sub-step
     wake: Wake
     eta_nodes: np.ndarray | None = None  # η at the nodes at ``time`` (derived from ``body``; None: not yet computed)
+
+    @classmethod
+    def initial(cls, n_coefficients: int, body: BodyState | None = None) -> "_State":
+        """Time 0, no wake, no history; ``body`` the body state at time 0 if known."""
+        zeros = np.zeros(n_coefficients)
+        return cls(time=0.0, step=0, x_pivot=0.0, body=body, dt_prev=0.0, dt_prev2=0.0, n_hist=0,
+                   a_now=zeros, a_prev=zeros.copy(), a_prev2=zeros.copy(), gamma_le=0.0, gamma_le_prev=0.0,
+                   gamma_le_prev2=0.0, gamma_removed=0.0, lev_active=False, wake=Wake.empty())
 
 
 class AeroSolver:
@@ -131,9 +137,7 @@ class AeroSolver:
         """Back to time 0 with no wake; ``initial`` (optional) is the body state at time 0."""
         if initial is not None:
             initial.validate(self.config.alpha_limit, self.config.beta_limit)
-        m = self.config.n_fourier + 1
-        self._st = _State(0.0, 0, 0.0, initial, 0.0, 0.0, 0, np.zeros(m), np.zeros(m), np.zeros(m),
-                          0.0, 0.0, 0.0, 0.0, False, Wake.empty())
+        self._st = _State.initial(self.config.n_fourier + 1, initial)
 
     @property
     def time(self) -> float:
@@ -212,10 +216,12 @@ class AeroSolver:
             v = arr["body"]
             body = BodyState(*(float(x) for x in v[:6]), u=None if math.isnan(v[6]) else float(v[6]))
         wake = Wake.from_arrays({k[5:]: v for k, v in arr.items() if k.startswith("wake_")})
-        self._st = _State(float(s["time"]), int(s["step"]), float(s["x_pivot"]), body, float(s["dt_prev"]),
-                          float(s["dt_prev2"]), int(s["n_hist"]), arr["a_now"], arr["a_prev"], arr["a_prev2"],
-                          float(s["gamma_le"]), float(s["gamma_le_prev"]), float(s["gamma_le_prev2"]),
-                          float(s["gamma_removed"]), bool(s["lev_active"]), wake)
+        self._st = _State(time=float(s["time"]), step=int(s["step"]), x_pivot=float(s["x_pivot"]), body=body,
+                          dt_prev=float(s["dt_prev"]), dt_prev2=float(s["dt_prev2"]), n_hist=int(s["n_hist"]),
+                          a_now=arr["a_now"], a_prev=arr["a_prev"], a_prev2=arr["a_prev2"],
+                          gamma_le=float(s["gamma_le"]), gamma_le_prev=float(s["gamma_le_prev"]),
+                          gamma_le_prev2=float(s["gamma_le_prev2"]), gamma_removed=float(s["gamma_removed"]),
+                          lev_active=bool(s["lev_active"]), wake=wake)
 
     def _kinematic_downwash(self, body: BodyState, u_fwd: float):
         """Camber η, slope ∂η/∂x and the motion's part of W at the quadrature points (SPEC §3):
@@ -305,48 +311,26 @@ class AeroSolver:
             before = (self._x_rel_nodes, eta0, math.cos(b0.alpha), math.sin(b0.alpha), st.x_pivot, float(b0.h))
         else:
             before = (self._x_rel_nodes, self._eta_af_nodes, 1.0, 0.0, 0.0, 0.0)  # not used
-        m_max = len(wake) + 2  # at most: the wake, a TEV and an LEV
-        fs = cfg.fast_summation
-        if (fs is None or m_max <= fs) and not runs_parallel(m_max, m_max + len(self._panel_core4)):
-            # the whole sub-step in one compiled call (the serial direct pass)
-            (status, det, moved, a, a_hist0, a_hist1, removed, gamma_tev, gamma_lev, shed, gamma_le, coef, eta_n,
-             n_tev, n_lev) = substep.advance(self._params, self._grid_arrays, self._geometry, wake_arrays, body_args,
-                                             deform, hist, dt, t1, want_loads, check_sides, before, self._x_rel_nodes,
-                                             substep.POW4)
-            self._check(status, det, t1)
-        else:
-            # large wakes: the velocities from fast summation or the parallel pass (called from Python)
-            (status, det, new, a, gamma_tev, gamma_lev, shed, gamma_le, coef, xn, zn, eta_n, etax_q, xp, zp, gp, g_ind,
-             _, _) = substep.solve(self._params, self._grid_arrays, self._geometry, wake_arrays, body_args, deform,
-                                   hist, dt, t1, want_loads, False, substep.POW4)
-            self._check(status, det, t1)
-            n_lev = int(np.count_nonzero(new[3] == LEV))
-            n_tev = len(new[0]) - n_lev
-            if fs is not None and len(new[0]) > fs:  # the FMM, then the bound sheet directly
-                vx, vz = fmm_self_induced_velocity(new[0], new[1], g_ind, cfg.core_radius * c)
-                bx, bz = induced_velocity(new[0], new[1], xp, zp, gp, self._panel_core4)
-                vx += bx
-                vz += bz
-            else:  # one pass over all sources, the free vortices then the panels (both cores)
-                vx, vz = induced_velocity(new[0], new[1], *substep.convection_sources(
-                    new[0], new[1], g_ind, xp, zp, gp, self._core4, self._panel_core4))
-            after = (self._x_rel_nodes, eta_n, ca, sa, x_piv, h)
-            moved, a_hist0, a_hist1, removed = substep.convect(
-                self._params, self._grid_arrays, new, vx, vz, dt, st.dt_prev, len(wake), wake.x, wake.z, before,
-                after, check_sides, xn, zn, ca, sa, etax_q, a, st.a_prev, substep.POW4)
+        r = substep.step(self._params, self._grid_arrays, self._geometry, wake_arrays, body_args, deform, hist, dt,
+                         t1, want_loads, check_sides, before, self._x_rel_nodes, cfg.fast_summation,
+                         cfg.core_radius * c, self._panel_core4)
+        self._check(r.status, r.det, t1)
         loads = None
         if want_loads:
-            cn, cs, _, cl, cd, cm, ch = coef
+            cn, cs, _, cl, cd, cm, ch = r.coef
             qc = cfg.q_ref * c
-            loads = Loads(time=t1, step=st.step + 1, cl=cl, cd=cd, cm=cm, ch=ch, cn=cn, cs=cs, lesp=float(a[0]),
-                          gamma_bound=bound_circulation(a, c, U), n_tev=n_tev, n_lev=n_lev,
+            loads = Loads(time=t1, step=st.step + 1, cl=cl, cd=cd, cm=cm, ch=ch, cn=cn, cs=cs, lesp=float(r.a[0]),
+                          gamma_bound=bound_circulation(r.a, c, U), n_tev=r.n_tev, n_lev=r.n_lev,
                           lift=cl * qc, drag=cd * qc, moment=cm * qc * c, hinge_moment=ch * qc * c,
-                          gamma_tev=float(gamma_tev), gamma_lev=float(gamma_lev), lev_shed=bool(shed))
+                          gamma_tev=float(r.gamma_tev), gamma_lev=float(r.gamma_lev), lev_shed=bool(r.shed))
         gamma_removed = st.gamma_removed
         if cfg.wake.active:
-            gamma_removed += removed
-        st_new = _State(t1, st.step + 1, x_piv, body, dt, st.dt_prev, min(st.n_hist + 1, 2), a, a_hist0, a_hist1,
-                        gamma_le, st.gamma_le, st.gamma_le_prev, gamma_removed, bool(shed), Wake(*moved), eta_n)
+            gamma_removed += r.removed
+        st_new = _State(time=t1, step=st.step + 1, x_pivot=x_piv, body=body, dt_prev=dt, dt_prev2=st.dt_prev,
+                        n_hist=min(st.n_hist + 1, 2), a_now=r.a, a_prev=r.a_hist0, a_prev2=r.a_hist1,
+                        gamma_le=r.gamma_le, gamma_le_prev=st.gamma_le, gamma_le_prev2=st.gamma_le_prev,
+                        gamma_removed=gamma_removed, lev_active=bool(r.shed), wake=Wake(*r.wake),
+                        eta_nodes=r.eta_nodes)
         return st_new, loads
 
     @staticmethod

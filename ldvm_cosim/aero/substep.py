@@ -41,16 +41,17 @@ from collections import namedtuple
 
 import numpy as np
 
-from .kernels import induce
+from .fastsum import fmm_self_induced_velocity
+from .kernels import induce, induced_velocity, runs_parallel
 from .lesp import kelvin_tev, kelvin_tev_lev
 from .loads import closed_form_coefficients, pressure_coefficients
-from .penetration import _mirror_crossed
+from .penetration import mirror_crossed
 from .summation import pairwise_sum
 from .wake_management import fade, manage
 from .jit import njit
 
-__all__ = ["Params", "POW4", "advance", "solve", "convect", "convection_sources", "cache_is_warm", "OK",
-           "NOT_FINITE", "SINGULAR"]
+__all__ = ["Params", "POW4", "step", "advance", "solve", "convect", "convection_sources", "cache_is_warm", "OK",
+           "NOT_FINITE", "SINGULAR", "WakeArrays", "Kinematics", "Shedding", "Solved", "Convected", "SubStep"]
 
 # status codes of solve()
 OK, NOT_FINITE, SINGULAR = 0, 1, 2
@@ -65,6 +66,39 @@ Params = namedtuple("Params", [
 ])
 
 _TEV, _LEV = 0, 1
+
+#: The free vortices as arrays (see :class:`~ldvm_cosim.aero.wake.Wake`).
+WakeArrays = namedtuple("WakeArrays", ["x", "z", "gamma", "kind", "birth", "vx", "vz"])
+
+#: The aerofoil at the end of the sub-step (:func:`_kinematics`): η and inertial X, Z at the nodes;
+#: η, ∂η/∂x and the motion's normal velocity W_kin at the quadrature points; U cos α + ḣ sin α.
+Kinematics = namedtuple("Kinematics", ["eta_nodes", "x_nodes", "z_nodes", "eta_q", "eta_x_q", "w_kin",
+                                       "tangential"])
+
+#: The Kelvin/LESP solution (:func:`_kelvin_lesp`): status (``OK``, or why the step is refused),
+#: the 2×2 determinant (NaN without an LEV), A_0…A_M, Γ of the new TEV and LEV, whether an LEV was
+#: shed, their positions, the body-axis chordwise velocity at the nodes of the existing wake and
+#: of a unit TEV and LEV, and the circulation each existing vortex induces with.
+Shedding = namedtuple("Shedding", ["status", "det", "a", "gamma_tev", "gamma_lev", "shed", "tev_x", "tev_z",
+                                   "lev_x", "lev_z", "u_nodes", "u_tev", "u_lev", "gamma_inducing"])
+
+#: What :func:`solve` returns: the shedding's status, det, the wake with the new vortices, A_n,
+#: Γ_TEV, Γ_LEV, shed, Γ_LE after the step, the load coefficients (cn, cs, cx_pressure, cl, cd, cm,
+#: ch), the camber line's X, Z and η at the nodes, ∂η/∂x at the quadrature points, the panel
+#: vortices (x, z, Γ), the circulation each free vortex induces with, and the convection velocities
+#: (empty unless computed here).
+Solved = namedtuple("Solved", ["status", "det", "wake", "a", "gamma_tev", "gamma_lev", "shed", "gamma_le", "coef",
+                               "x_nodes", "z_nodes", "eta_nodes", "eta_x_q", "panel_x", "panel_z", "panel_gamma",
+                               "gamma_inducing", "vx", "vz"])
+
+#: What :func:`convect` returns: the moved wake, the Fourier history for the rates (A_n now and one
+#: step earlier, shifted by a merge), and the circulation removed from the far wake.
+Convected = namedtuple("Convected", ["wake", "a_hist0", "a_hist1", "removed"])
+
+#: One whole sub-step (:func:`advance`, :func:`step`): as :data:`Solved` and :data:`Convected`, and
+#: the numbers of TEVs and LEVs after shedding, before the far-wake management.
+SubStep = namedtuple("SubStep", ["status", "det", "wake", "a", "a_hist0", "a_hist1", "removed", "gamma_tev",
+                                 "gamma_lev", "shed", "gamma_le", "coef", "eta_nodes", "n_tev", "n_lev"])
 
 
 # ---------------------------------------------------------------------------------------- helpers
@@ -270,38 +304,18 @@ def _last_of(kind, k):
     return -1
 
 
-# ---------------------------------------------------------------------------------------- solve
+# ---------------------------------------------------------------------------------------- phases
 @njit(cache=True)
-def _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, pow4):
-    """Kelvin/LESP solution, loads and convection velocities of one sub-step (see the module docstring).
-
-    ``grid`` (project, project_nodes, interp, panel_circ, gamma_sin, circ, weight_q, sin_q, xc_q);
-    ``geom`` (x_rel_nodes, x_rel_q, x_rel_panel, eta_af_nodes, eta_af_q, eta_af_panel, slope_af_q,
-    force_weight_q, panel_core4); ``wake`` (x, z, gamma, kind, birth, vx, vz) at the start;
-    ``body`` (α, cos α, sin α, α̇, h, ḣ, U_forward, x_pivot) at t1 = t + dt; ``deform`` (η_def/c, ∂η_def/∂t/c
-    at the nodes; η_def/c, ∂η_def/∂x, ∂η_def/∂t/c at the quadrature points; η_def/c at the panels);
-    ``hist`` (a_prev, a_prev2, dt_prev, n_hist, Γ_LE, Γ_LE,prev, Γ_removed, lev_active);
-    ``with_velocities``: whether to compute the free vortices' convection velocities here (the
-    serial direct pass) or leave them to the caller (empty vx, vz: fast summation, or the parallel
-    pass, which is called from Python only; see :mod:`~ldvm_cosim.aero.kernels`).
-
-    Returns (status, det, new wake arrays (7), a, Γ_TEV, Γ_LEV, shed, Γ_LE, load coefficients (cn,
-    cs, cx_pressure, cl, cd, cm, ch), xn, zn, η at the nodes, η_x at the quadrature points, panel x, z,
-    Γ, the inducing circulations, vx, vz). ``status`` is ``OK`` or the reason to refuse the step
-    (nothing is committed then); ``det`` is the 2×2 determinant (NaN when no LEV was shed).
-    """
-    c, U = p.chord, p.u_ref
+def _kinematics(p, geom, deform, body):
+    """The aerofoil at t1: the deformed camber line at the nodes (η and inertial X, Z) and at the
+    quadrature points (η, ∂η/∂x), and the motion's normal velocity there,
+    W_kin = −U sin α + ḣ cos α − α̇ (x − x_p) + ∂η/∂t + ∂η/∂x (U cos α + ḣ sin α − α̇ η)."""
+    c = p.chord
     alpha, ca, sa, ad, h, hd, uf1, x_piv = body
     eta_d_n, rate_d_n, eta_d_q, slope_d_q, rate_d_q, eta_d_p = deform
-    a_prev, a_prev2, dt_prev, n_hist, gamma_le0, gamma_le_prev, gamma_removed, lev_active = hist
     x_rel_nodes, x_rel_q, x_rel_panel, eta_af_nodes, eta_af_q, eta_af_panel, slope_af_q, force_w_q, panel_c4 = geom
-    wx, wz, wg, wk, wb, wvx, wvz = wake
-    m = wx.shape[0]
-
-    # geometry at t1: camber line at the nodes and at the quadrature points
     # (explicit loops rather than array expressions: the same arithmetic, and numba compiles loops
     # several times faster)
-    n_nodes = x_rel_nodes.shape[0]
     eta_n, xn, zn = _camber_points(x_rel_nodes, eta_af_nodes, eta_d_n, c, ca, sa, x_piv, h)
     n_q = x_rel_q.shape[0]
     eta_q = np.empty(n_q)
@@ -309,13 +323,22 @@ def _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_vel
     w_kin = np.empty(n_q)
     s_kin = -uf1 * sa + hd * ca
     s_tan = uf1 * ca + hd * sa
-    for i in range(n_q):  # W_kin = −U sin α + ḣ cos α − α̇ (x − x_p) + ∂η/∂t + ∂η/∂x (U cos α + ḣ sin α − α̇ η)
+    for i in range(n_q):
         eta_q[i] = eta_af_q[i] + c * eta_d_q[i]
         etax_q[i] = slope_af_q[i] + slope_d_q[i]
         w_kin[i] = (s_kin - ad * x_rel_q[i] + c * rate_d_q[i]) + etax_q[i] * (s_tan - ad * eta_q[i])
+    return Kinematics(eta_n, xn, zn, eta_q, etax_q, w_kin, s_tan)
 
-    # where the new TEV goes
-    x_te, z_te = xn[n_nodes - 1], zn[n_nodes - 1]
+
+@njit(cache=True)
+def _tev_position(p, wake, kin, body, dt):
+    """Where the new TEV goes: ``tev_fraction`` of the way from the trailing edge to the last TEV,
+    or ``tev_first_offset`` · U dt behind the TE for the first one (and, with ``keep_sides``, when
+    the last TEV was swept back over the aerofoil)."""
+    alpha, ca, sa, ad, h, hd, uf1, x_piv = body
+    wx, wz, wg, wk, wb, wvx, wvz = wake
+    n_nodes = kin.x_nodes.shape[0]
+    x_te, z_te = kin.x_nodes[n_nodes - 1], kin.z_nodes[n_nodes - 1]
     i_t = _last_of(wk, _TEV)
     placed = False
     ptx, ptz = 0.0, 0.0
@@ -325,10 +348,44 @@ def _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_vel
         ptz = z_te + f * (wz[i_t] - z_te)
         placed = True
         if p.keep_sides and (ptx - x_te) * ca - (ptz - z_te) * sa <= 0.0:
-            placed = False  # the last TEV was swept back over the aerofoil: start behind the TE
+            placed = False
     if not placed:
         ptx = x_te + p.tev_first_offset * uf1 * dt
         ptz = z_te
+    return ptx, ptz
+
+
+@njit(cache=True)
+def _lev_position(p, geom, deform, wake, kin, body, dt, lev_active):
+    """Where a new LEV goes: a third of the way from the leading edge to the last LEV while an
+    episode of shedding goes on, else half a step of the flow's motion relative to the LE."""
+    c = p.chord
+    alpha, ca, sa, ad, h, hd, uf1, x_piv = body
+    wx, wz, wg, wk, wb, wvx, wvz = wake
+    x_le, z_le = kin.x_nodes[0], kin.z_nodes[0]
+    i_l = _last_of(wk, _LEV)
+    if lev_active and i_l >= 0:
+        return x_le + (wx[i_l] - x_le) / 3.0, z_le + (wz[i_l] - z_le) / 3.0
+    xr, er = geom[0][0], kin.eta_nodes[0]
+    er_dot = c * deform[1][0]
+    vx_le = -uf1 + ad * (-xr * sa + er * ca) + er_dot * sa
+    vz_le = hd + ad * (-xr * ca - er * sa) + er_dot * ca
+    return x_le - 0.5 * dt * vx_le, z_le - 0.5 * dt * vz_le
+
+
+@njit(cache=True)
+def _kelvin_lesp(p, grid, geom, deform, wake, kin, body, hist, dt, pow4):
+    """The new TEV and Kelvin's theorem (1×1); when |A_0| then exceeds LESP_crit, the new LEV and
+    Kelvin with A_0 = ±LESP_crit (2×2). Returns :data:`Shedding`."""
+    c, U = p.chord, p.u_ref
+    alpha, ca, sa, ad, h, hd, uf1, x_piv = body
+    a_prev, a_prev2, dt_prev, n_hist, gamma_le0, gamma_le_prev, gamma_removed, lev_active = hist
+    wx, wz, wg, wk, wb, wvx, wvz = wake
+    m = wx.shape[0]
+    xn, zn, etax_q = kin.x_nodes, kin.z_nodes, kin.eta_x_q
+    n_nodes = xn.shape[0]
+    x_te, z_te = xn[n_nodes - 1], zn[n_nodes - 1]
+    ptx, ptz = _tev_position(p, wake, kin, body, dt)
 
     # the plate cores of the wake and the new TEV (one call of numpy's pow for all), the existing
     # wake's velocity at the nodes (body axes), and A_n of the motion and the wake
@@ -339,34 +396,21 @@ def _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_vel
     cx[m], cz[m], ck[m] = ptx, ptz, _TEV
     c4_all = _plate_core4(p, cx, cz, ck, x_te, z_te, pow4)
     u_n, w_n, g_ind_wake = _wake_at_nodes(p, wx, wz, wg, c4_all[:m].copy(), xn, zn, ca, sa)
-    a_base = _fourier_of(grid, u_n, w_n, etax_q, U, w_kin)
+    a_base = _fourier_of(grid, u_n, w_n, etax_q, U, kin.w_kin)
 
-    # new TEV: Kelvin (1×1)
     ub_t, a_t = _unit_influence(p, grid, ptx, ptz, c4_all[m], xn, zn, ca, sa, etax_q)
     s_free = pairwise_sum(wg) + gamma_removed
     k = math.pi * c * U
     gt, a = kelvin_tev(a_base, a_t, s_free, k)
     gl = 0.0
 
-    # LEV when the leading-edge suction exceeds its critical value (2×2)
     shed = p.lesp_on and abs(a[0]) > p.lesp_crit
     ub_l = np.zeros(0)
     plx, plz = 0.0, 0.0
     status = OK
     det = math.nan
     if shed:
-        x_le, z_le = xn[0], zn[0]
-        i_l = _last_of(wk, _LEV)
-        if lev_active and i_l >= 0:
-            plx = x_le + (wx[i_l] - x_le) / 3.0
-            plz = z_le + (wz[i_l] - z_le) / 3.0
-        else:  # first LEV of an episode: half a step of the flow's motion relative to the LE
-            xr, er = x_rel_nodes[0], eta_n[0]
-            er_dot = c * rate_d_n[0]
-            vx_le = -uf1 + ad * (-xr * sa + er * ca) + er_dot * sa
-            vz_le = hd + ad * (-xr * ca - er * sa) + er_dot * ca
-            plx = x_le - 0.5 * dt * vx_le
-            plz = z_le - 0.5 * dt * vz_le
+        plx, plz = _lev_position(p, geom, deform, wake, kin, body, dt, lev_active)
         ub_l, a_l = _unit_influence(p, grid, plx, plz, p.c4_lev, xn, zn, ca, sa, etax_q)
         solvable, det, gt, gl, a = kelvin_tev_lev(a_base, a_t, a_l, s_free, math.copysign(p.lesp_crit, a[0]), k)
         if not solvable:
@@ -375,10 +419,15 @@ def _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_vel
         for j in range(a.shape[0]):
             if not math.isfinite(a[j]):
                 status = NOT_FINITE
+    return Shedding(status, det, a, gt, gl, shed, ptx, ptz, plx, plz, u_n, ub_t, ub_l, g_ind_wake)
 
-    # the wake with the new vortices (no convection velocity yet)
-    n_new = 2 if shed else 1
-    n = m + n_new
+
+@njit(cache=True)
+def _with_new_vortices(wake, sh, t1):
+    """The wake with the new TEV (and LEV) appended, born at t1, with no convection velocity yet."""
+    wx, wz, wg, wk, wb, wvx, wvz = wake
+    m = wx.shape[0]
+    n = m + (2 if sh.shed else 1)
     nx_ = np.empty(n)
     nz_ = np.empty(n)
     ng = np.empty(n)
@@ -393,60 +442,99 @@ def _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_vel
     nb_[:m] = wb
     nvx[:m] = wvx
     nvz[:m] = wvz
-    nx_[m] = ptx
-    nz_[m] = ptz
-    ng[m] = gt
+    nx_[m] = sh.tev_x
+    nz_[m] = sh.tev_z
+    ng[m] = sh.gamma_tev
     nk[m] = _TEV
-    if shed:
-        nx_[m + 1] = plx
-        nz_[m + 1] = plz
-        ng[m + 1] = gl
+    if sh.shed:
+        nx_[m + 1] = sh.lev_x
+        nz_[m + 1] = sh.lev_z
+        ng[m + 1] = sh.gamma_lev
         nk[m + 1] = _LEV
     nb_[m:] = t1
     nvx[m:] = np.nan
     nvz[m:] = np.nan
+    return WakeArrays(nx_, nz_, ng, nk, nb_, nvx, nvz)
 
-    # rates and loads
+
+@njit(cache=True)
+def _load_coefficients(p, grid, geom, kin, body, hist, sh, dt):
+    """Γ_LE after the step and the load coefficients (cn, cs, cx_pressure, cl, cd, cm, ch): the
+    rates dA_n/dt and dΓ_LE/dt (BDF1/BDF2), then the pressure integral (or the closed forms)."""
+    c, U = p.chord, p.u_ref
+    alpha, ca, sa, ad, h, hd, uf1, x_piv = body
+    a_prev, a_prev2, dt_prev, n_hist, gamma_le0, gamma_le_prev, gamma_removed, lev_active = hist
+    a, gt, gl, shed = sh.a, sh.gamma_tev, sh.gamma_lev, sh.shed
     gamma_le = gamma_le0 + gl
     a_dot = _rate(a, a_prev, a_prev2, dt, dt_prev, n_hist, p.rate_order)
     gle_dot = 0.0
     if p.lev_pressure_correction:
         gle_dot = _rate_scalar(gamma_le, gamma_le0, gamma_le_prev, dt, dt_prev, n_hist, p.rate_order)
-    coef = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    if want_loads and status == OK:
-        u_total = np.empty(n_nodes)
-        for i in range(n_nodes):
-            u_total[i] = u_n[i] + gt * ub_t[i] + (gl * ub_l[i] if shed else 0.0)
-        u_q = grid[2] @ u_total
-        if p.closed_form:
-            coef = closed_form_coefficients(grid[4], grid[6], grid[8], a, a_dot, gle_dot, uf1 * ca + hd * sa, u_q,
-                                            ca, sa, c, U, p.pivot, p.cm_a1_coeff)
-        else:
-            v_t = np.empty(n_q)
-            for i in range(n_q):
-                v_t[i] = s_tan - ad * eta_q[i] + u_q[i]
-            coef = pressure_coefficients(grid[4], grid[5], grid[6], grid[7], grid[8], a, a_dot, gle_dot, v_t, etax_q,
-                                         force_w_q, ca, sa, c, U, p.pivot)
+    n_nodes = kin.x_nodes.shape[0]
+    u_total = np.empty(n_nodes)
+    for i in range(n_nodes):
+        u_total[i] = sh.u_nodes[i] + gt * sh.u_tev[i] + (gl * sh.u_lev[i] if shed else 0.0)
+    u_q = grid[2] @ u_total
+    if p.closed_form:
+        return closed_form_coefficients(grid[4], grid[6], grid[8], a, a_dot, gle_dot, uf1 * ca + hd * sa, u_q,
+                                        ca, sa, c, U, p.pivot, p.cm_a1_coeff)
+    n_q = kin.eta_q.shape[0]
+    v_t = np.empty(n_q)
+    for i in range(n_q):
+        v_t[i] = kin.tangential - ad * kin.eta_q[i] + u_q[i]
+    return pressure_coefficients(grid[4], grid[5], grid[6], grid[7], grid[8], a, a_dot, gle_dot, v_t, kin.eta_x_q,
+                                 geom[7], ca, sa, c, U, p.pivot)
 
-    # convection velocities: the free vortices and the bound sheet (lumped at the panel midpoints)
-    n_p = x_rel_panel.shape[0]
-    _, xp, zp = _camber_points(x_rel_panel, eta_af_panel, eta_d_p, c, ca, sa, x_piv, h)
+
+@njit(cache=True)
+def _bound_sheet(p, grid, geom, deform, body, a):
+    """The bound sheet lumped into panel vortices at the panel midpoints: (x, z, Γ)."""
+    c, U = p.chord, p.u_ref
+    alpha, ca, sa, ad, h, hd, uf1, x_piv = body
+    _, xp, zp = _camber_points(geom[2], geom[5], deform[5], c, ca, sa, x_piv, h)
     gp = grid[3] @ a
-    for i in range(n_p):
+    for i in range(gp.shape[0]):
         gp[i] = c * U * gp[i]
+    return xp, zp, gp
+
+
+@njit(cache=True)
+def _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, pow4):
+    """Kinematics, Kelvin/LESP, shedding, loads and (serial direct pass) the convection velocities
+    of one sub-step; returns :data:`Solved`.
+
+    ``grid`` (project, project_nodes, interp, panel_circ, gamma_sin, circ, weight_q, sin_q, xc_q);
+    ``geom`` (x_rel_nodes, x_rel_q, x_rel_panel, eta_af_nodes, eta_af_q, eta_af_panel, slope_af_q,
+    force_weight_q, panel_core4); ``wake`` (x, z, gamma, kind, birth, vx, vz) at the start;
+    ``body`` (α, cos α, sin α, α̇, h, ḣ, U_forward, x_pivot) at t1 = t + dt; ``deform`` (η_def/c, ∂η_def/∂t/c
+    at the nodes; η_def/c, ∂η_def/∂x, ∂η_def/∂t/c at the quadrature points; η_def/c at the panels);
+    ``hist`` (a_prev, a_prev2, dt_prev, n_hist, Γ_LE, Γ_LE,prev, Γ_removed, lev_active);
+    ``with_velocities``: whether to compute the free vortices' convection velocities here (the
+    serial direct pass) or leave them to the caller (empty vx, vz: fast summation, or the parallel
+    pass, which is called from Python only; see :mod:`~ldvm_cosim.aero.kernels`).
+    """
+    kin = _kinematics(p, geom, deform, body)
+    sh = _kelvin_lesp(p, grid, geom, deform, wake, kin, body, hist, dt, pow4)
+    new = _with_new_vortices(wake, sh, t1)
+    gamma_le = hist[4] + sh.gamma_lev
+    coef = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    if want_loads and sh.status == OK:
+        coef = _load_coefficients(p, grid, geom, kin, body, hist, sh, dt)
+    xp, zp, gp = _bound_sheet(p, grid, geom, deform, body, sh.a)
+    m = wake[0].shape[0]
+    n = new.x.shape[0]
     g_ind = np.empty(n)
-    g_ind[:m] = g_ind_wake
-    g_ind[m:] = _inducing(p, nx_[m:], ng[m:], x_te)
+    g_ind[:m] = sh.gamma_inducing
+    g_ind[m:] = _inducing(p, new.x[m:], new.gamma[m:], kin.x_nodes[kin.x_nodes.shape[0] - 1])
     vx = np.zeros(0)
     vz = np.zeros(0)
-    if with_velocities and status == OK:  # one pass over all sources: the free vortices, then the panels
-        sx, sz, sg, sc = convection_sources(nx_, nz_, g_ind, xp, zp, gp, p.core4, panel_c4)
-        vx, vz = induce(nx_, nz_, sx, sz, sg, sc)
-    return (status, det, (nx_, nz_, ng, nk, nb_, nvx, nvz), a, gt, gl, shed, gamma_le, coef,
-            xn, zn, eta_n, etax_q, xp, zp, gp, g_ind, vx, vz)
+    if with_velocities and sh.status == OK:  # one pass over all sources: the free vortices, then the panels
+        sx, sz, sg, sc = convection_sources(new.x, new.z, g_ind, xp, zp, gp, p.core4, geom[8])
+        vx, vz = induce(new.x, new.z, sx, sz, sg, sc)
+    return Solved(sh.status, sh.det, new, sh.a, sh.gamma_tev, sh.gamma_lev, sh.shed, gamma_le, coef,
+                  kin.x_nodes, kin.z_nodes, kin.eta_nodes, kin.eta_x_q, xp, zp, gp, g_ind, vx, vz)
 
 
-# ---------------------------------------------------------------------------------------- convect
 @njit(cache=True)
 def _convect(p, grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, check_sides,
              xn, zn, ca, sa, etax_q, a, a_prev, pow4):
@@ -455,8 +543,7 @@ def _convect(p, grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, ch
     ``new``: the wake arrays after :func:`solve` (old vortices first, ``m_old`` of them, at x0, z0
     before the step); ``vx, vz`` their velocities; ``before``/``after``: the aerofoil's pose
     (x_rel, η, cos α, sin α, x_pivot, h) at the start and the end of the step; ``check_sides``:
-    whether to mirror vortices that crossed it. Returns (the moved wake arrays (7), a_hist0,
-    a_hist1, the circulation removed).
+    whether to mirror vortices that crossed it. Returns :data:`Convected`.
     """
     nx_, nz_, ng, nk, nb_, nvx, nvz = new
     n = nx_.shape[0]
@@ -484,7 +571,7 @@ def _convect(p, grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, ch
         a_xrel, a_eta, a_ca, a_sa, a_xp, a_h = after
         xs = x1[:m_old]
         zs = z1[:m_old]
-        _mirror_crossed(x0, z0, b_xrel, b_eta, b_ca, b_sa, b_xp, b_h, xs, zs, a_xrel, a_eta, a_ca, a_sa, a_xp, a_h)
+        mirror_crossed(x0, z0, b_xrel, b_eta, b_ca, b_sa, b_xp, b_h, xs, zs, a_xrel, a_eta, a_ca, a_sa, a_xp, a_h)
     a_h0 = a
     a_h1 = a_prev
     removed = 0.0
@@ -505,7 +592,17 @@ def _convect(p, grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, ch
             for j in range(a.shape[0]):
                 a_h0[j] = a[j] + shift[j]
                 a_h1[j] = a_prev[j] + shift[j]
-    return (x, z, g, kind, birth, mvx, mvz), a_h0, a_h1, removed
+    return Convected(WakeArrays(x, z, g, kind, birth, mvx, mvz), a_h0, a_h1, removed)
+
+
+@njit(cache=True)
+def _counts(kind):
+    """(number of TEVs, number of LEVs) of a wake's ``kind`` array."""
+    n_lev = 0
+    for k in kind:
+        if k == _LEV:
+            n_lev += 1
+    return kind.shape[0] - n_lev, n_lev
 
 
 # ------------------------------------------------------------------------------ entry points
@@ -529,27 +626,55 @@ def convect(pt, grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, ch
 def advance(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sides, before, x_rel_nodes, pow4):
     """One whole sub-step in one call when the convection velocities come from the serial direct
     pass: :func:`_solve` then :func:`_convect` (``before`` as there; ``hist`` as in :func:`_solve`).
-
-    Returns (status, det, the moved wake arrays (7), a, a_hist0, a_hist1, the circulation removed,
-    Γ_TEV, Γ_LEV, shed, Γ_LE, the load coefficients, η at the nodes, the numbers of TEVs and LEVs
-    after shedding, before the far-wake management). When
-    ``status`` is not ``OK`` the wake is returned unmoved and nothing else is meaningful.
-    """
+    Returns :data:`SubStep`; when its ``status`` is not ``OK`` the wake is returned unmoved and
+    nothing else is meaningful."""
     p = Params(*pt)
-    (status, det, new, a, gt, gl, shed, gamma_le, coef, xn, zn, eta_n, etax_q, _, _, _, _, vx, vz) = _solve(
-        p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, True, pow4)
-    n_lev = 0
-    for k in new[3]:
-        if k == _LEV:
-            n_lev += 1
-    n_tev = new[3].shape[0] - n_lev
-    if status != OK:
-        return status, det, new, a, a, a, 0.0, gt, gl, shed, gamma_le, coef, eta_n, n_tev, n_lev
+    s = _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, True, pow4)
+    n_tev, n_lev = _counts(s.wake.kind)
+    if s.status != OK:
+        return SubStep(s.status, s.det, s.wake, s.a, s.a, s.a, 0.0, s.gamma_tev, s.gamma_lev, s.shed, s.gamma_le,
+                       s.coef, s.eta_nodes, n_tev, n_lev)
     alpha, ca, sa, ad, h, hd, uf1, x_piv = body
-    after = (x_rel_nodes, eta_n, ca, sa, x_piv, h)
-    moved, a_h0, a_h1, removed = _convect(p, grid, new, vx, vz, dt, hist[2], wake[0].shape[0], wake[0], wake[1],
-                                          before, after, check_sides, xn, zn, ca, sa, etax_q, a, hist[0], pow4)
-    return status, det, moved, a, a_h0, a_h1, removed, gt, gl, shed, gamma_le, coef, eta_n, n_tev, n_lev
+    after = (x_rel_nodes, s.eta_nodes, ca, sa, x_piv, h)
+    cv = _convect(p, grid, s.wake, s.vx, s.vz, dt, hist[2], wake[0].shape[0], wake[0], wake[1], before, after,
+                  check_sides, s.x_nodes, s.z_nodes, ca, sa, s.eta_x_q, s.a, hist[0], pow4)
+    return SubStep(s.status, s.det, cv.wake, s.a, cv.a_hist0, cv.a_hist1, cv.removed, s.gamma_tev, s.gamma_lev,
+                   s.shed, s.gamma_le, s.coef, s.eta_nodes, n_tev, n_lev)
+
+
+def step(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sides, before, x_rel_nodes,
+         fast_summation, core, panel_core4):
+    """One sub-step, whatever the wake's size; returns :data:`SubStep` (see :func:`advance`).
+
+    Small and medium wakes: :func:`advance`, one compiled call. Large wakes: :func:`solve`, then the
+    convection velocities from Python (the FMM above ``fast_summation`` vortices, with ``core`` the
+    wake's core radius, else the parallel direct pass), then :func:`convect`.
+    """
+    m_max = wake[0].shape[0] + 2  # at most: the wake, a TEV and an LEV
+    fs = fast_summation
+    if (fs is None or m_max <= fs) and not runs_parallel(m_max, m_max + panel_core4.shape[0]):
+        return advance(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sides, before,
+                       x_rel_nodes, POW4)
+    s = solve(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, False, POW4)
+    n_tev, n_lev = _counts(s.wake.kind)
+    if s.status != OK:
+        return SubStep(s.status, s.det, s.wake, s.a, s.a, s.a, 0.0, s.gamma_tev, s.gamma_lev, s.shed, s.gamma_le,
+                       s.coef, s.eta_nodes, n_tev, n_lev)
+    new = s.wake
+    if fs is not None and new.x.shape[0] > fs:  # the FMM, then the bound sheet directly
+        vx, vz = fmm_self_induced_velocity(new.x, new.z, s.gamma_inducing, core)
+        bx, bz = induced_velocity(new.x, new.z, s.panel_x, s.panel_z, s.panel_gamma, panel_core4)
+        vx += bx
+        vz += bz
+    else:  # one pass over all sources, the free vortices then the panels (both cores)
+        vx, vz = induced_velocity(new.x, new.z, *convection_sources(
+            new.x, new.z, s.gamma_inducing, s.panel_x, s.panel_z, s.panel_gamma, Params(*pt).core4, panel_core4))
+    alpha, ca, sa, ad, h, hd, uf1, x_piv = body
+    after = (x_rel_nodes, s.eta_nodes, ca, sa, x_piv, h)
+    cv = convect(pt, grid, new, vx, vz, dt, hist[2], wake[0].shape[0], wake[0], wake[1], before, after, check_sides,
+                 s.x_nodes, s.z_nodes, ca, sa, s.eta_x_q, s.a, hist[0], POW4)
+    return SubStep(s.status, s.det, cv.wake, s.a, cv.a_hist0, cv.a_hist1, cv.removed, s.gamma_tev, s.gamma_lev,
+                   s.shed, s.gamma_le, s.coef, s.eta_nodes, n_tev, n_lev)
 
 
 def cache_is_warm() -> bool:
