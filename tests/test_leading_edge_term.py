@@ -203,8 +203,8 @@ def test_pressure_force_matches_vortex_impulse_force_with_lev_shedding():
     comparison, over the window from one period (t = T = 4.23) to the end (t = 6.75, 168 steps, 57
     of them shedding an LEV).
 
-    Measured (``pytest tests/test_leading_edge_term.py``, dt = 0.015, N = 70): RMS difference
-    0.0090 in Cn and 0.0077 in Cl, largest 0.043 and 0.040, against an RMS Cn of 0.85 and a largest
+    Measured (this comparison printed instead of asserted, dt = 0.015, N = 70): RMS difference
+    0.0090 in Cn and 0.0076 in Cl, largest 0.043 and 0.040, against an RMS Cn of 0.86 and a largest
     |Cn| of 1.4. At dt = 0.0075 the RMS difference is 0.0097: it does not come from the time
     discretisation of the two derivatives (both second order), and it changes with the cores (0.022
     with all cores at 0.01c, 0.013 at 0.04c, 0.009 at the default 0.02c). It is the model's own
@@ -216,7 +216,7 @@ def test_pressure_force_matches_vortex_impulse_force_with_lev_shedding():
     paths, not the agreement's size).
 
     Can fail: without the Γ_LE term (``Scheme(lev_pressure_correction=False)``) the same comparison
-    gives an RMS difference of 1.88 and a largest of 4.6 in Cn (each LEV of strength Γ_l adds
+    gives an RMS difference of 1.86 and a largest of 4.6 in Cn (each LEV of strength Γ_l adds
     2Γ_l/(U²c dt) to Cn in the step that sheds it); the last assertions check that.
     """
     t, alpha, cn, cl, shed, gx, gz, period = run_with_impulse(lev_pressure_correction=True)
