@@ -102,9 +102,19 @@ def vorticity_moments(solver: AeroSolver, previous_wake, loads, dt: float, alpha
     return gx, gz
 
 
-def run_with_impulse(lev_pressure_correction: bool, n_steps: int = 450, dt: float = 0.015):
+def run_with_impulse(lev_pressure_correction: bool, n_steps: int = 450, dt: float = 0.015, core: float | None = None):
     """Heave and pitch of the LEV convergence case (h0/c = 0.75, θ0 = 38.1°, ψ = 75°, St = 0.355, pivot
     c/3, LESP_crit = 0.11), with the loads and the vorticity moments of every step.
+
+    Parameters
+    ----------
+    lev_pressure_correction : bool
+        Whether the pressure integral includes the Γ_LE term.
+    n_steps, dt : int, float
+        Number and size of the steps.
+    core : float or None
+        If given, every core radius (``core_radius``, ``plate_core_lev``, ``plate_core_tev_max``)
+        in chords; None: the defaults (0.02).
 
     Returns
     -------
@@ -112,8 +122,13 @@ def run_with_impulse(lev_pressure_correction: bool, n_steps: int = 450, dt: floa
     """
     kin = anderson(0.75, math.radians(38.1), math.radians(75.0), 0.355, reading="pitch_amplitude")
     motion = kin.motion()
-    scheme = Scheme(lev_pressure_correction=lev_pressure_correction)
-    solver = AeroSolver(SolverConfig(pivot=1.0 / 3.0, lesp_crit=0.11, dt=dt, scheme=scheme))
+    if core is None:
+        scheme = Scheme(lev_pressure_correction=lev_pressure_correction)
+        config = SolverConfig(pivot=1.0 / 3.0, lesp_crit=0.11, dt=dt, scheme=scheme)
+    else:
+        scheme = Scheme(lev_pressure_correction=lev_pressure_correction, plate_core_lev=core, plate_core_tev_max=core)
+        config = SolverConfig(pivot=1.0 / 3.0, lesp_crit=0.11, dt=dt, scheme=scheme, core_radius=core)
+    solver = AeroSolver(config)
     solver.reset(motion(0.0))
     rows = []
     previous = solver.wake
@@ -156,8 +171,9 @@ def test_transfer_to_a_vortex_at_the_leading_edge_is_no_pressure_impulse(gap):
 
         r(ε) = √(ε/(c + ε)) + (s − 2ε/c)²/(4s)   (s as in :func:`leading_edge_vortex_coefficients`)
 
-    of ΔΓ is not taken from the LE region (it sits at the TE as a Kelvin deficit and spread over the
-    chord), and the impulsive normal force is exactly r·J with J = 2ΔΓ/(U²c dt), the Cn of ρcΔΓ/dt.
+    of ΔΓ is not taken from the LE region (the sheet's total changes by −(1 − √(ε/(c + ε)))ΔΓ only,
+    and part of the change is spread over the chord), and the impulsive normal force is exactly r·J
+    with J = 2ΔΓ/(U²c dt), the Cn of ρcΔΓ/dt.
     Without the term it is (r − 1)·J: the full impulse. The test checks both, and that r → 0 like
     √ε. Deterministic; the pressure integral is called directly (< 1 s after compilation).
     """
@@ -205,7 +221,7 @@ def test_pressure_force_matches_vortex_impulse_force_with_lev_shedding():
 
     Measured (this comparison printed instead of asserted, dt = 0.015, N = 70): RMS difference
     0.0090 in Cn and 0.0076 in Cl, largest 0.043 and 0.040, against an RMS Cn of 0.86 and a largest
-    |Cn| of 1.4. At dt = 0.0075 the RMS difference is 0.0097: it does not come from the time
+    |Cn| of 1.4. At dt = 0.0075 the RMS difference is 0.0096: it does not come from the time
     discretisation of the two derivatives (both second order), and it changes with the cores (0.022
     with all cores at 0.01c, 0.013 at 0.04c, 0.009 at the default 0.02c). It is the model's own
     inconsistency: the plate sees a free vortex through one core (point TEVs near the TE, 0.02c LEVs),
