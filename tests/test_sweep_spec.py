@@ -3,7 +3,7 @@
 import pytest
 
 from ldvm_cosim.sweep import case_key, parse_sweep
-from ldvm_cosim.sweep.evaluate import build_case
+from ldvm_cosim.sweep.build import build_case
 
 BASE = """
 [solver]

@@ -85,7 +85,7 @@ def _export(spec, key: str) -> int:
 
     import tomli_w
 
-    from ..sweep.evaluate import build_case
+    from ..sweep.build import build_case
 
     for p in spec.points:
         if p.key == key:

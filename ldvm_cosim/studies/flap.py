@@ -185,7 +185,7 @@ def wake_pictures(table: ResultsTable, out_dir, lesp_crit="auto", cycles: int = 
     import tempfile
 
     from ..config import SolverConfig
-    from ..sweep.evaluate import build_case
+    from ..sweep.build import build_case
     from .wake import record_case, wake_figure
 
     good, _ = good_runs(table)

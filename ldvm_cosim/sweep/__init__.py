@@ -14,7 +14,8 @@ Command line: ``ldvm-cosim sweep SWEEP.toml [--workers N] [--scheduler ADDR] [--
 ``--recheck N`` runs N finished points again and compares them bit for bit (:func:`recheck`).
 """
 
-from .evaluate import SPIKE_LIMIT, build_case, evaluate_point
+from .build import build_case
+from .evaluate import SPIKE_LIMIT, evaluate_point
 from .results import ResultsTable, ResultsWriter, default_results_path, parquet_available, read_results
 from .recheck import RecheckReport, recheck
 from .runner import SweepReport, run_sweep

@@ -31,7 +31,6 @@ Row columns (a tidy table: one run per row):
 
 from __future__ import annotations
 
-import copy
 import json
 import math
 import os
@@ -40,65 +39,13 @@ import time
 
 import numpy as np
 
-__all__ = ["build_case", "evaluate_point", "RESULT_COLUMNS", "SPIKE_LIMIT"]
+from .build import build_case
+from .spec import case_key
+
+__all__ = ["evaluate_point", "RESULT_COLUMNS", "SPIKE_LIMIT"]
 
 RESULT_COLUMNS = ("ct", "cp", "eta", "cp_heave", "cp_pitch", "cp_flap")
 SPIKE_LIMIT = 20.0
-
-
-def _analysis_options(d: dict) -> dict:
-    cycles = d.get("cycles", "auto")
-    if cycles != "auto":
-        if not (isinstance(cycles, list) and len(cycles) == 2 and all(isinstance(c, int) for c in cycles)):
-            raise ValueError(f"[analysis] cycles = {cycles!r}: must be \"auto\" or [first, last] (integers)")
-        cycles = tuple(cycles)
-    else:
-        cycles = None
-    skip = d.get("skip", 1)
-    if not (isinstance(skip, int) and not isinstance(skip, bool) and skip >= 0):
-        raise ValueError(f"[analysis] skip = {skip!r}: must be an integer >= 0")
-    tol = d.get("tol", 0.01)
-    if not (isinstance(tol, (int, float)) and not isinstance(tol, bool) and tol > 0):
-        raise ValueError(f"[analysis] tol = {tol!r}: must be a number > 0")
-    return {"cycles": cycles, "skip": skip, "tol": float(tol)}
-
-
-def build_case(case: dict):
-    """The point's :class:`ldvm_cosim.case.Case` and its analysis options.
-
-    ``case`` holds the case-file sections (``solver``, ``motion``, ``run``) plus the sweep-only
-    ``[analysis]`` and ``[run] steps_per_cycle`` (dt = period / steps_per_cycle, the count raised
-    so that dt <= ``[run] max_dt`` when that is given); the case-file part goes through
-    :func:`ldvm_cosim.case.parse_case`, so it is checked exactly as a case file is.
-    """
-    import tomli_w
-
-    from ..case import parse_case
-
-    case = copy.deepcopy(case)
-    options = _analysis_options(case.pop("analysis", {}))
-    run = case.setdefault("run", {})
-    spc = run.pop("steps_per_cycle", None)
-    max_dt = run.pop("max_dt", None)
-    parsed = parse_case(tomli_w.dumps(case), name="point")
-    if max_dt is not None and spc is None:
-        raise ValueError("[run] max_dt needs [run] steps_per_cycle")
-    if spc is not None:
-        if isinstance(spc, bool) or not isinstance(spc, int) or spc < 4:
-            raise ValueError(f"[run] steps_per_cycle = {spc!r}: must be an integer >= 4")
-        if parsed.period is None:
-            raise ValueError("[run] steps_per_cycle needs a periodic motion (harmonic or anderson)")
-        if "cycles" not in run:
-            raise ValueError("[run] steps_per_cycle needs [run] cycles (the run's length in cycles)")
-        if max_dt is not None:
-            if isinstance(max_dt, bool) or not isinstance(max_dt, (int, float)) or not max_dt > 0:
-                raise ValueError(f"[run] max_dt = {max_dt!r}: must be a time step > 0")
-            spc = max(spc, int(math.ceil(parsed.period / max_dt - 1e-9)))
-        parsed.config = parsed.config.replace(dt=parsed.period / spc)
-        parsed.n_steps = int(round(float(run["cycles"]) * spc))
-    if parsed.period is None:
-        raise ValueError("a sweep point needs a periodic motion (harmonic or anderson): the analysis averages cycles")
-    return parsed, options
 
 
 def _flat_scalars(case: dict, prefix: str = "") -> dict:
@@ -156,7 +103,6 @@ def evaluate_point(case: dict, threads: int | None = 1) -> dict:
     from .. import __version__
     from ..simulate import simulate
     from ..studies.cycles import periodic_analysis
-    from .spec import case_key
 
     n_threads = _single_thread(threads)
     row = {"key": case_key(case), "status": "ok", "error": ""}

@@ -44,6 +44,8 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
+from .build import build_case
+
 __all__ = ["SweepSpec", "SweepPoint", "load_sweep", "parse_sweep", "case_key", "NONE"]
 
 NONE = "none"  # in a value list: leave the key unset (TOML has no null)
@@ -224,8 +226,6 @@ def parse_sweep(text: str, path: Path | None = None, check: bool = True) -> Swee
     name = path.stem if path is not None else "sweep"
     spec = SweepSpec(base, axes, zipped, points, text, path, name)
     if check:
-        from .evaluate import build_case
-
         for p in points:
             try:
                 build_case(p.case)
