@@ -25,7 +25,9 @@ from flutter_sections import LCO  # noqa: E402
 
 from ldvm_cosim.flutter import flutter_exact  # noqa: E402
 from ldvm_cosim.flutter.time_domain import limit_cycle  # noqa: E402
-from ldvm_cosim.flutter.workflow import history_from_recording, plot_limit_cycle, run_limit_cycle  # noqa: E402
+from ldvm_cosim.flutter.plots import plot_limit_cycle  # noqa: E402
+from ldvm_cosim.flutter.recorded import history_from_recording  # noqa: E402
+from ldvm_cosim.flutter.workflow import run_limit_cycle  # noqa: E402
 
 VARIANTS = {
     "explicit_dt0.015": dict(master="explicit", dt=0.015),

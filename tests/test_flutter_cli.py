@@ -127,7 +127,7 @@ def test_limit_cycle_run_is_reported_and_recorded(capsys, tmp_path):
     assert (tmp_path / "limit_cycle_U0.934.png").exists()
     # the recording holds every step; the limit-cycle analysis of it gives the same answer
     from ldvm_cosim.flutter.time_domain import limit_cycle
-    from ldvm_cosim.flutter.workflow import history_from_recording
+    from ldvm_cosim.flutter.recorded import history_from_recording
 
     hist = history_from_recording(rec)
     assert len(hist) == 2000 and hist.meta["speed_index"] == 0.934

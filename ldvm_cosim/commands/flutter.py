@@ -84,7 +84,7 @@ def register(sub) -> None:
 
 
 def _study(args):
-    from ..flutter.workflow import study_from_dict
+    from ..flutter.cases import study_from_dict
 
     raw = {}
     base = None
@@ -133,7 +133,8 @@ def _study(args):
 
 
 def _main(args) -> int:
-    from ..flutter.workflow import format_report, run_study
+    from ..flutter.report import format_report
+    from ..flutter.workflow import run_study
 
     study = _study(args)
     log = None if args.json else (lambda m: print(m, file=sys.stderr, flush=True))

@@ -1,8 +1,9 @@
 """Flutter of the typical section: linear theory (Theodorsen exact, Jones state space) and the
 coupled LDVM + section simulation in the time domain (growth rates, flutter speed, limit cycles).
 
-The time-domain part (:mod:`.time_domain`, :mod:`.workflow`) is imported on first use, so that
-importing the linear solvers does not load the aerofoil solver.
+The time-domain part (:mod:`.time_domain`) and the ``ldvm-cosim flutter`` workflow (:mod:`.study`,
+:mod:`.cases`, :mod:`.workflow`, :mod:`.report`, :mod:`.plots`, :mod:`.recorded`) are imported on
+first use, so that importing the linear solvers does not load the aerofoil solver.
 """
 
 from .linear import (
@@ -22,7 +23,7 @@ _TIME_DOMAIN = {
     "suggested_time_step", "aero_config_for", "linear_reference", "GrowthRate", "LimitCycle", "ModalFit",
     "SpeedEvaluation", "TimeDomainFlutter",
 }
-_WORKFLOW = {"FlutterStudy", "run_study", "load_study", "run_limit_cycle"}
+_WORKFLOW = {"FlutterStudy": "study", "load_study": "cases", "run_study": "workflow", "run_limit_cycle": "workflow"}
 
 __all__ = [
     "FlutterResult",
@@ -45,7 +46,7 @@ def __getattr__(name):
 
         return getattr(time_domain, name)
     if name in _WORKFLOW:
-        from . import workflow
+        import importlib
 
-        return getattr(workflow, name)
+        return getattr(importlib.import_module(f".{_WORKFLOW[name]}", __name__), name)
     raise AttributeError(name)
