@@ -11,16 +11,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ..studies.plotting import pyplot
+
 __all__ = ["plot_growth_rates", "plot_responses", "plot_limit_cycle"]
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def plot_growth_rates(td, path: Path) -> Path:
@@ -28,7 +21,7 @@ def plot_growth_rates(td, path: Path) -> Path:
     eigenvalue (linear theory), with the exact and the time-domain flutter speeds."""
     from .linear import jones_state_matrix
 
-    plt = _pyplot()
+    plt = pyplot(style=None)
     ev = sorted(td.evaluations, key=lambda e: e.speed_index)
     u = np.array([e.speed_index for e in ev])
     sig = np.array([e.growth.sigma for e in ev])
@@ -76,7 +69,7 @@ def plot_responses(td, path: Path, runs=None) -> Path:
     """Pitch, heave (and flap) responses below and above the flutter speed: ``runs`` (evaluations
     with histories), or by default the lowest stable and the highest unstable runs of the search;
     dashed, the envelope e^{σt} of the fitted growth rate."""
-    plt = _pyplot()
+    plt = pyplot(style=None)
     if runs is None:
         stable = [e for e in td.evaluations if e.growth.sigma < 0 and e.history is not None]
         unstable = [e for e in td.evaluations if e.growth.sigma >= 0 and e.history is not None]
@@ -125,7 +118,7 @@ def plot_responses(td, path: Path, runs=None) -> Path:
 def plot_limit_cycle(hist, lc, path: Path, flutter_speed: float | None = None, lesp_crit: float | None = None) -> Path:
     """The run to the limit cycle: pitch and heave histories, the pitch amplitude per cycle, the
     phase portrait and the LESP over the last cycles."""
-    plt = _pyplot()
+    plt = pyplot(style=None)
     t = hist["t"]
     a = np.degrees(hist["alpha"])
     fig, axes = plt.subplots(2, 2, figsize=(11, 6.5))

@@ -1,28 +1,54 @@
-"""Shared figure style for the studies (matplotlib, Agg backend: files only, no display)."""
+"""Figure set-up for the package (matplotlib on the Agg backend: files only, no display).
+
+:func:`pyplot` is the one place where matplotlib is selected and configured; the studies, the
+flutter figures (:mod:`ldvm_cosim.flutter.plots`) and the validation report
+(:mod:`ldvm_cosim.validation.report`) all take pyplot from it. The studies' look (:data:`STUDY_STYLE`)
+is its default; the other two ask for matplotlib's own defaults, which their figures were drawn
+with. Importing this module loads neither matplotlib nor the solver.
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["pyplot", "save", "READING_LABEL", "LEV_LABEL"]
+__all__ = ["pyplot", "save", "STUDY_STYLE", "READING_LABEL", "LEV_LABEL"]
 
 READING_LABEL = {"max_aoa": "α0 = max. angle of attack", "pitch_amplitude": "α0 = pitch amplitude (2016)"}
+
+STUDY_STYLE = {"figure.dpi": 110, "savefig.dpi": 110, "font.size": 9, "axes.titlesize": 9,
+               "axes.labelsize": 9, "legend.fontsize": 7.5, "axes.grid": True, "grid.alpha": 0.3,
+               "lines.linewidth": 1.3, "lines.markersize": 4}
+"""The rc settings of the study figures: small fonts and a light grid, for pages of several panels."""
 
 
 def LEV_LABEL(lesp_crit) -> str:  # noqa: N802 - reads as a label table
     return "LEV off" if lesp_crit is None else f"LESP_crit {lesp_crit:g}"
 
 
-def pyplot():
-    """matplotlib.pyplot on the Agg backend, with the studies' rc settings."""
+def pyplot(style: dict | None = STUDY_STYLE):
+    """matplotlib.pyplot on the Agg backend, with ``style`` applied.
+
+    The backend is chosen without forcing it, so that a caller who has already picked one (a
+    notebook, a test) keeps it.
+
+    Parameters
+    ----------
+    style : dict or None
+        rc settings to apply (``matplotlib.rcParams.update``); None leaves the rc settings as they
+        are. The default is :data:`STUDY_STYLE`.
+
+    Returns
+    -------
+    module
+        ``matplotlib.pyplot``.
+    """
     import matplotlib
 
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
 
-    plt.rcParams.update({"figure.dpi": 110, "savefig.dpi": 110, "font.size": 9, "axes.titlesize": 9,
-                         "axes.labelsize": 9, "legend.fontsize": 7.5, "axes.grid": True, "grid.alpha": 0.3,
-                         "lines.linewidth": 1.3, "lines.markersize": 4})
+    if style is not None:
+        plt.rcParams.update(style)
     return plt
 
 

@@ -20,6 +20,7 @@ from ..analysis import cycle_analysis
 from ..config import CLASSIC, CONVERGED, SolverConfig
 from ..motion import anderson
 from ..simulate import simulate
+from ..studies.plotting import pyplot
 from ..theory.garrick import garrick_plunge
 from ..theory.wagner import wagner
 from .cases import MERCHANT_CASES, WAGNER_S, garrick_case, harmonic_case, wagner_at, wagner_case
@@ -27,15 +28,6 @@ from .cases import MERCHANT_CASES, WAGNER_S, garrick_case, harmonic_case, wagner
 __all__ = ["write_report"]
 
 DEG = math.radians(1.0)
-
-
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def _fmt(z: complex) -> str:
@@ -48,7 +40,7 @@ def _pct(x: float) -> str:
 
 # ------------------------------------------------------------------------------------------ sections
 def merchant_section(out: Path, log) -> str:
-    plt = _plt()
+    plt = pyplot(style=None)
     fig, axes = plt.subplots(5, 3, figsize=(12, 13), sharex=True)
     rows = []
     for i, (name, c) in enumerate(MERCHANT_CASES.items()):
@@ -169,7 +161,7 @@ def ablation_section(out: Path, log) -> str:
 
 
 def wagner_section(out: Path, log) -> str:
-    plt = _plt()
+    plt = pyplot(style=None)
     log("Wagner")
     s, ratio, exact = wagner_case(alpha=DEG, s_max=20.0, dt=0.015)
     sc, rc, _ = wagner_case(alpha=DEG, s_max=20.0, dt=0.015, scheme="classic")
@@ -202,7 +194,7 @@ def wagner_section(out: Path, log) -> str:
 
 
 def garrick_section(out: Path, log) -> str:
-    plt = _plt()
+    plt = pyplot(style=None)
     ks = [0.2, 0.35, 0.5, 0.75, 1.0, 1.5, 2.0]
     got = []
     for k in ks:
@@ -239,7 +231,7 @@ def garrick_section(out: Path, log) -> str:
 
 
 def lev_section(out: Path, log, dts=(0.015, 0.0125, 0.01, 0.0075)) -> str:
-    plt = _plt()
+    plt = pyplot(style=None)
     kin = anderson(0.75, math.radians(38.1), math.radians(75), 0.355, reading="pitch_amplitude")
     motion = kin.motion()
     period = 2 * math.pi / kin.omega
