@@ -22,10 +22,10 @@ import numpy as np
 import pytest
 
 from ldvm_cosim import AeroSolver, BodyState, SolverConfig
-from ldvm_cosim.chord import ChordGrid
-from ldvm_cosim.config import Scheme
-from ldvm_cosim.kernels import induced_velocity
-from ldvm_cosim.loads import pressure_loads
+from ldvm_cosim.aero.chord import ChordGrid
+from ldvm_cosim.aero.config import Scheme
+from ldvm_cosim.aero.kernels import induced_velocity
+from ldvm_cosim.aero.loads import pressure_loads
 from ldvm_cosim.motion import anderson
 
 
