@@ -1,4 +1,4 @@
-"""The typical sections of the flutter studies (SPEC §7 and issue 6), shared by the examples."""
+"""The typical sections of the flutter studies (docs/flutter/README.md), shared by the examples."""
 
 import math
 

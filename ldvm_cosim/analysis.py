@@ -1,6 +1,6 @@
 """Post-processing of time histories: first harmonics and cycle-averaged propulsion.
 
-Conventions (SPEC §2): thrust CT = −mean(Cd); input power by the actuators
+Conventions (docs/formulation.md §1): thrust CT = −mean(Cd); input power by the actuators
 CP = −mean(Cl ḣ/U + Cm α̇ c/U + Ch β̇ c/U) (heave, pitch and flap parts reported separately);
 propulsive efficiency η = CT / CP.
 """

@@ -1,6 +1,6 @@
 """The chord's discretisation: nodes, quadrature, and the linear maps of the Fourier solution.
 
-Chord nodes (SPEC §3): θ_i = iπ/(N−1), i = 0…N−1, x_i = c(1 − cos θ_i)/2. The free vortices' velocity
+Chord nodes (docs/formulation.md): θ_i = iπ/(N−1), i = 0…N−1, x_i = c(1 − cos θ_i)/2. The free vortices' velocity
 is evaluated at the nodes only; everything else lives on a quadrature grid in θ:
 
 * ``split=True`` (default scheme): Gauss–Legendre points on each piece of [0, π] between the slope
@@ -10,7 +10,7 @@ is evaluated at the nodes only; everything else lives on a quadrature grid in θ
   in θ.
 * ``split=False`` (classic): the nodes themselves with the trapezoid rule.
 
-With W(θ) the normal velocity the bound sheet must induce (SPEC §3),
+With W(θ) the normal velocity the bound sheet must induce (docs/formulation.md),
 A_0 = −(1/π)∫W/U dθ, A_n = (2/π)∫W/U cos nθ dθ  →  ``A = project @ W_q / U``;
 γ(θ) sin θ = 2U Σ A_n b_n(θ)  →  ``gamma_sin`` (b_0 = 1 + cos θ, b_n = sin nθ sin θ);
 ∫_0^x γ dx' = cU Σ A_n g_n(θ)  →  ``circ`` (g_0 = θ + sin θ, g_1 = (θ − ½ sin 2θ)/2,

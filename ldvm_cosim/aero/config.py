@@ -17,7 +17,7 @@ __all__ = ["Scheme", "SolverConfig", "WakeManagement", "CONVERGED", "CLASSIC"]
 class Scheme:
     """The numerical choices that distinguish the classic LDVM from the convergent default.
 
-    Every knob is a choice of SPEC §3 or of the solver issue's "known trap"; the validation report
+    Every knob is a choice of of the formulation (docs/formulation.md §11); the validation report
     switches them one at a time to show each one's effect.
 
     * ``tev_first_offset`` — first TEV placed this many U·dt behind the trailing edge.

@@ -53,9 +53,8 @@ _TINY = 1e-300  # keeps q = r⁴ + r_c⁴ a normal number at r = r_c = 0; leaves
 BLOCK = 64  # targets per block: 2 × 64 running sums and 2 × 64 coordinates, 2 KiB of L1
 LANES = 8  # doubles per AVX-512 vector (two AVX2 vectors): blocks are padded to a multiple of it
 # Target × source pairs from which induced_velocity uses both cores. Below it numba's TBB layer
-# wakes its second thread too late to gain anything: a whole step of the reference case ran 0.50 s
-# managed with 400k and 0.55–0.60 s with 40k (benchmarks/RESULTS.md); 2 threads gain 1.3–1.5× from
-# 600 vortices on.
+# wakes its second thread too late to gain anything (about 600 free vortices; the measurements are
+# in benchmarks/RESULTS.md).
 PARALLEL_THRESHOLD = 400_000
 
 # "contract" lets the compiler fuse a·b + c into one FMA (the same choice in the vector and the
@@ -86,8 +85,8 @@ def _float_of(typingctx, i):
 
 # The attribute that lets LLVM's vectoriser use the machine's widest vectors in one function. Left
 # to itself it stops at 256 bits on CPUs that have AVX-512 (a tuning choice against the clock drop
-# of the first AVX-512 CPUs); this kernel is pure arithmetic and runs 1.4–1.6× faster on one core
-# with 512-bit vectors (benchmarks/RESULTS.md). The vector width does not change a single bit of
+# of the first AVX-512 CPUs); this kernel is pure arithmetic and runs faster on one core with
+# 512-bit vectors (benchmarks/RESULTS.md). The vector width does not change a single bit of
 # the result: no sum is regrouped, each lane does what the scalar code does.
 WIDE_VECTORS_ATTRIBUTE = '"prefer-vector-width"="512"'
 
@@ -151,7 +150,7 @@ def _block(tx, tz, sx, sz, sg, sc4, out_u, out_w):
 def _any_block(tx, tz, sx, sz, sg, sc4, out_u, out_w):
     """:func:`_block` for a block of any size. A size that is not a multiple of ``LANES`` is padded
     with copies of the last target (their sums are discarded): the vectorised loop then has no
-    scalar remainder, which took as long as 64 targets in vectors (70 targets, 28 µs; 72, 20 µs).
+    scalar remainder, which costs as much as a whole block in vectors (benchmarks/RESULTS.md).
     Each real target's sum is the same either way, operation for operation."""
     n = tx.shape[0]
     m = (n + LANES - 1) // LANES * LANES
@@ -235,9 +234,8 @@ def self_induced_velocity(x, z, g, core4: float):
     each other (a vortex on itself contributes zero).
 
     Every ordered pair is evaluated. Visiting each pair once with Newton's third law halves the
-    kernel evaluations but needs a reduction of every source's reactions, which costs as much:
-    a symmetric pass written like this one runs at 0.98–1.04× its speed
-    (``benchmarks/symmetric_pass.py``).
+    kernel evaluations but needs a reduction of every source's reactions, which costs as much: a symmetric pass written like this one is no faster
+    (``benchmarks/symmetric_pass.py`` measures it).
     """
     x = as_f64(x)
     return induced_velocity(x, as_f64(z), x, as_f64(z), g, np.full(x.shape[0], float(core4)))

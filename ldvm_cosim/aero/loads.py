@@ -1,6 +1,6 @@
 """Aerodynamic loads from the Fourier solution: the pressure integral, and the flat-plate closed forms.
 
-Pressure jump across the camber line (lower minus upper), SPEC §3, with one addition:
+Pressure jump across the camber line (lower minus upper), docs/formulation.md, with one addition:
 
     Δp(x) = ρ [ √(1 + η_x²) V_t(x) γ(x) + ∂Φ/∂t ],    Φ(x) = ∫_0^x γ dx' + Γ_LE,
 
@@ -21,7 +21,7 @@ deflected flap); leading-edge suction F_s = πρcU²A_0² (Cs = 2πA_0², Ramesh
 Cl = Cn cos α + (Cs + Cx_p) sin α, Cd = Cn sin α − (Cs + Cx_p) cos α;
 Cm = ∫ Δp (x_p − x) dx / (½ρU²c²) (nose-up), Ch = ∫_{x_b}^c Δp (x_b − x) dx / (½ρU²c²) (+β sense).
 
-Closed forms for the rigid flat plate (Ramesh et al. 2014; SPEC §3), with the A_1-rate coefficient of
+Closed forms for the rigid flat plate (Ramesh et al. 2014; docs/formulation.md), with the A_1-rate coefficient of
 the moment configurable (11/64 from the pressure integral; the classic codes print 3/16); the
 Γ_LE correction adds 2Γ̇_LE/U² to Cn and −Γ̇_LE/U² to the moment about the leading edge.
 """

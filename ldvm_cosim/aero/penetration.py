@@ -4,7 +4,7 @@ A discrete vortex has no thickness and the plate is an infinitely thin sheet, so
 convection stops a free vortex from passing through the aerofoil between two steps, either carried
 by the flow or swept over by the moving plate. Once on the wrong side it sits inside the bound
 sheet's jump in tangential velocity and is flung about; in heavy LEV shedding this fed back into
-the Kelvin/LESP solve and blew runs up (loads of 10³–10⁵, see issue 7). Inviscid flow cannot cross
+the Kelvin/LESP solve and blew runs up (loads of 10³–10⁵). Inviscid flow cannot cross
 a solid wall, so after each step every vortex that was over the aerofoil (its chordwise body
 coordinate between the leading and the trailing edge) and ended over it on the other side of the
 camber line is put back at its mirror image about the camber line: the same chordwise station and
@@ -16,7 +16,7 @@ loads do not jump.
 
 :func:`keep_sides` runs once per step over the whole wake, so it is compiled (one pass, no
 temporaries). ``PlatePose.offset`` and ``PlatePose.to_inertial`` are the same arithmetic in numpy,
-the reference that the tests hold the compiled pass to, bit for bit. Body coordinates (SPEC §2): x_rel along the chord from the pivot (downstream
+the reference that the tests hold the compiled pass to, bit for bit. Body coordinates (docs/formulation.md §1): x_rel along the chord from the pivot (downstream
 positive), n along the normal (up positive at α = 0); inertial X = x_p + x_rel cos α + n sin α,
 Z = h − x_rel sin α + n cos α.
 """

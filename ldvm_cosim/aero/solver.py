@@ -13,7 +13,7 @@ the loads. The contract of ``step`` (numbered, as the rest of the package relies
 3. Bad input (a non-finite field, dt ≤ 0 or non-finite, |α| > ``alpha_limit``, |β| > ``beta_limit``,
    also at an interpolated sub-step, or more than ``MAX_SUBSTEPS`` sub-steps) raises ``ValueError``
    naming the field and value. A failure of any kind leaves the solver's state exactly as it was.
-4. Within a sub-step (SPEC §3): place the new TEV; solve Kelvin's theorem directly for its strength
+4. Within a sub-step (docs/formulation.md): place the new TEV; solve Kelvin's theorem directly for its strength
    (1×1); if |A_0| then exceeds LESP_crit, place an LEV and solve Kelvin and A_0 = ±LESP_crit together
    (2×2); compute the loads; convect every free vortex with the velocity of the free vortices and the
    bound sheet.
@@ -224,7 +224,7 @@ class AeroSolver:
                           lev_active=bool(s["lev_active"]), wake=wake)
 
     def _kinematic_downwash(self, body: BodyState, u_fwd: float):
-        """Camber η, slope ∂η/∂x and the motion's part of W at the quadrature points (SPEC §3):
+        """Camber η, slope ∂η/∂x and the motion's part of W at the quadrature points (docs/formulation.md):
         W_kin = −U sin α + ḣ cos α − α̇ (x − x_p) + ∂η/∂t + ∂η/∂x (U cos α + ḣ sin α − α̇ η)."""
         c, g = self.config.chord, self.grid
         ca, sa = math.cos(body.alpha), math.sin(body.alpha)
@@ -277,7 +277,7 @@ class AeroSolver:
         return loads
 
     def _advance(self, st: _State, body: BodyState, dt: float, want_loads: bool = True):
-        """One sub-step (contract item 4): the camber deformation here, the arithmetic compiled in
+        """One sub-step (contract, item 4): the camber deformation here, the arithmetic compiled in
         :mod:`ldvm_cosim.aero.substep`; returns the new state and the loads (None unless ``want_loads``)."""
         cfg, g = self.config, self.grid
         c, U = cfg.chord, float(cfg.u_ref)

@@ -1,6 +1,6 @@
 """The two records that cross the step interface: the body's kinematic state and the loads.
 
-Sign conventions (SPEC §2), in the units of the solver's configuration (non-dimensional by default:
+Sign conventions (docs/formulation.md §1), in the units of the solver's configuration (non-dimensional by default:
 chord c = 1, reference speed U = 1, time in c/U):
 
 * ``alpha`` pitch [rad], positive nose-up; ``alpha_dot`` its rate [rad / time unit].

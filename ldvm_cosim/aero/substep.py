@@ -1,4 +1,4 @@
-"""One LDVM sub-step, compiled: the arithmetic of :meth:`AeroSolver._advance` (SPEC §3).
+"""One LDVM sub-step, compiled: the arithmetic of :meth:`AeroSolver._advance` (docs/formulation.md).
 
 The solver keeps what is Python's business (validating the input, the camber deformation, which is
 pluggable, the state objects, the loads record) and hands the numbers to compiled functions:
@@ -15,7 +15,7 @@ The entry points: :func:`advance` runs both in one call (small and medium wakes)
 velocities with fast summation (an FMM) or the parallel direct pass.
 
 **Same numbers as numpy.** Every expression is evaluated in the order the numpy formulation of the
-step evaluated it (``AeroSolver._advance``, ``loads.py`` and ``lesp.py`` up to commit 49c083e), with
+step evaluated it (the numpy version of the sub-step that this module replaced), with
 no fast-math flags, so the results are the same to the bit: sums use numpy's pairwise summation
 (:func:`~ldvm_cosim.aero.summation.pairwise_sum`), matrix–vector products call BLAS as numpy does, and
 the fourth power of the plate cores is taken by numpy itself (its vectorised ``pow`` rounds
@@ -607,7 +607,7 @@ def _counts(kind):
 
 # ------------------------------------------------------------------------------ entry points
 # Called from Python. ``pt`` is the run's Params as a plain tuple: numba types a plain tuple in C
-# when a call is dispatched, a namedtuple in Python (1.8 µs more per call).
+# when a call is dispatched, a namedtuple in Python (several times slower per call).
 @njit(cache=True)
 def solve(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, pow4):
     """:func:`_solve` (the caller convects: fast summation, or the parallel direct pass)."""
@@ -679,7 +679,7 @@ def step(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sid
 
 def cache_is_warm() -> bool:
     """Whether numba's cache on disk already holds the compiled sub-step. False means that the first
-    step will compile it (15–20 s on 2 cores, once); a progress display can say so. Reads numba's
+    step will compile it (once); a progress display can say so. Reads numba's
     cache bookkeeping, so it answers True (say nothing) whenever it cannot tell."""
     try:
         return all(os.path.exists(f._cache._cache_file._index_path) for f in (advance, solve, convect))

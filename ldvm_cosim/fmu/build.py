@@ -120,7 +120,7 @@ def build_fmu(
 
     ``precompile`` (with ``bundle_package``, the aerofoil): compile the bundled solver once here and
     ship numba's cache with it (``resources/ldvm_cosim/__pycache__``), so that a freshly extracted
-    FMU does not spend its first step compiling (15 s on the project's machine). The cache is keyed by
+    FMU does not spend its first step compiling. The cache is keyed by
     the sources' content, numba's version and the CPU: on another kind of machine numba compiles
     once and caches in the extraction folder. The cache files do not enter the GUID.
 

@@ -11,7 +11,7 @@ outputs (``lift``, ``moment``, ``hinge_moment``) and the outputs exactly those o
 (``alpha``, ``alpha_dot``, ``h``, ``h_dot``, ``beta``, ``beta_dot``), so that an SSP system connects
 ``aero.lift → section.lift``, ``section.alpha → aero.alpha``, and so on.
 
-**Units and signs** are the aerofoil's (SPEC §2): with chord = u_ref = rho = 1 every value is
+**Units and signs** are the aerofoil's (docs/formulation.md §1): with chord = u_ref = rho = 1 every value is
 non-dimensional (lengths in chords, time in c/U, forces over ρU²c); α nose-up, h the heave of the
 pivot positive up, β trailing edge down; lift positive up, moment about the pivot nose-up, hinge
 moment in the +β sense. The structural parameters are the classical non-dimensional set of

@@ -2,7 +2,7 @@
 
 :func:`validate_fmu` returns a list of problems (empty: the FMU is fine). It runs
 ``fmpy.validation.validate_fmu`` (schema, names, ModelStructure, start values, causality and
-variability, units) and then checks what issues 5 and 6 ask of the interface: the required inputs,
+variability, units) and then checks what the project requires of the interface (interface/VARIABLES.md): the required inputs,
 outputs and parameters exist with the right causality and type (:data:`REQUIRED` for
 ``LdvmAero``, :data:`SECTION_REQUIRED` for ``LdvmSection``, chosen by the model identifier), every
 Real has a unit, every variable has a description, and the state capabilities are declared.

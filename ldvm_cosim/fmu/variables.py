@@ -11,7 +11,7 @@ rho [kg/m³] and the same variables are in metres, seconds, newtons. The master'
 solver's time (plus the experiment's start time). Integer, Boolean and String variables carry no
 unit (FMI 2.0 has none for them).
 
-Signs (SPEC §2): α positive nose-up; h positive up (the heave of the pivot); β positive trailing
+Signs (docs/formulation.md §1): α positive nose-up; h positive up (the heave of the pivot); β positive trailing
 edge down; lift ⟂ freestream positive up; drag positive downstream (thrust = −drag); Cm about the
 pivot positive nose-up; Ch about the hinge positive in the +β sense.
 """

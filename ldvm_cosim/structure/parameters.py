@@ -26,7 +26,7 @@ Non-dimensional parameters (all lengths in semichords b, measured from mid-chord
 
 The degrees of freedom are q = [h/b, α, β] (only [h/b, α] without a flap); α nose-up and β
 trailing-edge down, [rad]. The classical equations use h positive **down** (Theodorsen's sign); the
-project (SPEC §2) uses h positive **up**. Every matrix method takes ``heave_up``: False (default) for
+project (docs/formulation.md §1) uses h positive **up**. Every matrix method takes ``heave_up``: False (default) for
 Theodorsen's sign, True for the project's, which flips the sign of the heave–pitch and heave–flap
 couplings (the matrices are T·M·T with T = diag(−1, 1, 1)). With time τ = ω_α t the equations are
 

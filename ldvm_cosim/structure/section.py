@@ -6,7 +6,7 @@ axis), optionally with a flap on a torsion spring at the hinge, described by the
 chord c, reference speed U and density ρ (those of the :class:`~ldvm_cosim.SolverConfig`) and by the
 speed index U* = U/(b ω_α), which fixes the pitch frequency ω_α = U/(b U*).
 
-**Signs and units (SPEC §2, the aerofoil's).** Displacements x = [h, α, β] (β only with a flap):
+**Signs and units (docs/formulation.md §1, the aerofoil's).** Displacements x = [h, α, β] (β only with a flap):
 h heave of the pivot, positive **up** [length, the chord's unit]; α pitch, nose-up [rad]; β flap,
 trailing-edge down [rad]. Time in the aerofoil's unit (c/U when non-dimensional). The generalised
 aerodynamic forces are Q = [lift (up) [force/span], moment about the pivot (nose-up) [force·length/span],

@@ -4,7 +4,7 @@ For h = h0 sin ωt, θ = θ0 sin(ωt + ψ) about the pivot x_p (c/3), k = ωc/2U
 
 * CT from :func:`ldvm_cosim.theory.garrick.mean_thrust` (leading-edge suction minus the tilt of the
   normal force), CP and its heave and pitch parts from Theodorsen's loads,
-  CP_heave = −½ Re[Cl · conj(2ik ĥ)], CP_pitch = −½ Re[Cm · conj(2ik θ̂)] (SPEC §2: the input power
+  CP_heave = −½ Re[Cl · conj(2ik ĥ)], CP_pitch = −½ Re[Cm · conj(2ik θ̂)] (docs/formulation.md §1: the input power
   under a nose-up-positive moment is −Cm α̇).
 * ``cp_2016`` is the power with the pitch term's sign reversed, CP_heave − CP_pitch, as the 2016 flap
   study integrated it (+Cm α̇). Energy conservation decides between them: the power put in must cover

@@ -2,7 +2,7 @@
 
 :func:`load_reference` reads ``ldvm_cosim/data/anderson1998_digitized.csv`` (provenance in
 ``ldvm_cosim/data/README.md``): CT, CP and η against St for each case, from the experiment, the paper's
-inviscid numerical model and its linear theory. :data:`CASES` are the four kinematic cases (SPEC §8),
+inviscid numerical model and its linear theory. :data:`CASES` are the four kinematic cases (docs/studies/anderson.md),
 each with the headline point of the study (the experiment's St at which the efficiency is quoted).
 
 The first case (α0 = 5°) is labelled h0/c = 0.25 in the digitisation; linear theory reproduces its

@@ -151,7 +151,7 @@ def anderson_report(sweep: ResultsTable, headline: ResultsTable, out, naca: Resu
                           lin.eta, lin.eta_2016])
     text += ["## The sign of the pitch power", "",
              "Linear theory at the headline points: CP = CP_heave + CP_pitch with CP_pitch = −mean(Cm α̇) "
-             "(SPEC §2), against the 2016 study's CP_heave − CP_pitch:", "",
+             "(docs/formulation.md §1), against the 2016 study's CP_heave − CP_pitch:", "",
              markdown_table(["case", "CP heave", "CP pitch", "η (−Cm α̇)", "η (2016, +Cm α̇)"], sign_rows), ""]
     good_sweep, _ = good_runs(sweep)
     e16 = eta_2016(good_sweep)

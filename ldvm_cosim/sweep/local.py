@@ -2,7 +2,7 @@
 
 Workers are *spawned* (not forked: numba's thread pools and forked children do not mix) with
 ``NUMBA_NUM_THREADS=1`` and one BLAS/OpenMP thread in their environment, so that N workers use N
-cores: two numba-parallel runs on two cores slow each other 5–15×. Results come back as they finish
+cores: two numba-parallel runs on two cores slow each other many times over. Results come back as they finish
 (``on_result(row)``), in any order. ``LDVM_COSIM_SWEEP_NICE=N`` in the environment lowers the
 workers' priority by N (a shared machine). SIGTERM ends the workers with the sweep; a run cut off is
 not recorded and runs again on the next resume.

@@ -6,7 +6,7 @@
 * :mod:`.wagner` — Wagner's and Küssner's indicial functions, exact and approximate.
 * :mod:`.garrick` — Garrick's thrust, power and efficiency of oscillating plates.
 
-Conventions are the project's (SPEC §2) unless a name says otherwise; see each module's docstring.
+Conventions are the project's (docs/formulation.md §1) unless a name says otherwise; see each module's docstring.
 """
 
 from .garrick import GarrickPlunge, garrick_plunge, harmonic_lesp, mean_input_power, mean_thrust

@@ -3,7 +3,7 @@
 Sources: I. E. Garrick, "Propulsion of a flapping and oscillating airfoil", NACA Report 567 (1936),
 built on Theodorsen's loads (:mod:`ldvm_cosim.theory.theodorsen`).
 
-Project conventions (SPEC §2): chord c = 1, U = 1, time in c/U; h positive up [chords]; α nose-up,
+Project conventions (docs/formulation.md §1): chord c = 1, U = 1, time in c/U; h positive up [chords]; α nose-up,
 β trailing-edge down [rad]; the motion x(t) = Re[x̂ e^{iωt}] with k = ωc/(2U), so that d/dt ↔ 2ik.
 Power is the power put in by the actuators,
 
@@ -120,7 +120,7 @@ def harmonic_lesp(
 ) -> complex:
     """Complex amplitude of the leading-edge suction parameter A0 (LESP) in Theodorsen's theory.
 
-    The bound sheet is the quasi-steady Glauert sheet of the motion's downwash W (SPEC §3, no wake)
+    The bound sheet is the quasi-steady Glauert sheet of the motion's downwash W (docs/formulation.md, no wake)
     plus the sheet induced by the harmonic wake. Kelvin's theorem fixes the wake strength, and the
     wake's contribution to A0 is then −(1 − C(k)) times the quasi-steady A0 + A1/2, so
 
@@ -176,7 +176,7 @@ def mean_thrust(
 ) -> float:
     """Mean thrust coefficient of a rigid flat plate in pitch and plunge (Garrick's linear theory).
 
-    Linearised, the drag is Cd = Cn α − Cs (SPEC §3), so mean CT = mean(Cs) − mean(Cl α), with the
+    Linearised, the drag is Cd = Cn α − Cs (docs/formulation.md), so mean CT = mean(Cs) − mean(Cl α), with the
     leading-edge suction Cs = 2π A0² and A0 from :func:`harmonic_lesp`:
 
         CT = π |Â0|² − ½ Re[cl·conj(α̂)]

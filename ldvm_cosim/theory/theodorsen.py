@@ -9,7 +9,7 @@ Sources (formulas only):
 
 Two sets of conventions meet here.
 
-**Project (SPEC §2)** — chord c = 1, x/c from the leading edge; pivot x_p/c (pitch axis, where the
+**Project (docs/formulation.md §1)** — chord c = 1, x/c from the leading edge; pivot x_p/c (pitch axis, where the
 heave h is applied); hinge x_b/c; α nose-up [rad]; h heave of the pivot **up** [chords]; β flap
 deflection trailing-edge **down** [rad]; Cl up over ½ρU²c; Cm nose-up about a point over ½ρU²c²;
 Ch hinge moment about x_b, positive in the +β sense, over ½ρU²c².  Motions and loads are the real
@@ -332,7 +332,7 @@ def harmonic_loads(
 ) -> HarmonicLoads:
     """Theodorsen (1935) loads of a flat plate with an optional flap in harmonic motion.
 
-    Motion (project conventions, SPEC §2), ω = 2kU/c:
+    Motion (project conventions, docs/formulation.md §1), ω = 2kU/c:
         α(t) = Re[α0 e^{i(ωt + phase_alpha)}]   [rad, nose-up]
         h(t) = Re[h0 e^{i(ωt + phase_h)}]       [chords, pivot heave, positive UP]
         β(t) = Re[β0 e^{i(ωt + phase_beta)}]    [rad, trailing-edge down]
@@ -398,7 +398,7 @@ def harmonic_loads(
 class SteadyLoads:
     """Steady thin-aerofoil loads of a flat plate at α with a flap at β (project conventions).
 
-    ``a0``, ``a1``, ``a2`` are the Glauert coefficients of SPEC §3 (a0 is the LESP); ``cm`` is about
+    ``a0``, ``a1``, ``a2`` are the Glauert coefficients of docs/formulation.md (a0 is the LESP); ``cm`` is about
     the pivot, ``ch`` about the hinge (``None`` without a flap).
     """
 

@@ -126,14 +126,14 @@ def convergence_section(out: Path, log, include_k01: bool) -> str:
 def ablation_section(out: Path, log) -> str:
     steps = [
         ("classic (published codes)", CLASSIC),
-        ("+ point TEVs on the plate (item 1)", replace(CLASSIC, plate_core_tev=0.0)),
-        ("+ newest TEV at 0.2324, first at 0.30 U dt (item 2)", replace(CLASSIC, plate_core_tev=0.0, tev_fraction=0.2324,
+        ("+ point TEVs on the plate", replace(CLASSIC, plate_core_tev=0.0)),
+        ("+ newest TEV at 0.2324, first at 0.30 U dt", replace(CLASSIC, plate_core_tev=0.0, tev_fraction=0.2324,
                                                                     tev_first_offset=0.30)),
-        ("+ BDF2 for dA_n/dt (item 3)", replace(CLASSIC, plate_core_tev=0.0, tev_fraction=0.2324, tev_first_offset=0.30,
+        ("+ BDF2 for dA_n/dt", replace(CLASSIC, plate_core_tev=0.0, tev_fraction=0.2324, tev_first_offset=0.30,
                                                  rate_order=2)),
-        ("+ 11/64 in the closed-form moment (item 4)", replace(CLASSIC, plate_core_tev=0.0, tev_fraction=0.2324,
+        ("+ 11/64 in the closed-form moment", replace(CLASSIC, plate_core_tev=0.0, tev_fraction=0.2324,
                                                                tev_first_offset=0.30, rate_order=2, cm_a1_coeff=11 / 64)),
-        ("+ piecewise integration at the hinge (item 5)", replace(CLASSIC, plate_core_tev=0.0, tev_fraction=0.2324,
+        ("+ piecewise integration at the hinge", replace(CLASSIC, plate_core_tev=0.0, tev_fraction=0.2324,
                                                                   tev_first_offset=0.30, rate_order=2, cm_a1_coeff=11 / 64,
                                                                   split_at_hinge=True, pressure_loads=True)),
         ("converged default (+ AB2, LEV terms)", CONVERGED),
@@ -150,7 +150,7 @@ def ablation_section(out: Path, log) -> str:
     return "\n".join([
         "## From the classic formulation to the convergent default, one change at a time",
         "",
-        "The items of the solver issue's known trap. Wagner: Cl/(2πα) at s = 1 against 0.60061. Pitch: c/4, k = 0.5. "
+        "Each row adds one choice of the formulation (docs/formulation.md §11) to the one above. Wagner: Cl/(2πα) at s = 1 against 0.60061. Pitch: c/4, k = 0.5. "
         "Flap: hinge 0.75c, k = 3.93. dt = 0.015, N = 70.",
         "",
         "| scheme | Wagner s = 1 | pitch Cl | pitch Cm | flap Cl | flap Ch |",
