@@ -21,17 +21,9 @@ import math
 import numpy as np
 from .jit import njit
 
-__all__ = ["fmm_self_induced_velocity", "available"]
+__all__ = ["fmm_self_induced_velocity"]
 
 INV_2PI = 1.0 / (2.0 * math.pi)
-
-
-def available() -> bool:
-    try:
-        import pyfmmlib  # noqa: F401
-    except ImportError:
-        return False
-    return True
 
 
 @njit(cache=True)

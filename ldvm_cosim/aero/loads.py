@@ -24,6 +24,12 @@ Cm = ∫ Δp (x_p − x) dx / (½ρU²c²) (nose-up), Ch = ∫_{x_b}^c Δp (x_b 
 Closed forms for the rigid flat plate (Ramesh et al. 2014; docs/formulation.md), with the A_1-rate coefficient of
 the moment configurable (11/64 from the pressure integral; the classic codes print 3/16); the
 Γ_LE correction adds 2Γ̇_LE/U² to Cn and −Γ̇_LE/U² to the moment about the leading edge.
+
+Two layers: :func:`pressure_coefficients` and :func:`closed_form_coefficients` are the compiled
+arithmetic the sub-step calls; :func:`pressure_loads` and :func:`closed_form_loads` are the same
+arithmetic called from Python with a :class:`~ldvm_cosim.aero.chord.ChordGrid`, returning
+:class:`LoadCoefficients`: the documented entry for evaluating the loads of a given Fourier
+solution by hand (analysis, tests of the load formulas).
 """
 
 from __future__ import annotations

@@ -14,8 +14,9 @@ Mirroring keeps the circulation (Kelvin's theorem is untouched) and, for a flat 
 normal velocity on the plate — which is all that the Fourier coefficients see of it — so the
 loads do not jump.
 
-:func:`keep_sides` runs once per step over the whole wake, so it is compiled (one pass, no
-temporaries). ``PlatePose.offset`` and ``PlatePose.to_inertial`` are the same arithmetic in numpy,
+:func:`mirror_crossed` is the compiled pass the sub-step calls, once per step over the whole wake
+(one pass, no temporaries); :func:`keep_sides` with :class:`PlatePose` is the documented Python
+entry to it, for a wake and two poses given by hand. ``PlatePose.offset`` and ``PlatePose.to_inertial`` are the same arithmetic in numpy,
 the reference that the tests hold the compiled pass to, bit for bit. Body coordinates (docs/formulation.md §1): x_rel along the chord from the pivot (downstream
 positive), n along the normal (up positive at α = 0); inertial X = x_p + x_rel cos α + n sin α,
 Z = h − x_rel sin α + n cos α.

@@ -53,9 +53,6 @@ class Wake:
     def total_circulation(self) -> float:
         return float(np.sum(self.gamma))
 
-    def age(self, time: float) -> np.ndarray:
-        return time - self.birth
-
     def arrays(self) -> dict:
         return {f: getattr(self, f) for f in _FIELDS}
 

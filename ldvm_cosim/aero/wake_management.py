@@ -19,6 +19,8 @@ Both keep Kelvin's theorem exact:
   birth time. The circulation is unchanged, so nothing enters ``gamma_removed``.
 
 Merging is a single pass in shedding order (compiled), so its cost is linear in the wake size.
+:func:`manage` is the compiled entry the sub-step calls; :func:`manage_wake` applies it to a
+:class:`~ldvm_cosim.aero.wake.Wake` from Python (the documented entry for a wake given by hand).
 :func:`manage` also returns the vortices a merge changed, as they were and as they are: what the
 plate sees of the merge is their difference alone (the solver shifts its Fourier history by it).
 """
