@@ -34,7 +34,9 @@ def record_run(path, case_file=None):
     """Run the case through a Recorder; return the solver's loads, states and snapshot truths."""
     solver = AeroSolver(CONFIG)
     loads, states, truth = [], [], {}
-    with Recorder(solver, path, snapshot_every=K, case_file=case_file, metadata={"case": "test"}) as rec:
+    # flush_seconds=None: chunk boundaries from the step count only, so two runs give the same bytes
+    with Recorder(solver, path, snapshot_every=K, case_file=case_file, metadata={"case": "test"},
+                  flush_seconds=None) as rec:
         assert rec.solver is solver
         for i in range(1, N_STEPS + 1):
             state = motion(i * CONFIG.dt)

@@ -61,7 +61,9 @@ def make_sample(path, n_steps: int | None = None, snapshot_every: int = 10, case
     solver = AeroSolver(config)
     meta = {"case": "sample: heave + pitch + flap, k = 1", "h0": H0, "alpha0_deg": 10.0, "beta0_deg": 10.0,
             "omega": OMEGA}
-    with Recorder(solver, path, snapshot_every=snapshot_every, case_file=case_file, metadata=meta) as rec:
+    # flush_seconds=None: no wall-clock flush, so the file is the same bytes on any machine
+    with Recorder(solver, path, snapshot_every=snapshot_every, case_file=case_file, metadata=meta,
+                  flush_seconds=None) as rec:
         for i in range(1, n_steps + 1):
             rec.step(harmonic_state(i * config.dt), config.dt)
     return Path(path)

@@ -9,10 +9,13 @@
 
 File layout (see ``recordings/README.md``): the header; metadata records ``ldvm_cosim``, ``config``
 (and ``run``); the case file as an attachment; then zstd-compressed chunks holding the ``/step``
-messages and the ``/wake`` snapshots. The chunk in progress is closed and written out after every
-snapshot, so a killed run loses only the steps after its last snapshot; ``recover`` rebuilds the
-index of such a file. Log time = simulation time in ns, and nothing depends on the wall clock, so
-the same run gives the same bytes.
+messages and the ``/wake`` snapshots. Everything before the first message (header, metadata,
+attachment, schemas, channels) is handed to the OS when the recorder opens. The chunk in progress
+is closed and handed to the OS after every snapshot and, independently of the snapshot interval,
+after ``flush_every`` steps or ``flush_seconds`` of wall-clock time, whichever comes first: a killed
+run loses at most the steps of one chunk. ``recover`` rebuilds the index of such a file. Log time =
+simulation time in ns; with ``flush_seconds=None`` nothing depends on the wall clock, so the same
+run gives the same bytes (with a time bound the chunk boundaries may differ, the messages do not).
 
 Errors: a step the solver refuses (``ValueError``) writes nothing and leaves the file valid. Leaving
 the ``with`` block by an exception still finishes the file (final snapshot, index, footer).
@@ -21,9 +24,12 @@ the ``with`` block by an exception still finishes the file (final snapshot, inde
 from __future__ import annotations
 
 import os
+import time
 import warnings
 from pathlib import Path
 
+from mcap.data_stream import RecordBuilder
+from mcap.records import Channel, Schema
 from mcap.well_known import MessageEncoding, SchemaEncoding
 from mcap.writer import CompressionType, Writer
 
@@ -31,7 +37,14 @@ from . import metadata as md
 from .messages import StepFiller, snapshot_message
 from .schema import PACKAGE, STEP_TYPE, WAKE_TYPE, file_descriptor_set_bytes
 
-__all__ = ["Recorder"]
+__all__ = ["Recorder", "FLUSH_EVERY", "FLUSH_SECONDS"]
+
+#: Default bound on the steps a killed run can lose: the chunk in progress is handed to the OS after
+#: this many steps (about 23 kB of messages before compression: small chunks, still well compressed).
+FLUSH_EVERY = 100
+#: Default bound in wall-clock seconds: the chunk in progress is handed to the OS at the first step
+#: taken this long after the last flush (matters for slow steps, e.g. an FMU waiting on its master).
+FLUSH_SECONDS = 1.0
 
 _COMPRESSION = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4, "none": CompressionType.NONE}
 _MEDIA_TYPES = {".toml": "application/toml", ".json": "application/json", ".yaml": "application/yaml",
@@ -84,7 +97,15 @@ class Recorder:
         Take a snapshot of the final state when closing (unless the last step already has one).
     compression:
         "zstd" (default), "lz4" or "none"; ``chunk_size`` [bytes] closes a chunk early if it grows
-        beyond this between two snapshots.
+        beyond this between two flushes.
+    flush_every:
+        Close the chunk in progress and hand it to the OS after this many steps (N, default
+        :data:`FLUSH_EVERY`), whatever the snapshot interval; ``None`` or ``0``: no step bound.
+        A process killed outright loses at most the steps since the last flush.
+    flush_seconds:
+        Also flush at the first step taken ``flush_seconds`` (T, default :data:`FLUSH_SECONDS`) of
+        wall-clock time or more after the last flush; ``None``: no time bound, and the file's bytes
+        depend only on the run (the chunk boundaries otherwise depend on the machine's speed).
     listeners:
         Objects with ``on_step(step_message)`` and ``on_snapshot(wake_message)`` (e.g. the live Rerun
         viewer of :mod:`ldvm_cosim.recording.live`); called after each write. A listener that raises
@@ -102,12 +123,18 @@ class Recorder:
         final_snapshot: bool = True,
         compression: str = "zstd",
         chunk_size: int = 4 * 1024 * 1024,
+        flush_every: int | None = FLUSH_EVERY,
+        flush_seconds: float | None = FLUSH_SECONDS,
         listeners=(),
     ):
         if snapshot_every is not None and (int(snapshot_every) != snapshot_every or snapshot_every < 0):
             raise ValueError(f"snapshot_every = {snapshot_every!r}: must be a non-negative integer or None")
         if compression not in _COMPRESSION:
             raise ValueError(f"compression = {compression!r}: must be one of {sorted(_COMPRESSION)}")
+        if flush_every is not None and (int(flush_every) != flush_every or flush_every < 0):
+            raise ValueError(f"flush_every = {flush_every!r}: must be a non-negative integer or None")
+        if flush_seconds is not None and not (float(flush_seconds) > 0.0):
+            raise ValueError(f"flush_seconds = {flush_seconds!r}: must be a positive number of seconds or None")
         self.solver = solver
         self.path = Path(path)
         self.snapshot_every = int(snapshot_every or 0)
@@ -119,6 +146,10 @@ class Recorder:
         self.n_steps = 0          # Step messages written
         self.n_snapshots = 0      # WakeSnapshot messages written
         self._closed = False
+        self.flush_every = int(flush_every or 0)
+        self.flush_seconds = None if flush_seconds is None else float(flush_seconds)
+        self._unflushed = 0       # steps added since the last flush
+        self._last_flush = time.monotonic()
         case = _case_attachment(case_file)
 
         self.path.parent.mkdir(parents=True, exist_ok=True)
@@ -127,6 +158,7 @@ class Recorder:
             self._writer = Writer(self._file, chunk_size=int(chunk_size), compression=_COMPRESSION[compression])
             self._writer.start(profile="", library=_library_string())
             self._write_header_records(case, metadata)
+            self._file.flush()
         except BaseException:
             self._file.close()
             raise
@@ -154,6 +186,28 @@ class Recorder:
         wake_schema = w.register_schema(WAKE_TYPE, SchemaEncoding.Protobuf, fds)
         self._step_channel = w.register_channel(md.STEP_TOPIC, MessageEncoding.Protobuf, step_schema)
         self._wake_channel = w.register_channel(md.WAKE_TOPIC, MessageEncoding.Protobuf, wake_schema)
+        self._write_schemas_and_channels_now(
+            [Schema(id=step_schema, name=STEP_TYPE, encoding=SchemaEncoding.Protobuf, data=fds),
+             Schema(id=wake_schema, name=WAKE_TYPE, encoding=SchemaEncoding.Protobuf, data=fds)],
+            [Channel(id=self._step_channel, topic=md.STEP_TOPIC, message_encoding=MessageEncoding.Protobuf,
+                     schema_id=step_schema, metadata={}),
+             Channel(id=self._wake_channel, topic=md.WAKE_TOPIC, message_encoding=MessageEncoding.Protobuf,
+                     schema_id=wake_schema, metadata={})])
+
+    def _write_schemas_and_channels_now(self, schemas, channels) -> None:
+        """Write the schema and channel records to the data section at once, outside any chunk.
+
+        mcap's chunked ``Writer`` keeps them in the chunk builder, so they would reach the file only
+        with the first chunk of messages: a run killed before that would leave a file whose
+        messages cannot be decoded. MCAP allows these records outside chunks, and identical copies
+        (the writer's own, in the first chunk and the summary) are allowed too. Nothing is buffered
+        in the writer at this point (``start``, ``add_metadata`` and ``add_attachment`` write
+        through), so the bytes land where the writer's offsets expect them.
+        """
+        builder = RecordBuilder()
+        for record in (*schemas, *channels):
+            record.write(builder)
+        self._file.write(builder.end())
 
     # -- the step ---------------------------------------------------------------------------------
     def step(self, state, dt: float):
@@ -168,11 +222,20 @@ class Recorder:
         self._writer.add_message(self._step_channel, log_time, msg.SerializeToString(), log_time,
                                  sequence=msg.step & 0xFFFFFFFF)
         self.n_steps += 1
+        self._unflushed += 1
         self._notify("on_step", msg)
         nxt = self._next_snapshot_at
         if nxt is not None and self.solver.step_count >= nxt:
-            self.snapshot()
+            self.snapshot()  # flushes
+        elif self._flush_due():
+            self.flush()
         return loads
+
+    def _flush_due(self) -> bool:
+        """True when ``flush_every`` steps are pending, or ``flush_seconds`` passed since the last flush."""
+        if self.flush_every and self._unflushed >= self.flush_every:
+            return True
+        return self.flush_seconds is not None and time.monotonic() - self._last_flush >= self.flush_seconds
 
     def snapshot(self) -> int:
         """Write a ``/wake`` snapshot of the current state now and flush; returns its step index.
@@ -202,6 +265,8 @@ class Recorder:
         else:  # mcap < 1.2 has no public flush: close the chunk the same way finish() does
             w._Writer__finalize_chunk()  # noqa: SLF001
             self._file.flush()
+        self._unflushed = 0
+        self._last_flush = time.monotonic()
 
     def add_listener(self, listener) -> None:
         """Add a listener (``on_step``, ``on_snapshot``, optional ``on_close``) from now on."""
