@@ -87,8 +87,24 @@ class AdapterBase:
         return __version__
 
     # ------------------------------------------------------------------ life cycle
-    def setup_experiment(self, start_time: float) -> None:
-        self.start_time = self.time = float(start_time)
+    def setup_experiment(self, start_time: float) -> bool:
+        """Take ``start_time`` as the experiment's start (and the time the instance is at).
+
+        A start time that is not a finite number is refused at once, with an error naming
+        ``startTime`` (the FMU's status gate turns it into fmi2Error), and the instance keeps its
+        previous start time: accepting it would leave the instance at a time no ``doStep`` can
+        start from. Returns False on refusal.
+        """
+        try:
+            t = float(start_time)
+        except (TypeError, ValueError):
+            t = math.nan
+        if not math.isfinite(t):
+            self._fail(ERROR, f"setupExperiment: startTime = {start_time!r}: must be a finite number; refused "
+                              f"(the start time stays {self.start_time!r})")
+            return False
+        self.start_time = self.time = t
+        return True
 
     def enter_initialisation(self) -> None:
         self.phase = INITIALISATION

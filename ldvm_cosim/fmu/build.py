@@ -17,7 +17,14 @@ temporary folder:
 3. replaces the modelDescription.xml by the completed one (:mod:`.model_description`, from the
    model's variable table), adds
    ``resources/ldvm_cosim_fmu.json`` (what was bundled) and ``documentation/``;
-4. optionally (``validate=True``) runs :func:`ldvm_cosim.fmu.validate.validate_fmu`.
+4. on Linux, puts the status gate (``status_gate.c``, compiled here with the C compiler ``cc``)
+   in front of pythonfmu's binary: ``binaries/linux64/<id>.so`` is the gate, pythonfmu's library
+   becomes ``binaries/linux64/<id>.pythonfmu.so``. pythonfmu 0.7.0 can only return fmi2OK or
+   fmi2Fatal from a Python method; the gate returns fmi2Error from ``fmi2SetupExperiment`` and
+   ``fmi2SetFMUstate`` when the slave logged the call's refusal as an error, so that a master sees
+   it and the instance stays usable. Without a compiler (or on another platform) the build warns
+   and keeps pythonfmu's binary: those refusals then show only in the log and ``last_error``;
+5. optionally (``validate=True``) runs :func:`ldvm_cosim.fmu.validate.validate_fmu`.
 
 The slave module comes from the source tree (``interface/``); building needs a checkout, running
 the FMU does not.
@@ -171,7 +178,8 @@ def build_fmu(
                             "canBeInstantiatedOnlyOncePerProcess", "canGetAndSetFMUstate", "canSerializeFMUstate")},
             )
         partial = dest.with_name(dest.name + ".part")
-        _finish(raw, partial, bundle_package, spec, stage)
+        gate = _compile_status_gate(tmp / "gate")
+        _finish(raw, partial, bundle_package, spec, stage, gate=gate)
         os.replace(partial, dest)
 
     if validate:
@@ -268,11 +276,56 @@ def _numba_cache_files(stage: Path | None) -> list[tuple[str, bytes]]:
     return [(f"resources/{p.relative_to(stage).as_posix()}", p.read_bytes()) for p in files]
 
 
-def _finish(raw: Path, out: Path, bundled: bool, spec: FmuModel, stage: Path | None = None) -> None:
-    """Copy ``raw`` to ``out`` with the completed modelDescription, the build information and the
-    numba cache of the bundled package (not part of the content digest: it is derived from it)."""
+STATUS_GATE_SOURCE = Path(__file__).with_name("status_gate.c")
+INNER_SUFFIX = ".pythonfmu"  # pythonfmu's library: binaries/linux64/<id>.pythonfmu.so, behind the gate
+
+
+def _compile_status_gate(folder: Path) -> bytes | None:
+    """The status gate (``status_gate.c``) compiled for this Linux machine, or None (with a warning)
+    when it cannot be built here: the FMU then keeps pythonfmu's binary alone."""
+    import subprocess
+    import warnings
+
+    if not sys.platform.startswith("linux"):
+        return None
+    folder.mkdir(parents=True, exist_ok=True)
+    out = folder / "gate.so"
+    cc = os.environ.get("CC", "cc")
+    cmd = [cc, "-shared", "-fPIC", "-O2", "-Wall", "-Wno-format-security", "-o", str(out), str(STATUS_GATE_SOURCE),
+           "-ldl"]
+    try:
+        subprocess.run(cmd, check=True, capture_output=True, text=True)
+    except (OSError, subprocess.CalledProcessError) as exc:
+        detail = getattr(exc, "stderr", "") or exc
+        warnings.warn(f"build_fmu: the status gate was not compiled ({detail}); fmi2SetupExperiment and "
+                      f"fmi2SetFMUstate will report refusals only in the log and last_error", stacklevel=3)
+        return None
+    return out.read_bytes()
+
+
+def _gated(entries, spec: FmuModel, gate: bytes | None):
+    """``entries`` with the linux64 binary behind the status gate (unchanged when ``gate`` is None)."""
+    name = f"binaries/linux64/{spec.identifier}.so"
+    if gate is None or not any(zi.filename == name for zi, _ in entries):
+        return entries
+    out = []
+    for zi, data in entries:
+        if zi.filename == name:
+            out.append((zipfile.ZipInfo(f"binaries/linux64/{spec.identifier}{INNER_SUFFIX}.so", zi.date_time), data))
+            out.append((zipfile.ZipInfo(name, zi.date_time), gate))
+        else:
+            out.append((zi, data))
+    return out
+
+
+def _finish(raw: Path, out: Path, bundled: bool, spec: FmuModel, stage: Path | None = None, *,
+            gate: bytes | None = None) -> None:
+    """Copy ``raw`` to ``out`` with the completed modelDescription, the build information, the
+    status gate in front of the linux64 binary (``gate``: its bytes, None: none) and the numba
+    cache of the bundled package (not part of the content digest: it is derived from it)."""
     with zipfile.ZipFile(raw) as zin:
         entries = [(info, zin.read(info.filename)) for info in zin.infolist() if not info.is_dir()]
+    entries = _gated(entries, spec, gate)
     digest = hashlib.sha256()
     for info, data in sorted(entries, key=lambda e: e[0].filename):
         if info.filename.startswith("resources/"):
@@ -286,6 +339,7 @@ def _finish(raw: Path, out: Path, bundled: bool, spec: FmuModel, stage: Path | N
         "model_identifier": spec.identifier,
         "resources_sha256": content_digest,
         "built_with_python": sys.version.split()[0],
+        "status_gate": gate is not None,
     }
     with zipfile.ZipFile(out, "w", compression=zipfile.ZIP_DEFLATED) as zout:
         variables, initial_dependencies = spec.table()

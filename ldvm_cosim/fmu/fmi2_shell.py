@@ -16,7 +16,11 @@ The guarantee this shell adds: no exception ever leaves a method called by the h
 0.7.0 turns an escaping exception into fmi2Fatal and drops its reference to the Python object; a
 host that goes on calling the instance then crashes). Failures are logged through the FMU logger
 (with logging on), shown in the ``last_error`` output, and reported as a failed step (``doStep``
-returns fmi2Discard). Needs pythonfmu (the ``fmu`` extra); nothing else in the package imports it.
+returns fmi2Discard). pythonfmu 0.7.0 itself can return only fmi2OK or fmi2Fatal from the other
+methods; the status gate that the build puts in front of its binary (``status_gate.c``) returns
+fmi2Error from ``fmi2SetupExperiment`` and ``fmi2SetFMUstate`` when the adapter logged the call's
+refusal with the error status. Needs pythonfmu (the ``fmu`` extra); nothing else in the package
+imports it.
 """
 
 from __future__ import annotations
@@ -86,7 +90,8 @@ class AdapterSlave(AdapterForwarding, Fmi2Slave):
     # -- life cycle --------------------------------------------------------------------------------
     @guard("setupExperiment")
     def setup_experiment(self, start_time, stop_time=None, tolerance=None):
-        self._adapter.setup_experiment(start_time)
+        if not self._adapter.setup_experiment(start_time):
+            return
         where = getattr(ldvm_cosim, "__file__", "?")
         self._adapter._info(f"{type(self).__name__}: instance {self.instance_name!r}, ldvm_cosim "
                             f"{ldvm_cosim.__version__} from {where}")

@@ -5,15 +5,31 @@ parameters), the slave's phase, start time and communication time, and the solve
 the bytes of ``AeroSolver.get_state()`` (``None`` before initialisation). Restoring it makes the next
 ``doStep`` bitwise identical to the one that followed the snapshot.
 
-Byte form (``to_bytes`` / ``from_bytes``): ``MAGIC`` (8 bytes), header length (uint32 LE), a UTF-8
-JSON header (format version, package version, variable names and values, phase, times), then the
-solver blob. Values are matched by variable name when read, so a state stays readable by a build
-that appended variables. Floats are written with ``repr`` by ``json`` and round-trip exactly (NaN
-and infinities included, as JSON extensions).
+Byte form (``to_bytes`` / ``from_bytes``), format 2: a 36-byte frame, then the payload.
+
+======  ====  ===========================================================================
+offset  size  content
+======  ====  ===========================================================================
+0       8     ``MAGIC``: the model's tag (``LDVMFMU1`` for the aerofoil)
+8       2     frame format, uint16 LE: ``FORMAT`` = 2
+10      2     digest kind, uint16 LE: 1 = BLAKE2b with a 16-byte digest
+12      8     payload length in bytes, uint64 LE
+20      16    ``blake2b(bytes[0:20] + payload, digest_size=16)``: covers the frame and the payload
+36      ...   payload: header length (uint32 LE), a UTF-8 JSON header (format, package version,
+              variable names and values, phase, times), then the solver blob
+======  ====  ===========================================================================
+
+The digest is checked before anything is parsed, so a corrupted state (any flipped, lost or added
+byte) is refused with a message instead of being restored with wrong values; format 1 (the same
+payload straight after the magic, no digest) is recognised and refused with a message saying so.
+Values are matched by variable name when read, so a state stays readable by a build that appended
+variables. Floats are written with ``repr`` by ``json`` and round-trip exactly (NaN and infinities
+included, as JSON extensions).
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import struct
 from dataclasses import dataclass
@@ -23,7 +39,19 @@ from .variables import VARIABLES
 __all__ = ["FmuState", "InvalidState", "MAGIC", "to_bytes", "from_bytes"]
 
 MAGIC = b"LDVMFMU1"
-FORMAT = 1
+FORMAT = 2
+DIGEST_BLAKE2B_16 = 1
+_FRAME = struct.Struct("<HHQ")  # format, digest kind, payload length (after the 8-byte magic)
+_DIGEST_SIZE = 16
+FRAME_SIZE = 8 + _FRAME.size + _DIGEST_SIZE  # 36 bytes before the payload
+
+
+def _digest(head20: bytes, payload: bytes) -> bytes:
+    """The frame's digest: BLAKE2b-128 over the first 20 bytes of the frame and the payload."""
+    h = hashlib.blake2b(digest_size=_DIGEST_SIZE)
+    h.update(head20)
+    h.update(payload)
+    return h.digest()
 
 
 @dataclass(frozen=True)
@@ -64,7 +92,43 @@ def to_bytes(state: FmuState, package_version: str = "", *, variables=None, magi
         "has_solver": state.solver_blob is not None,
     }
     head = json.dumps(header, allow_nan=True).encode("utf-8")
-    return magic + struct.pack("<I", len(head)) + head + (state.solver_blob or b"")
+    payload = struct.pack("<I", len(head)) + head + (state.solver_blob or b"")
+    head20 = magic + _FRAME.pack(FORMAT, DIGEST_BLAKE2B_16, len(payload))
+    return head20 + _digest(head20, payload) + payload
+
+
+def _checked_payload(blob: bytes, magic: bytes) -> bytes:
+    """The payload of a format-2 frame, after checking magic, format, length and digest; raises
+    ``ValueError`` saying what is wrong (an older format is named as such)."""
+    if len(blob) < 12 or blob[:8] != magic:
+        raise ValueError(f"FMU state: not a serialized ldvm-cosim FMU state of this model (bad magic, "
+                         f"expected {magic!r})")
+    if _looks_like_format_1(blob):
+        raise ValueError(f"FMU state: format 1 (written by an ldvm-cosim before state checksums); this build "
+                         f"reads format {FORMAT} only: make the state again with this build")
+    if len(blob) < FRAME_SIZE:
+        raise ValueError(f"FMU state: truncated frame ({len(blob)} bytes, the frame alone is {FRAME_SIZE})")
+    version, kind, length = _FRAME.unpack_from(blob, 8)
+    if version != FORMAT:
+        raise ValueError(f"FMU state: format {version}, this build reads format {FORMAT}")
+    if kind != DIGEST_BLAKE2B_16:
+        raise ValueError(f"FMU state: unknown digest kind {kind} (this build knows {DIGEST_BLAKE2B_16}: BLAKE2b-128)")
+    payload = blob[FRAME_SIZE:]
+    if len(payload) != length:
+        raise ValueError(f"FMU state: payload is {len(payload)} bytes, the frame says {length} (truncated or "
+                         f"extended)")
+    if _digest(blob[:20], payload) != blob[20:FRAME_SIZE]:
+        raise ValueError("FMU state: checksum mismatch (BLAKE2b-128): the bytes are corrupted")
+    return payload
+
+
+def _looks_like_format_1(blob: bytes) -> bool:
+    """True for format-1 bytes: the JSON header (``{"format": 1, ...``) straight after the magic."""
+    if len(blob) < 13 or blob[12:13] != b"{":
+        return False
+    (n,) = struct.unpack_from("<I", blob, 8)
+    head = blob[12 : 12 + n]
+    return head.startswith(b'{"format": 1,') or head.startswith(b'{"format":1,')
 
 
 def from_bytes(blob, *, variables=None, magic: bytes = MAGIC) -> FmuState:
@@ -75,19 +139,20 @@ def from_bytes(blob, *, variables=None, magic: bytes = MAGIC) -> FmuState:
         blob = bytes(blob)
     except TypeError:
         raise ValueError(f"FMU state: expected bytes, got {type(blob).__name__}") from None
-    if len(blob) < 12 or blob[:8] != magic:
-        raise ValueError(f"FMU state: not a serialized ldvm-cosim FMU state of this model (bad magic, "
-                         f"expected {magic!r})")
-    (n,) = struct.unpack("<I", blob[8:12])
-    if 12 + n > len(blob):
+    payload = _checked_payload(blob, magic)
+    if len(payload) < 4:
+        raise ValueError("FMU state: truncated header")
+    (n,) = struct.unpack_from("<I", payload, 0)
+    if 4 + n > len(payload):
         raise ValueError("FMU state: truncated header")
     try:
-        header = json.loads(blob[12 : 12 + n].decode("utf-8"))
+        header = json.loads(payload[4 : 4 + n].decode("utf-8"))
     except (UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise ValueError(f"FMU state: corrupt header ({exc})") from None
-    if header.get("format") != FORMAT:
-        raise ValueError(f"FMU state: format {header.get('format')!r}, this build reads format {FORMAT}")
-    solver_blob = blob[12 + n :]
+    if not isinstance(header, dict) or header.get("format") != FORMAT:
+        fmt = header.get("format") if isinstance(header, dict) else None
+        raise ValueError(f"FMU state: header format {fmt!r}, this build reads format {FORMAT}")
+    solver_blob = payload[4 + n :]
     if len(solver_blob) != header["solver_bytes"]:
         raise ValueError(f"FMU state: solver state is {len(solver_blob)} bytes, header says {header['solver_bytes']}")
     stored = dict(zip(header["names"], header["values"]))
