@@ -199,7 +199,11 @@ def test_unreadable_serialized_state_is_refused(extracted):
         s.initialise()
         assert s.step(0.015, alpha=0.01)
         cl = s.get("Cl")
-        s.deserialize(b"not a state at all", 0.0)
+        from fmpy.fmi1 import FMICallException
+
+        with pytest.raises(FMICallException) as refused:  # fmi2Error from the status gate
+            s.deserialize(b"not a state at all", 0.0)
+        assert refused.value.status == 3
         assert "bad magic" in _last(s, 3)
         s.time = 0.015
         assert s.get("Cl") == cl and s.step(0.015, alpha=0.02)
