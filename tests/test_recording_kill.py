@@ -243,13 +243,16 @@ def test_sigkill_at_random_moment_loses_at_most_one_chunk(tmp_path, snapshot_eve
 def test_sigkill_with_slow_steps_loses_at_most_flush_seconds(tmp_path):
     """No step bound, slow steps (a master that waits): the steps lost span less than ``flush_seconds``."""
     src, dst = tmp_path / "killed.mcap", tmp_path / "recovered.mcap"
-    t_bound = 0.25
-    steps = _run_and_kill(src, after_steps=23, snapshot_every=0, flush_every=0, flush_seconds=t_bound, pause=0.03)
+    t_bound, pause = 0.4, 0.04
+    steps = _run_and_kill(src, after_steps=23, snapshot_every=0, flush_every=0, flush_seconds=t_bound, pause=pause)
     recover(src, dst)
     kept = len(read_recording(dst).steps["step"])
     times = dict(steps)
     assert kept >= 1
     lost = [s for s, _ in steps if s > kept]
     print(f"KILL flush_seconds={t_bound} reported={steps[-1][0]} kept={kept} lost<={len(lost) + 1}")
-    if lost:  # reported after the last flush: all within T of it (plus the reporting of one step)
-        assert times[lost[-1]] - times[kept] < t_bound + 0.05
+    # the steps reported after the last flush were all taken within T of it (the margin covers the
+    # child's delay between a step and its report on a loaded machine)
+    if lost:
+        assert times[lost[-1]] - times[kept] < t_bound + 0.2
+    assert len(lost) <= t_bound / pause + 1

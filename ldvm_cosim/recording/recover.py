@@ -3,8 +3,9 @@
 ``recover(src, dst)`` scans ``src`` front to back (:mod:`ldvm_cosim.recording.scan`), keeps every
 record that is whole — header, metadata, attachments, schemas, channels, and the messages of every
 chunk that decompresses and passes its CRC — and writes them to ``dst`` with a fresh summary, chunk
-and message indexes, statistics and footer. A recorder flushes a chunk after each wake snapshot, so
-the result holds every step up to the last snapshot that reached the disk. Running it on a complete
+and message indexes, statistics and footer. A recorder writes its header records when it opens and
+flushes a chunk after each wake snapshot and every ``flush_every`` steps or ``flush_seconds``, so
+the result holds every step up to the last flush that reached the OS. Running it on a complete
 file gives an equivalent complete file. The output is deterministic (same input, same bytes).
 
 Command line: ``python -m ldvm_cosim.recording.recover SRC DST``.
