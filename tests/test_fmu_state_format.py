@@ -62,6 +62,7 @@ def test_every_bit_flip_is_refused(blob):
         with pytest.raises(ValueError, match="FMU state"):
             fmustate.from_bytes(bytes(bad))
     assert len(bits) > 1000
+    print(f"\nFMU state: {len(bits)} single-bit flips of a {len(blob)}-byte state, all refused")
 
 
 @pytest.mark.parametrize("cut", [0, 7, 12, 35, 36, 37, -1])

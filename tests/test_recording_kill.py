@@ -216,8 +216,9 @@ def test_sigkill_at_random_moment_loses_at_most_one_chunk(tmp_path, snapshot_eve
     n = FLUSH_EVERY
     src, dst = tmp_path / "killed.mcap", tmp_path / "recovered.mcap"
     delay = random.Random(after_steps).uniform(0.0, 0.02)  # lands anywhere in the next steps
+    # 2 ms between steps: the child cannot run far ahead of the kill point through the pipe's buffer
     steps = _run_and_kill(src, after_steps=after_steps, snapshot_every=snapshot_every, flush_every=n,
-                          delay=delay)
+                          delay=delay, pause=0.002)
     done = steps[-1][0] if steps else 0  # it may have finished one more step without reporting it
 
     killed = src.read_bytes()
