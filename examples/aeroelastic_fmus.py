@@ -21,8 +21,8 @@ from ldvm_cosim.coupling.fmu_components import AeroFmu, SectionFmu
 from ldvm_cosim.fmu import section_variables as sv
 from ldvm_cosim.fmu import variables as av
 from ldvm_cosim.fmu.build import default_fmu_path, interface_dir
-from ldvm_cosim.fmu.parameters import solver_config
-from ldvm_cosim.fmu.section_parameters import typical_section
+from ldvm_cosim.fmu.aero.parameters import solver_config
+from ldvm_cosim.fmu.section.parameters import typical_section
 from ldvm_cosim.fmu.ssp import component_parameters, fixed_step_experiment
 
 SSD = interface_dir() / "systems" / "aeroelastic.ssd"

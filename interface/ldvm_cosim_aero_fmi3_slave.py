@@ -1,7 +1,7 @@
 """FMI 3.0 co-simulation slave of the LDVM aerofoil (pythonfmu3 0.3.4), model identifier ``LdvmAero3``.
 
 The same behaviour as the FMI 2.0 slave (``ldvm_cosim_aero_impl``): every call goes to
-:class:`ldvm_cosim.fmu.adapter.AeroAdapter`, no exception leaves a method, the variables are those
+:class:`ldvm_cosim.fmu.aero.adapter.AeroAdapter`, no exception leaves a method, the variables are those
 of ``interface/VARIABLES.md`` with the FMI 3.0 types (Real → Float64, Integer → Int32). pythonfmu3
 imports this module once per process (unlike pythonfmu 0.7.0), so the class is defined here; its
 line must read ``class LdvmAero3(Fmi3Slave):`` (pythonfmu3 finds it with a regular expression).
@@ -17,9 +17,9 @@ from pythonfmu3.logmsg import LogMsg
 from pythonfmu3.unit import Unit
 
 import ldvm_cosim
-from ldvm_cosim.fmu.adapter import AeroAdapter
+from ldvm_cosim.fmu.aero.adapter import AeroAdapter
 from ldvm_cosim.fmu.slave_support import AdapterForwarding, guard, make_emit, neutral, tidy_sys_path
-from ldvm_cosim.fmu.variables import UNITS, VARIABLES
+from ldvm_cosim.fmu.aero.variables import UNITS, VARIABLES
 
 try:  # see ldvm_cosim_aero_impl: import now, report a failure at exitInitializationMode
     import ldvm_cosim.aero.solver  # noqa: F401

@@ -1,6 +1,6 @@
 """FMI 2.0 co-simulation slave of the LDVM aerofoil (pythonfmu 0.7.0), model identifier ``LdvmAero``.
 
-A thin shell: every call is forwarded to :class:`ldvm_cosim.fmu.adapter.AeroAdapter`, which owns the
+A thin shell: every call is forwarded to :class:`ldvm_cosim.fmu.aero.adapter.AeroAdapter`, which owns the
 values, the solver and the FMU state; the FMI plumbing, and the guarantee that no exception ever
 leaves a method called by the host, are :class:`ldvm_cosim.fmu.fmi2_shell.AdapterSlave`'s (shared
 with the section's slave).
@@ -14,9 +14,9 @@ documented in ``interface/VARIABLES.md``.
 
 from pythonfmu.default_experiment import DefaultExperiment
 
-from ldvm_cosim.fmu.adapter import AeroAdapter
+from ldvm_cosim.fmu.aero.adapter import AeroAdapter
 from ldvm_cosim.fmu.fmi2_shell import AdapterSlave, hold_namespace  # noqa: F401 (for ldvm_cosim_aero_slave)
-from ldvm_cosim.fmu.variables import VARIABLES
+from ldvm_cosim.fmu.aero.variables import VARIABLES
 
 # Import the solver (numpy, scipy, numba) and the recorder (mcap, protobuf) now, while the FMU's
 # resources folder surely exists. If that fails, instantiation still succeeds and the failure is

@@ -1,7 +1,7 @@
 """FMI 2.0 co-simulation slave of the typical section (pythonfmu 0.7.0), model identifier ``LdvmSection``.
 
 A thin shell, like the aerofoil's ``ldvm_cosim_aero_impl``: every call is forwarded to
-:class:`ldvm_cosim.fmu.section_adapter.SectionAdapter`, which owns the values, the
+:class:`ldvm_cosim.fmu.section.adapter.SectionAdapter`, which owns the values, the
 :class:`~ldvm_cosim.structure.TypicalSection` and the FMU state; the FMI plumbing (no exception
 ever leaves a method called by the host) is :class:`ldvm_cosim.fmu.fmi2_shell.AdapterSlave`'s.
 
@@ -14,8 +14,8 @@ name to name. Build with ``ldvm-cosim fmu build --model section``; the variables
 from pythonfmu.default_experiment import DefaultExperiment
 
 from ldvm_cosim.fmu.fmi2_shell import AdapterSlave, hold_namespace  # noqa: F401 (for ldvm_cosim_section_slave)
-from ldvm_cosim.fmu.section_adapter import STATE_MAGIC, SectionAdapter
-from ldvm_cosim.fmu.section_variables import VARIABLES
+from ldvm_cosim.fmu.section.adapter import STATE_MAGIC, SectionAdapter
+from ldvm_cosim.fmu.section.variables import VARIABLES
 
 # Import the section (numpy) now, while the FMU's resources folder surely exists; a failure is
 # reported by exitInitializationMode and every doStep instead (never at instantiation).

@@ -13,7 +13,7 @@ import pythonfmu  # noqa: F401  (a test dependency: fail, never skip, when missi
 import fmpy  # noqa: F401  (a test dependency: fail, never skip, when missing)
 
 from ldvm_cosim.fmu.testing import built_fmu  # noqa: E402
-from ldvm_cosim.fmu.variables import BY_NAME, OUTPUT_NAMES, VARIABLES  # noqa: E402
+from ldvm_cosim.fmu.aero.variables import BY_NAME, OUTPUT_NAMES, VARIABLES  # noqa: E402
 
 
 @pytest.fixture(scope="module")

@@ -36,8 +36,8 @@ from ldvm_cosim.coupling.fmu_components import AeroFmu, SectionFmu  # noqa: E402
 from ldvm_cosim.fmu import section_variables as sv  # noqa: E402
 from ldvm_cosim.fmu import variables as av  # noqa: E402
 from ldvm_cosim.fmu.build import interface_dir  # noqa: E402
-from ldvm_cosim.fmu.parameters import solver_config  # noqa: E402
-from ldvm_cosim.fmu.section_parameters import typical_section  # noqa: E402
+from ldvm_cosim.fmu.aero.parameters import solver_config  # noqa: E402
+from ldvm_cosim.fmu.section.parameters import typical_section  # noqa: E402
 from ldvm_cosim.fmu.ssp import component_parameters, fixed_step_experiment  # noqa: E402
 from ldvm_cosim.fmu.testing import built_fmu  # noqa: E402
 

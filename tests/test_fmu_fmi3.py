@@ -11,7 +11,7 @@ import fmpy as fmpy
 from ldvm_cosim import SolverConfig  # noqa: E402
 from ldvm_cosim.fmu.drive import communication_times, end_of_step_inputs  # noqa: E402
 from ldvm_cosim.fmu.testing import harmonic_motion, reference_run  # noqa: E402
-from ldvm_cosim.fmu.variables import vr_of  # noqa: E402
+from ldvm_cosim.fmu.aero.variables import vr_of  # noqa: E402
 
 
 @pytest.fixture(scope="module")

@@ -34,7 +34,7 @@ from hypothesis import strategies as st
 from ldvm_cosim.fmu import fmustate
 from ldvm_cosim.fmu.drive import SlaveSession
 from ldvm_cosim.fmu.testing import built_fmu
-from ldvm_cosim.fmu.variables import VARIABLES
+from ldvm_cosim.fmu.aero.variables import VARIABLES
 
 INPUTS = ("alpha", "alpha_dot", "h", "h_dot", "beta", "beta_dot")
 OUTPUTS = ("Cl", "Cd", "Cm", "Ch", "LESP", "Cn", "Cs", "gamma_bound", "lift", "drag", "moment", "hinge_moment")
@@ -223,13 +223,13 @@ def test_section_fmu_refuses_corrupt_state_with_fmi2Error(tmp_path_factory):
 
 
 def _section_variables():
-    from ldvm_cosim.fmu.section_variables import VARIABLES as V
+    from ldvm_cosim.fmu.section.variables import VARIABLES as V
 
     return V
 
 
 def _section_magic():
-    from ldvm_cosim.fmu.section_adapter import STATE_MAGIC
+    from ldvm_cosim.fmu.section.adapter import STATE_MAGIC
 
     return STATE_MAGIC
 

@@ -18,7 +18,7 @@ import fmpy  # noqa: F401  (a test dependency: fail, never skip, when missing)
 from ldvm_cosim import BodyState, SolverConfig  # noqa: E402
 from ldvm_cosim.fmu.build import interface_dir  # noqa: E402
 from ldvm_cosim.fmu.testing import built_fmu  # noqa: E402
-from ldvm_cosim.fmu.variables import vr_of  # noqa: E402
+from ldvm_cosim.fmu.aero.variables import vr_of  # noqa: E402
 
 
 @pytest.fixture(scope="module")

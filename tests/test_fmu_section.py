@@ -15,8 +15,8 @@ import fmpy  # noqa: F401
 from ldvm_cosim.fmu import section_variables as sv  # noqa: E402
 from ldvm_cosim.fmu import variables as av  # noqa: E402
 from ldvm_cosim.fmu.drive import SlaveSession  # noqa: E402
-from ldvm_cosim.fmu.section_adapter import SectionAdapter  # noqa: E402
-from ldvm_cosim.fmu.section_parameters import typical_section  # noqa: E402
+from ldvm_cosim.fmu.section.adapter import SectionAdapter  # noqa: E402
+from ldvm_cosim.fmu.section.parameters import typical_section  # noqa: E402
 from ldvm_cosim.fmu.testing import built_fmu  # noqa: E402
 
 # a 3-DOF NACA-685-type section with nonlinear springs (all code paths: flap, cubic, freeplay)

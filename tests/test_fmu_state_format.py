@@ -16,10 +16,10 @@ import pytest
 
 from ldvm_cosim import BodyState
 from ldvm_cosim.fmu import fmustate
-from ldvm_cosim.fmu.adapter import AeroAdapter
-from ldvm_cosim.fmu.section_adapter import STATE_MAGIC as SECTION_MAGIC
-from ldvm_cosim.fmu.section_adapter import SectionAdapter
-from ldvm_cosim.fmu.section_variables import VARIABLES as SECTION_VARIABLES
+from ldvm_cosim.fmu.aero.adapter import AeroAdapter
+from ldvm_cosim.fmu.section.adapter import STATE_MAGIC as SECTION_MAGIC
+from ldvm_cosim.fmu.section.adapter import SectionAdapter
+from ldvm_cosim.fmu.section.variables import VARIABLES as SECTION_VARIABLES
 
 
 def _stepped_adapter(n=5):

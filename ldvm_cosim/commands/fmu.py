@@ -107,13 +107,13 @@ def _report(path) -> int:
 
 def variables(args) -> int:
     from ..fmu.docs import write_variables_md
-    from ..fmu.variables import markdown_table
+    from ..fmu.aero.variables import markdown_table
 
     if args.write:
         path = write_variables_md()
         print(f"updated {path}")
     elif getattr(args, "model", "aero") == "section":
-        from ..fmu.section_variables import VARIABLES
+        from ..fmu.section.variables import VARIABLES
 
         sys.stdout.write(markdown_table(VARIABLES))
     else:

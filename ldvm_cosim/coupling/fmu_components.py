@@ -133,7 +133,7 @@ class AeroFmu(_FmuComponent):
 
     def __init__(self, fmu, parameters: dict | None = None, *, initial: BodyState | None = None, unzip_dir=None,
                  instance_name: str = "aero", logging_on: bool = False):
-        from ..fmu.variables import VARIABLES
+        from ..fmu.aero.variables import VARIABLES
 
         super().__init__(fmu, parameters, unzip_dir=unzip_dir, instance_name=instance_name, logging_on=logging_on)
         self._outputs = [(v.name, v.source, v.type) for v in VARIABLES if v.causality == "output" and v.source]
@@ -184,8 +184,8 @@ class SectionFmu(_FmuComponent):
 
     def __init__(self, fmu, parameters: dict | None = None, *, unzip_dir=None, instance_name: str = "section",
                  logging_on: bool = False):
-        from ..fmu.section_parameters import hold_loads, initial_state, typical_section
-        from ..fmu.section_variables import VARIABLES
+        from ..fmu.section.parameters import hold_loads, initial_state, typical_section
+        from ..fmu.section.variables import VARIABLES
 
         super().__init__(fmu, parameters, unzip_dir=unzip_dir, instance_name=instance_name, logging_on=logging_on)
         values = {v.name: v.start for v in VARIABLES if v.causality == "parameter"}

@@ -1,15 +1,20 @@
 """The LDVM aerofoil (``LdvmAero.fmu``) and the typical section (``LdvmSection.fmu``) as FMI 2.0
 co-simulation FMUs, built with pythonfmu 0.7.0.
 
-* :mod:`.variables` — the variable table (names, types, units, value references);
-* :mod:`.adapter` — the FMU's behaviour in plain Python (the slave in ``interface/`` delegates to it);
-* :mod:`.parameters` — FMU parameters to :class:`~ldvm_cosim.SolverConfig`;
-* :mod:`.fmustate` — the FMU state and its byte form;
-* :mod:`.model_description` — completion of pythonfmu's modelDescription.xml;
-* :mod:`.build` — :func:`build_fmu`; :mod:`.validate` — :func:`validate_fmu`;
-* :mod:`.drive` — helpers to run the FMU with fmpy (input tables, a logging slave);
-* the section FMU: :mod:`.section_variables` (its table), :mod:`.section_parameters` (parameters
-  to a ``TypicalSection``), :mod:`.section_adapter` (its behaviour).
+Three rooms:
+
+* :mod:`.aero` — the aerofoil FMU: :mod:`.aero.variables` (the variable table: names, types,
+  units, value references), :mod:`.aero.parameters` (FMU parameters to a
+  :class:`~ldvm_cosim.SolverConfig`), :mod:`.aero.adapter` (the FMU's behaviour in plain Python;
+  the slave in ``interface/`` delegates to it);
+* :mod:`.section` — the typical-section FMU, the same three: :mod:`.section.variables`,
+  :mod:`.section.parameters`, :mod:`.section.adapter`;
+* the plumbing both share: :mod:`.adapter_base` (the FMI life cycle), :mod:`.slave_support` and
+  :mod:`.fmi2_shell` (the pythonfmu slaves), :mod:`.fmustate` (the FMU state and its checked byte
+  form), :mod:`.model_description` (completing pythonfmu's modelDescription.xml), :mod:`.build`
+  and :mod:`.build3` (:func:`build_fmu`; ``status_gate.c``, the FMI status gate), :mod:`.validate`
+  (:func:`validate_fmu`), :mod:`.docs`, :mod:`.ssp` (the SSP systems), :mod:`.drive` and
+  :mod:`.testing` (running an FMU with fmpy).
 
 Nothing here imports pythonfmu or fmpy until it is used (the slave imports this package inside the
 FMU, where only pythonfmu's runtime part is present).

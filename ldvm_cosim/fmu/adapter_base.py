@@ -1,7 +1,7 @@
 """What every FMU adapter shares: the value list, typed get/set by value reference, and reporting.
 
-An adapter (:class:`~ldvm_cosim.fmu.adapter.AeroAdapter`,
-:class:`~ldvm_cosim.fmu.section_adapter.SectionAdapter`) is one FMU instance's values and behaviour,
+An adapter (:class:`~ldvm_cosim.fmu.aero.adapter.AeroAdapter`,
+:class:`~ldvm_cosim.fmu.section.adapter.SectionAdapter`) is one FMU instance's values and behaviour,
 free of any FMI machinery. Its class names its variable table (``variables``: value reference =
 index; each row has ``name``, ``type``, ``causality``, ``start``); this base keeps ``values`` (every
 variable's current value, indexed by value reference, read directly by the slave's getters) and

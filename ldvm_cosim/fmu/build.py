@@ -74,10 +74,10 @@ class FmuModel:
 
 
 MODELS = {
-    "aero": FmuModel("aero", "LdvmAero", "ldvm_cosim_aero_slave", "ldvm_cosim_aero_impl", "ldvm_cosim.fmu.variables",
+    "aero": FmuModel("aero", "LdvmAero", "ldvm_cosim_aero_slave", "ldvm_cosim_aero_impl", "ldvm_cosim.fmu.aero.variables",
                      "LDVM unsteady aerofoil with a trailing-edge flap (ldvm-cosim), FMI 2.0 co-simulation."),
     "section": FmuModel("section", "LdvmSection", "ldvm_cosim_section_slave", "ldvm_cosim_section_impl",
-                        "ldvm_cosim.fmu.section_variables",
+                        "ldvm_cosim.fmu.section.variables",
                         "Typical section (plunge, pitch, flap) for the LDVM aerofoil (ldvm-cosim), FMI 2.0 "
                         "co-simulation."),
 }
@@ -110,7 +110,7 @@ def _model(model) -> FmuModel:
 
 DEFAULT_FMU_PATH = default_fmu_path("aero")
 
-_IGNORE = shutil.ignore_patterns("__pycache__", "*.pyc", "*.pyo", "*.so", "*.nbi", "*.nbc", ".*")
+IGNORE_PATTERNS = shutil.ignore_patterns("__pycache__", "*.pyc", "*.pyo", "*.so", "*.nbi", "*.nbc", ".*")
 
 
 def build_fmu(
@@ -163,7 +163,7 @@ def build_fmu(
         shutil.copy2(impl, stage / impl.name)
         project_files = [stage / impl.name]
         if bundle_package:
-            shutil.copytree(PACKAGE_DIR, stage / "ldvm_cosim", ignore=_IGNORE)
+            shutil.copytree(PACKAGE_DIR, stage / "ldvm_cosim", ignore=IGNORE_PATTERNS)
             # The bundle keeps numba's cache in its own folders (an extraction folder is the FMU's
             # own), not in the user's cache: that is where the precompiled cache ships.
             (stage / "ldvm_cosim" / IN_TREE_MARKER).write_text(

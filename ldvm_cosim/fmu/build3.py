@@ -19,7 +19,7 @@ from pathlib import Path
 from xml.dom.minidom import parseString
 
 from .. import __version__
-from .build import _IGNORE, PACKAGE_DIR, interface_dir
+from .build import IGNORE_PATTERNS, PACKAGE_DIR, interface_dir
 
 __all__ = ["build_fmu3", "MODEL_IDENTIFIER3", "SLAVE_MODULE3"]
 
@@ -53,7 +53,7 @@ def build_fmu3(dest: str | os.PathLike, *, bundle_package: bool = True) -> Path:
         shutil.copy2(script, stage / script.name)
         project_files = []
         if bundle_package:
-            shutil.copytree(PACKAGE_DIR, stage / "ldvm_cosim", ignore=_IGNORE)
+            shutil.copytree(PACKAGE_DIR, stage / "ldvm_cosim", ignore=IGNORE_PATTERNS)
             project_files.append(stage / "ldvm_cosim")
         out = tmp / "out"
         saved_path, had = list(sys.path), SLAVE_MODULE3 in sys.modules

@@ -3,7 +3,7 @@
 The file has hand-written prose around two tables, each between two marker lines: the aerofoil's
 (:data:`BEGIN` … :data:`END`) and the typical section's (:data:`SECTION_BEGIN` … :data:`SECTION_END`).
 :func:`write_variables_md` replaces what lies between each pair by
-:func:`ldvm_cosim.fmu.variables.markdown_table` of that table, and :func:`variables_md_is_current`
+:func:`ldvm_cosim.fmu.aero.variables.markdown_table` of that table, and :func:`variables_md_is_current`
 tells whether the file already holds both (a test checks this).
 """
 
@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .variables import markdown_table
+from .aero.variables import markdown_table
 
 __all__ = ["BEGIN", "END", "SECTION_BEGIN", "SECTION_END", "write_variables_md", "variables_md_is_current",
            "variables_md_path"]
@@ -23,7 +23,7 @@ SECTION_END = "<!-- END GENERATED SECTION TABLE -->"
 
 
 def _tables():
-    from .section_variables import VARIABLES as SECTION_VARIABLES
+    from .section.variables import VARIABLES as SECTION_VARIABLES
 
     return ((BEGIN, END, markdown_table()), (SECTION_BEGIN, SECTION_END, markdown_table(SECTION_VARIABLES)))
 

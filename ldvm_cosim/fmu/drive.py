@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .variables import INPUT_NAMES
+from .aero.variables import INPUT_NAMES
 
 __all__ = ["end_of_step_inputs", "start_of_step_inputs", "SlaveSession", "communication_times"]
 

@@ -1,7 +1,7 @@
 """The FMI 2.0 plumbing that the project's pythonfmu 0.7.0 slaves share (aerofoil and section).
 
 :class:`AdapterSlave` is a ``pythonfmu.Fmi2Slave`` that forwards every call to an adapter object
-(:class:`~ldvm_cosim.fmu.adapter.AeroAdapter`, :class:`~ldvm_cosim.fmu.section_adapter.SectionAdapter`)
+(:class:`~ldvm_cosim.fmu.aero.adapter.AeroAdapter`, :class:`~ldvm_cosim.fmu.section.adapter.SectionAdapter`)
 and registers one FMI variable per row of the model's variable table, reading and writing the
 adapter's value list by value reference. A model's slave class (in ``interface/<model>_impl.py``)
 only names its adapter, its table, its state tag and its metadata::

@@ -34,7 +34,7 @@ import json
 import struct
 from dataclasses import dataclass
 
-from .variables import VARIABLES
+from .aero.variables import VARIABLES
 
 __all__ = ["FmuState", "InvalidState", "MAGIC", "to_bytes", "from_bytes"]
 

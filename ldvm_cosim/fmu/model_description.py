@@ -3,7 +3,7 @@
 pythonfmu 0.7.0 writes the variables (name, value reference, causality, variability, initial,
 description, start) and ``<ModelStructure><Outputs>``, but no units, no ``<InitialUnknowns>`` and
 no dependencies, so ``fmpy validate`` fails. :func:`complete` adds, from the variable table
-(:mod:`ldvm_cosim.fmu.variables`):
+(:mod:`ldvm_cosim.fmu.aero.variables`):
 
 * ``<UnitDefinitions>`` (SI base-unit exponents, degree display units for angles) and the
   ``unit`` / ``displayUnit`` / ``quantity`` attributes of every Real;
@@ -24,7 +24,7 @@ import uuid
 import xml.etree.ElementTree as ET
 from xml.dom.minidom import parseString
 
-from .variables import DISPLAY_UNITS, UNITS, VARIABLES
+from .aero.variables import DISPLAY_UNITS, UNITS, VARIABLES
 
 __all__ = ["complete", "CAPABILITIES"]
 

@@ -1,6 +1,6 @@
 """What the pythonfmu slaves (FMI 2.0 and FMI 3.0) share: guarded methods, a logger, sys.path care.
 
-The slaves in ``interface/`` delegate everything to :class:`ldvm_cosim.fmu.adapter.AeroAdapter`;
+The slaves in ``interface/`` delegate everything to :class:`ldvm_cosim.fmu.aero.adapter.AeroAdapter`;
 this module holds the few FMI-side helpers that both need:
 
 * :func:`guard` — a method decorator: any exception is logged through the adapter and turned into

@@ -11,7 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..aero.state import BodyState
-from .variables import INPUT_NAMES
+from .aero.variables import INPUT_NAMES
 
 __all__ = ["built_fmu", "reference_run", "harmonic_motion"]
 

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 
-from ..aero.state import BodyState
+from ...aero.state import BodyState
 
 __all__ = ["section_parameters", "springs", "initial_state", "typical_section", "hold_loads"]
 
@@ -44,7 +44,7 @@ def _reword(exc: ValueError) -> ValueError:
 
 def section_parameters(p: dict):
     """The non-dimensional :class:`~ldvm_cosim.structure.SectionParameters` of the values ``p``."""
-    from ..structure.parameters import SectionParameters
+    from ...structure.parameters import SectionParameters
 
     flap = bool(p["has_flap"])
     values = {n: _real(p, n) for n in ("mu", "a", "x_alpha", "r_alpha2", "omega_h", "zeta_h", "zeta_alpha")}
@@ -58,7 +58,7 @@ def section_parameters(p: dict):
 
 def springs(p: dict) -> dict:
     """Restoring laws per degree of freedom, ``{"h": Spring, "alpha": Spring(, "beta": Spring)}``."""
-    from ..structure.section import Spring
+    from ...structure.section import Spring
 
     out = {}
     for dof in _DOFS[: 3 if p["has_flap"] else 2]:
@@ -89,7 +89,7 @@ def hold_loads(p: dict) -> bool:
 def typical_section(p: dict):
     """The :class:`~ldvm_cosim.structure.TypicalSection` of the parameter values ``p`` (name -> value),
     at its initial state, with no force acting. Raises ``ValueError`` naming the parameter."""
-    from ..structure.section import TypicalSection
+    from ...structure.section import TypicalSection
 
     params = section_parameters(p)
     laws = springs(p)

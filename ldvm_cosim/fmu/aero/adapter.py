@@ -27,10 +27,10 @@ from __future__ import annotations
 
 import operator
 
-from ..aero.state import BodyState
-from .adapter_base import DISCARD, ERROR, OK, STEPPING, TERMINATED, WARNING, AdapterBase
-from .adapter_base import describe as _describe
-from .fmustate import FmuState
+from ...aero.state import BodyState
+from ..adapter_base import DISCARD, ERROR, OK, STEPPING, TERMINATED, WARNING, AdapterBase
+from ..adapter_base import describe as _describe
+from ..fmustate import FmuState
 from .parameters import recording_options, solver_config
 from .variables import VARIABLES
 
@@ -77,7 +77,7 @@ class AeroAdapter(AdapterBase):
         try:
             config = solver_config(self.parameters())
             recording = recording_options(self.parameters())
-            from ..aero.solver import AeroSolver
+            from ...aero.solver import AeroSolver
 
             solver = AeroSolver(config)
             initial = self.body_state()
@@ -101,9 +101,9 @@ class AeroAdapter(AdapterBase):
     def _open_recorder(self, recording) -> None:
         try:
             try:
-                from ..recording import Recorder
+                from ...recording import Recorder
             except ImportError:
-                from ..recording.writer import Recorder
+                from ...recording.writer import Recorder
             self.recorder = Recorder(self.solver, recording.path, snapshot_every=recording.snapshot_every)
         except Exception as exc:
             self.recorder = None
@@ -190,7 +190,7 @@ class AeroAdapter(AdapterBase):
             if state.solver_blob is not None:
                 config = solver_config(self.parameters(state.values))
                 if solver is None or solver.config != config:
-                    from ..aero.solver import AeroSolver
+                    from ...aero.solver import AeroSolver
 
                     solver = AeroSolver(config)
                 solver.set_state(state.solver_blob)

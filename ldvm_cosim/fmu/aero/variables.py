@@ -61,7 +61,7 @@ class FmuVariable:
     @property
     def vr(self) -> int:
         """Value reference in the aerofoil's table (:data:`VARIABLES`); for the section FMU's table
-        use :func:`ldvm_cosim.fmu.section_variables.vr_of`."""
+        use :func:`ldvm_cosim.fmu.section.variables.vr_of`."""
         return _VR[self.name]
 
 

@@ -1,6 +1,6 @@
 """Variable table of the typical-section FMU (``LdvmSection.fmu``): names, types, units, references.
 
-The same rules as the aerofoil's table (:mod:`ldvm_cosim.fmu.variables`): the slave
+The same rules as the aerofoil's table (:mod:`ldvm_cosim.fmu.aero.variables`): the slave
 (``interface/ldvm_cosim_section_impl.py``) registers the variables in this order, so the value
 reference of a variable is its index in :data:`VARIABLES` (:func:`vr_of`; not ``FmuVariable.vr``,
 which is the aerofoil's); the modelDescription completion and the section part of
@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 
-from .variables import FmuVariable
+from ..aero.variables import FmuVariable
 
 __all__ = ["VARIABLES", "BY_NAME", "INPUT_NAMES", "OUTPUT_NAMES", "PARAMETER_NAMES", "MOTION_NAMES",
            "INITIAL_DEPENDENCIES", "vr_of"]

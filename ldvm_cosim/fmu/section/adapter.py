@@ -1,7 +1,7 @@
 """The typical-section FMU's behaviour, free of any FMI machinery (what ``LdvmSection`` delegates to).
 
 :class:`SectionAdapter` is plain Python, tested without building an FMU, and follows the aerofoil
-adapter's rules (:mod:`ldvm_cosim.fmu.adapter`): it never raises from its public methods; a failure
+adapter's rules (:mod:`ldvm_cosim.fmu.aero.adapter`): it never raises from its public methods; a failure
 is reported to ``emit(status, message)`` (0 ok, 1 warning, 2 discard, 3 error), written to the
 ``last_error`` output and returned as ``False``.
 
@@ -11,7 +11,7 @@ Life cycle (FMI 2.0 co-simulation):
   initial state given by the parameters ``alpha0`` … ``beta_dot0`` (and its energy), so that a
   master propagating values during initialisation (libcosim) gives the aerofoil its initial state;
 * ``exit_initialisation()`` — the parameters become a :class:`~ldvm_cosim.structure.TypicalSection`
-  (:func:`ldvm_cosim.fmu.section_parameters.typical_section`) at the initial state with no force
+  (:func:`ldvm_cosim.fmu.section.parameters.typical_section`) at the initial state with no force
   acting. A bad parameter is logged there and makes every ``do_step`` fail with the same message;
 * ``do_step(t, h)`` — the inputs ``lift``, ``moment``, ``hinge_moment`` (dimensional, the
   aerofoil's) are the force at the **end** of the step, t + h. With ``hold_loads`` (default) they
@@ -27,11 +27,11 @@ Life cycle (FMI 2.0 co-simulation):
 
 from __future__ import annotations
 
-from .adapter_base import DISCARD, ERROR, INITIALISATION, INSTANTIATED, STEPPING, TERMINATED, AdapterBase
-from .adapter_base import describe as _describe
-from .fmustate import FmuState
-from .section_parameters import hold_loads, typical_section
-from .section_variables import MOTION_NAMES, VARIABLES, vr_of
+from ..adapter_base import DISCARD, ERROR, INITIALISATION, INSTANTIATED, STEPPING, TERMINATED, AdapterBase
+from ..adapter_base import describe as _describe
+from ..fmustate import FmuState
+from .parameters import hold_loads, typical_section
+from .variables import MOTION_NAMES, VARIABLES, vr_of
 
 __all__ = ["SectionAdapter", "STATE_MAGIC"]
 

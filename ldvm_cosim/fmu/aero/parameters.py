@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..aero.config import SolverConfig, WakeManagement
+from ...aero.config import SolverConfig, WakeManagement
 
 __all__ = ["solver_config", "RecordingOptions", "recording_options"]
 

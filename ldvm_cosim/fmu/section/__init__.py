@@ -1,0 +1,2 @@
+"""The typical-section FMU (``LdvmSection``): its variable table, its parameters and the adapter
+that drives :class:`~ldvm_cosim.structure.section.TypicalSection` behind the FMI calls."""
