@@ -234,13 +234,13 @@ def _section_magic():
     return STATE_MAGIC
 
 
-@pytest.mark.xfail(strict=True, reason="the solver accepts rates of 1e300 and returns non-finite loads with fmi2OK; "
-                                       "its input checks belong to the solver (being reworked)")
-@pytest.mark.parametrize("name", ["alpha_dot", "h_dot"])
+@pytest.mark.parametrize("name", ["alpha_dot", "h_dot", "beta_dot"])
 def test_huge_rate_is_refused_or_gives_finite_outputs(session, name):
+    """A rate beyond the solver's speed limit is refused (fmi2Discard), not stepped into NaN loads."""
     s, initial = session
     s.set_state(initial)
     s.set(**dict.fromkeys(INPUTS, 0.0))
     s.set(**{name: 1e300})
     ok = s.step(0.015)
-    assert not ok or all(math.isfinite(s.get(n)) for n in OUTPUTS)
+    assert not ok
+    assert all(math.isfinite(s.get(n)) for n in OUTPUTS)

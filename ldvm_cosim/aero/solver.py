@@ -10,9 +10,20 @@ the loads. The contract of ``step`` (numbered, as the rest of the package relies
 2. If ``dt`` exceeds the configured ``config.dt``, the step is split into n = ⌈dt / config.dt⌉ equal
    sub-steps; the kinematics between the previous state and ``body`` follow cubic Hermite
    interpolation of values and rates. Loads are returned for the end of the last sub-step.
-3. Bad input (a non-finite field, dt ≤ 0 or non-finite, |α| > ``alpha_limit``, |β| > ``beta_limit``,
-   also at an interpolated sub-step, or more than ``MAX_SUBSTEPS`` sub-steps) raises ``ValueError``
-   naming the field and value. A failure of any kind leaves the solver's state exactly as it was.
+3. Bad input (a field that is not a real number or not finite, dt ≤ 0 or non-finite, |α| >
+   ``alpha_limit``, |β| > ``beta_limit``, also at an interpolated sub-step, a rate or forward speed
+   that moves the aerofoil faster than ``SPEED_LIMIT`` × ``u_ref`` (|ḣ|, |α̇| c, |β̇| c, u), or more
+   than ``MAX_SUBSTEPS`` sub-steps) raises ``ValueError`` naming the field and value. A failure of
+   any kind (also non-finite loads, ``FloatingPointError``) leaves the solver's state exactly as it
+   was. The inputs are copied to plain floats: the solver keeps no reference to the caller's objects.
+6. A step shorter than ``MIN_STEP_FRACTION`` × ``config.dt`` (with what earlier such steps left) is
+   not integrated on its own: it is merged into the next step, which integrates from the last
+   integrated state over the combined interval. It returns the last integrated step's loads (the
+   loads of a trial step from the current state if there is none yet), with its own time; ``time``
+   and ``last_body`` follow it. Integrating it would put rates of order 1/dt into the loads and
+   into the history every later step uses. In the same spirit a step is cut into
+   n = ⌈dt / config.dt − ``MIN_STEP_FRACTION``⌉ sub-steps: none is shorter than config.dt by a
+   sliver.
 4. Within a sub-step (docs/formulation.md): place the new TEV; solve Kelvin's theorem directly for its strength
    (1×1); if |A_0| then exceeds LESP_crit, place an LEV and solve Kelvin and A_0 = ±LESP_crit together
    (2×2); compute the loads; convect every free vortex with the velocity of the free vortices and the
@@ -32,7 +43,7 @@ time 0.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -44,14 +55,18 @@ from . import substep
 from .kernels import as_f64 as _f64
 from .kinematics import extrapolated_start, hermite_states, to_inertial
 from .lesp import bound_circulation
-from .state import BodyState, Loads
+from .state import BodyState, Loads, real_number
 from .statefile import pack, unpack
 from .wake import Wake
 from .wake_management import thresholds
 
-__all__ = ["AeroSolver", "MAX_SUBSTEPS"]
+__all__ = ["AeroSolver", "MAX_SUBSTEPS", "MIN_STEP_FRACTION", "SPEED_LIMIT"]
 
 MAX_SUBSTEPS = 1_000_000
+#: Steps shorter than this fraction of ``config.dt`` are merged into the next (contract item 6).
+MIN_STEP_FRACTION = 0.01
+#: The largest speed, in units of ``u_ref``, that the body state may give the aerofoil (item 3).
+SPEED_LIMIT = 1.0e3
 
 
 @dataclass(frozen=True)
@@ -75,6 +90,9 @@ class _State:
     lev_active: bool             # an LEV was shed in the last sub-step
     wake: Wake
     eta_nodes: np.ndarray | None = None  # η at the nodes at ``time`` (derived from ``body``; None: not yet computed)
+    pending: float = 0.0                 # time accepted beyond ``time`` but not integrated (short steps)
+    pending_body: BodyState | None = None  # the body state at ``time + pending``
+    last_loads: Loads | None = None      # the loads of the last integrated step
 
     @classmethod
     def initial(cls, n_coefficients: int, body: BodyState | None = None) -> "_State":
@@ -141,7 +159,7 @@ class AeroSolver:
 
     @property
     def time(self) -> float:
-        return self._st.time
+        return self._st.time + self._st.pending
 
     @property
     def step_count(self) -> int:
@@ -153,7 +171,7 @@ class AeroSolver:
 
     @property
     def last_body(self) -> BodyState | None:
-        return self._st.body
+        return self._st.pending_body if self._st.pending_body is not None else self._st.body
 
     @property
     def fourier(self) -> np.ndarray:
@@ -195,33 +213,41 @@ class AeroSolver:
     def get_state(self) -> bytes:
         """The whole state as bytes (see :mod:`ldvm_cosim.aero.statefile`)."""
         st = self._st
-        b = st.body
-        body = [math.nan] * 7 if b is None else [b.alpha, b.alpha_dot, b.h, b.h_dot, b.beta, b.beta_dot,
-                                                 math.nan if b.u is None else b.u]
-        scalars = {"time": st.time, "step": st.step, "x_pivot": st.x_pivot, "has_body": b is not None,
+        scalars = {"time": st.time, "step": st.step, "x_pivot": st.x_pivot, "has_body": st.body is not None,
                    "dt_prev": st.dt_prev, "dt_prev2": st.dt_prev2, "n_hist": st.n_hist,
                    "gamma_le": st.gamma_le, "gamma_le_prev": st.gamma_le_prev, "gamma_le_prev2": st.gamma_le_prev2,
-                   "gamma_removed": st.gamma_removed, "lev_active": st.lev_active}
-        arrays = {"body": np.array(body), "a_now": st.a_now, "a_prev": st.a_prev, "a_prev2": st.a_prev2,
+                   "gamma_removed": st.gamma_removed, "lev_active": st.lev_active, "pending": st.pending,
+                   "has_pending_body": st.pending_body is not None,
+                   "last_loads": None if st.last_loads is None else st.last_loads.as_dict()}
+        arrays = {"body": _body_array(st.body), "pending_body": _body_array(st.pending_body),
+                  "a_now": st.a_now, "a_prev": st.a_prev, "a_prev2": st.a_prev2,
                   **{f"wake_{k}": v for k, v in st.wake.arrays().items()}}
         return pack(self.config.as_dict(), scalars, arrays)
 
     def set_state(self, blob: bytes) -> None:
-        """Restore a state from ``get_state``; refuses one made with another configuration."""
+        """Restore a state from ``get_state``; refuses one made with another configuration, and
+        bytes that are not such a state (``ValueError``; the current state is kept)."""
         cfg, s, arr = unpack(blob)
         if cfg != _jsonable(self.config.as_dict()):
             raise ValueError("set_state: the state was made by a solver with a different configuration")
-        body = None
-        if s["has_body"]:
-            v = arr["body"]
-            body = BodyState(*(float(x) for x in v[:6]), u=None if math.isnan(v[6]) else float(v[6]))
-        wake = Wake.from_arrays({k[5:]: v for k, v in arr.items() if k.startswith("wake_")})
-        self._st = _State(time=float(s["time"]), step=int(s["step"]), x_pivot=float(s["x_pivot"]), body=body,
-                          dt_prev=float(s["dt_prev"]), dt_prev2=float(s["dt_prev2"]), n_hist=int(s["n_hist"]),
-                          a_now=arr["a_now"], a_prev=arr["a_prev"], a_prev2=arr["a_prev2"],
-                          gamma_le=float(s["gamma_le"]), gamma_le_prev=float(s["gamma_le_prev"]),
-                          gamma_le_prev2=float(s["gamma_le_prev2"]), gamma_removed=float(s["gamma_removed"]),
-                          lev_active=bool(s["lev_active"]), wake=wake)
+        try:
+            wake = Wake.from_arrays({k[5:]: v for k, v in arr.items() if k.startswith("wake_")})
+            loads = s["last_loads"]
+            st = _State(time=float(s["time"]), step=int(s["step"]), x_pivot=float(s["x_pivot"]),
+                        body=_body_from(arr["body"]) if s["has_body"] else None,
+                        dt_prev=float(s["dt_prev"]), dt_prev2=float(s["dt_prev2"]), n_hist=int(s["n_hist"]),
+                        a_now=arr["a_now"], a_prev=arr["a_prev"], a_prev2=arr["a_prev2"],
+                        gamma_le=float(s["gamma_le"]), gamma_le_prev=float(s["gamma_le_prev"]),
+                        gamma_le_prev2=float(s["gamma_le_prev2"]), gamma_removed=float(s["gamma_removed"]),
+                        lev_active=bool(s["lev_active"]), wake=wake, pending=float(s["pending"]),
+                        pending_body=_body_from(arr["pending_body"]) if s["has_pending_body"] else None,
+                        last_loads=None if loads is None else Loads(**loads))
+        except (KeyError, TypeError, ValueError) as exc:
+            raise ValueError(f"set_state: not a state of this solver ({exc})") from None
+        m = self.config.n_fourier + 1
+        if any(a.shape != (m,) for a in (st.a_now, st.a_prev, st.a_prev2)):
+            raise ValueError(f"set_state: the Fourier history does not have {m} coefficients")
+        self._st = st
 
     def _kinematic_downwash(self, body: BodyState, u_fwd: float):
         """Camber η, slope ∂η/∂x and the motion's part of W at the quadrature points (docs/formulation.md):
@@ -248,32 +274,44 @@ class AeroSolver:
         cfg = self.config
         if not isinstance(body, BodyState):
             raise ValueError(f"step: body must be a BodyState, got {type(body).__name__}")
-        try:
-            dt = float(dt)
-        except (TypeError, ValueError):
-            raise ValueError(f"step: dt = {dt!r}: not a real number") from None
+        dt = real_number("step: dt", dt)
         if not (math.isfinite(dt) and dt > 0.0):
             raise ValueError(f"step: dt = {dt!r}: must be finite and > 0")
-        body.validate(cfg.alpha_limit, cfg.beta_limit)
-        n = max(1, math.ceil(dt / cfg.dt * (1.0 - 1e-12)))
-        if n > MAX_SUBSTEPS:
-            raise ValueError(f"step: dt = {dt!r} needs {n} sub-steps of config.dt = {cfg.dt!r} (limit {MAX_SUBSTEPS})")
+        body.validate(cfg.alpha_limit, cfg.beta_limit, SPEED_LIMIT * cfg.u_ref, cfg.chord)
         st = self._st
+        span = st.pending + dt  # what this step integrates: with any short steps before it
+        if span < MIN_STEP_FRACTION * cfg.dt:
+            return self._defer(body, span)
+        ratio = span / cfg.dt * (1.0 - 1e-12) - MIN_STEP_FRACTION
+        if ratio > MAX_SUBSTEPS:
+            raise ValueError(f"step: dt = {dt!r} needs more than {MAX_SUBSTEPS} sub-steps of config.dt = {cfg.dt!r}")
+        n = max(1, math.ceil(ratio))
         if n == 1:
             bodies = [body]
         else:
-            start = st.body if st.body is not None else extrapolated_start(body, dt)
-            bodies = hermite_states(start, body, dt, n)
+            start = st.body if st.body is not None else extrapolated_start(body, span)
+            bodies = hermite_states(start, body, span, n)
             for k, b in enumerate(bodies[:-1], start=1):
                 try:
                     b.validate(cfg.alpha_limit, cfg.beta_limit)
                 except ValueError as exc:
                     raise ValueError(f"step: interpolated sub-step {k}/{n}: {exc}") from None
-        h = dt / n
+        h = span / n
         loads = None
         for k, b in enumerate(bodies):
             st, loads = self._advance(st, b, h, want_loads=(k == n - 1))
         self._st = st  # commit only when every sub-step succeeded
+        return loads
+
+    def _defer(self, body: BodyState, span: float) -> Loads:
+        """A step too short to integrate (contract item 6): remembered, merged into the next."""
+        st = self._st
+        t = st.time + span
+        if st.last_loads is not None:
+            loads = replace(st.last_loads, time=t)
+        else:  # nothing integrated yet: the loads of a trial step (not kept)
+            loads = replace(self._advance(st, body, span)[1], time=t, step=st.step)
+        self._st = replace(st, pending=span, pending_body=body)
         return loads
 
     def _advance(self, st: _State, body: BodyState, dt: float, want_loads: bool = True):
@@ -315,14 +353,16 @@ class AeroSolver:
                          t1, want_loads, check_sides, before, self._x_rel_nodes, cfg.fast_summation,
                          cfg.core_radius * c, self._panel_core4)
         self._check(r.status, r.det, t1)
-        loads = None
+        loads = st.last_loads
         if want_loads:
             cn, cs, _, cl, cd, cm, ch = r.coef
             qc = cfg.q_ref * c
             loads = Loads(time=t1, step=st.step + 1, cl=cl, cd=cd, cm=cm, ch=ch, cn=cn, cs=cs, lesp=float(r.a[0]),
-                          gamma_bound=bound_circulation(r.a, c, U), n_tev=r.n_tev, n_lev=r.n_lev,
+                          gamma_bound=float(bound_circulation(r.a, c, U)), n_tev=r.n_tev, n_lev=r.n_lev,
                           lift=cl * qc, drag=cd * qc, moment=cm * qc * c, hinge_moment=ch * qc * c,
                           gamma_tev=float(r.gamma_tev), gamma_lev=float(r.gamma_lev), lev_shed=bool(r.shed))
+            if not all(math.isfinite(v) for v in (cl, cd, cm, ch, cn, cs)):
+                raise FloatingPointError(f"step: the loads are not finite at t = {t1!r} (cl = {cl!r}, cd = {cd!r})")
         gamma_removed = st.gamma_removed
         if cfg.wake.active:
             gamma_removed += r.removed
@@ -330,7 +370,7 @@ class AeroSolver:
                         n_hist=min(st.n_hist + 1, 2), a_now=r.a, a_prev=r.a_hist0, a_prev2=r.a_hist1,
                         gamma_le=r.gamma_le, gamma_le_prev=st.gamma_le, gamma_le_prev2=st.gamma_le_prev,
                         gamma_removed=gamma_removed, lev_active=bool(r.shed), wake=Wake(*r.wake),
-                        eta_nodes=r.eta_nodes)
+                        eta_nodes=r.eta_nodes, last_loads=loads)
         return st_new, loads
 
     @staticmethod
@@ -363,6 +403,17 @@ def _substep_params(cfg: SolverConfig, core4: float, closed_form: bool) -> subst
         remove_on=wm["remove_on"], fade_outer=float(wm["outer"]), fade_width=float(wm["width"]),
         merge_on=wm["merge_on"], merge_start=float(wm["merge_start"]),
         merge_tol=float(wm["merge_tol"]))
+
+
+def _body_array(b: BodyState | None) -> np.ndarray:
+    """A body state as 7 floats (NaN for a missing state or speed)."""
+    if b is None:
+        return np.full(7, math.nan)
+    return np.array([b.alpha, b.alpha_dot, b.h, b.h_dot, b.beta, b.beta_dot, math.nan if b.u is None else b.u])
+
+
+def _body_from(v: np.ndarray) -> BodyState:
+    return BodyState(*(float(x) for x in v[:6]), u=None if math.isnan(v[6]) else float(v[6]))
 
 
 def _jsonable(d):

@@ -23,14 +23,47 @@ Loads are coefficients over ½ρU²c (forces) and ½ρU²c² (moments), with U =
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import asdict, dataclass, fields
 
-__all__ = ["BodyState", "Loads"]
+__all__ = ["BodyState", "Loads", "real_number"]
+
+
+def real_number(name: str, value) -> float:
+    """``value`` as a plain Python float, or ``ValueError`` naming ``name`` and the value.
+
+    Accepts Python and numpy real scalars (ints included) and 0-d real arrays; refuses strings,
+    booleans, complex numbers, anything else, and integers too large for a float. The result is a
+    copy: changing the caller's object afterwards (a 0-d array, say) changes nothing here.
+    Non-finite values are returned as they are (whether they are acceptable is the caller's call).
+    """
+    if type(value) is float:  # the common case, at once
+        return value
+    shape = getattr(value, "shape", None)
+    if shape == () and hasattr(value, "dtype") and not isinstance(value, numbers.Number):
+        value = value[()]  # a 0-d array: its scalar
+    if isinstance(value, (bool, str, bytes)) or not isinstance(value, numbers.Real) or \
+            type(value).__name__ in ("bool_", "bool"):
+        raise ValueError(f"{name} = {value!r}: not a real number ({type(value).__name__})")
+    try:
+        return float(value)
+    except OverflowError:
+        text = repr(value)
+        text = text if len(text) <= 24 else f"{text[:12]}…({len(text)} digits)"
+        raise ValueError(f"{name} = {text}: too large for a float") from None
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} = {value!r}: not a real number ({type(value).__name__})") from None
 
 
 @dataclass(frozen=True)
 class BodyState:
-    """Kinematic state of the rigid body and its flap at one instant (see module docstring)."""
+    """Kinematic state of the rigid body and its flap at one instant (see module docstring).
+
+    Every field is converted to a plain float when the state is made (:func:`real_number`): a
+    string, a boolean or a number too large for a float raises ``ValueError`` naming the field,
+    and the state never refers to the caller's objects. Whether the values are acceptable to a
+    solver (finite, within its limits) is :meth:`validate`'s business.
+    """
 
     alpha: float = 0.0
     alpha_dot: float = 0.0
@@ -40,6 +73,13 @@ class BodyState:
     beta_dot: float = 0.0
     u: float | None = None
 
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if value is None and f.name == "u":
+                continue
+            object.__setattr__(self, f.name, real_number(f"BodyState.{f.name}", value))
+
     def as_dict(self) -> dict:
         return asdict(self)
 
@@ -48,21 +88,20 @@ class BodyState:
         values.update(changes)
         return BodyState(**values)
 
-    def validate(self, alpha_limit: float, beta_limit: float) -> None:
+    def validate(self, alpha_limit: float, beta_limit: float, speed_limit: float = math.inf,
+                 chord: float = 1.0) -> None:
         """Raise ``ValueError`` naming the field and value if this state is not acceptable.
 
         Every field must be a finite real number; |alpha| <= alpha_limit and |beta| <= beta_limit
-        [rad]; the forward speed, when given, must be positive.
+        [rad]; the forward speed, when given, must be positive. The speeds the motion gives the
+        aerofoil, |h_dot|, |alpha_dot|·chord, |beta_dot|·chord and u, must not exceed
+        ``speed_limit`` [length / time unit].
         """
         for f in fields(self):
             value = getattr(self, f.name)
             if value is None and f.name == "u":
                 continue
-            try:
-                x = float(value)
-            except (TypeError, ValueError):
-                raise ValueError(f"BodyState.{f.name} = {value!r}: not a real number") from None
-            if not math.isfinite(x):
+            if not math.isfinite(value):
                 raise ValueError(f"BodyState.{f.name} = {value!r}: must be finite")
         if abs(self.alpha) > alpha_limit:
             raise ValueError(
@@ -74,8 +113,14 @@ class BodyState:
                 f"BodyState.beta = {self.beta!r} rad ({math.degrees(self.beta):.1f} deg): "
                 f"beyond the limit |beta| <= {beta_limit:.4f} rad ({math.degrees(beta_limit):.0f} deg)"
             )
-        if self.u is not None and not float(self.u) > 0.0:
+        if self.u is not None and not self.u > 0.0:
             raise ValueError(f"BodyState.u = {self.u!r}: the forward speed must be positive")
+        for name, scale in (("h_dot", 1.0), ("alpha_dot", chord), ("beta_dot", chord), ("u", 1.0)):
+            value = getattr(self, name)
+            if value is not None and abs(value) * scale > speed_limit:
+                per = " (times the chord)" if scale != 1.0 else ""
+                raise ValueError(f"BodyState.{name} = {value!r}: the speed it gives the aerofoil{per} exceeds "
+                                 f"the limit {speed_limit:.6g}")
 
 
 @dataclass(frozen=True)

@@ -1,10 +1,14 @@
-"""Byte form of a solver state: a versioned header (JSON) followed by raw little-endian arrays.
+"""Byte form of a solver state: a checked frame around a JSON header and raw little-endian arrays.
 
-Layout: ``MAGIC`` (8 bytes), header length (uint32 LE), UTF-8 JSON header, then each array's bytes
-in header order. The header holds the configuration (so that a state is never loaded into a solver
-of another configuration), the scalar fields (floats written with ``repr``, which round-trips
-exactly) and each array's name, dtype and length. Nothing here depends on the time of day or the
-machine, so equal states give equal bytes.
+The frame is :mod:`.sealed`'s (magic ``MAGIC``, format, length, BLAKE2b digest), so corrupted bytes
+are refused. Its payload: the header length (uint32 LE), the UTF-8 JSON header, then each array's
+bytes in header order. The header holds the configuration (so that a state is never loaded into a
+solver of another configuration), the scalar fields (floats written with ``repr``, which
+round-trips exactly) and each array's name, dtype and length. Nothing here depends on the time of
+day or the machine, so equal states give equal bytes.
+
+States of format 1 (magic ``LDVMST01``: the same payload with no frame, written by ldvm-cosim 0.1)
+are recognised and refused with a message saying so.
 """
 
 from __future__ import annotations
@@ -14,9 +18,12 @@ import struct
 
 import numpy as np
 
+from .sealed import seal, unseal
+
 __all__ = ["pack", "unpack", "MAGIC"]
 
-MAGIC = b"LDVMST01"
+MAGIC = b"LDVMST02"
+_MAGIC_FORMAT_1 = b"LDVMST01"
 
 
 def pack(config: dict, scalars: dict, arrays: dict) -> bytes:
@@ -28,29 +35,38 @@ def pack(config: dict, scalars: dict, arrays: dict) -> bytes:
         specs.append([name, a.dtype.str, int(a.size)])
         blobs.append(a.tobytes())
     header = json.dumps({"config": config, "scalars": scalars, "arrays": specs}, sort_keys=True).encode()
-    return MAGIC + struct.pack("<I", len(header)) + header + b"".join(blobs)
+    return seal(MAGIC, struct.pack("<I", len(header)) + header + b"".join(blobs))
 
 
 def unpack(blob: bytes) -> tuple[dict, dict, dict]:
+    """(configuration, scalars, arrays) of bytes made by :func:`pack`; ``ValueError`` saying what is
+    wrong otherwise."""
     if not isinstance(blob, (bytes, bytearray, memoryview)):
         raise ValueError(f"state: expected bytes, got {type(blob).__name__}")
     blob = bytes(blob)
-    if len(blob) < 12 or blob[:8] != MAGIC:
+    if blob[:8] == _MAGIC_FORMAT_1:
+        raise ValueError("state: format 1 (written by ldvm-cosim 0.1, before state checksums); this version "
+                         "reads format 2 only: make the state again with this version")
+    if blob[:8] != MAGIC:
         raise ValueError("state: not an ldvm-cosim solver state (bad magic)")
-    (n,) = struct.unpack("<I", blob[8:12])
+    payload = unseal(blob, MAGIC, "state")
+    if len(payload) < 4:
+        raise ValueError("state: truncated header")
+    (n,) = struct.unpack("<I", payload[:4])
     try:
-        header = json.loads(blob[12 : 12 + n].decode())
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        header = json.loads(payload[4 : 4 + n].decode())
+        config, scalars, specs = header["config"], header["scalars"], header["arrays"]
+    except (UnicodeDecodeError, json.JSONDecodeError, KeyError, TypeError) as exc:
         raise ValueError(f"state: corrupt header ({exc})") from None
-    pos = 12 + n
+    pos = 4 + n
     arrays = {}
-    for name, dtype, size in header["arrays"]:
+    for name, dtype, size in specs:
         dt = np.dtype(dtype)
         nbytes = dt.itemsize * size
-        if pos + nbytes > len(blob):
+        if pos + nbytes > len(payload):
             raise ValueError(f"state: truncated (array {name!r})")
-        arrays[name] = np.frombuffer(blob, dtype=dt, count=size, offset=pos).astype(dt.newbyteorder("="))
+        arrays[name] = np.frombuffer(payload, dtype=dt, count=size, offset=pos).astype(dt.newbyteorder("="))
         pos += nbytes
-    if pos != len(blob):
+    if pos != len(payload):
         raise ValueError("state: trailing bytes after the last array")
-    return header["config"], header["scalars"], arrays
+    return config, scalars, arrays

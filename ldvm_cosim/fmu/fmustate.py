@@ -5,7 +5,8 @@ parameters), the slave's phase, start time and communication time, and the solve
 the bytes of ``AeroSolver.get_state()`` (``None`` before initialisation). Restoring it makes the next
 ``doStep`` bitwise identical to the one that followed the snapshot.
 
-Byte form (``to_bytes`` / ``from_bytes``), format 2: a 36-byte frame, then the payload.
+Byte form (``to_bytes`` / ``from_bytes``), format 2: the checked frame of
+:mod:`ldvm_cosim.aero.sealed` (36 bytes), then the payload.
 
 ======  ====  ===========================================================================
 offset  size  content
@@ -29,29 +30,19 @@ included, as JSON extensions).
 
 from __future__ import annotations
 
-import hashlib
 import json
 import struct
 from dataclasses import dataclass
 
+from ..aero import sealed
 from .aero.variables import VARIABLES
 
 __all__ = ["FmuState", "InvalidState", "MAGIC", "to_bytes", "from_bytes"]
 
 MAGIC = b"LDVMFMU1"
-FORMAT = 2
-DIGEST_BLAKE2B_16 = 1
-_FRAME = struct.Struct("<HHQ")  # format, digest kind, payload length (after the 8-byte magic)
-_DIGEST_SIZE = 16
-FRAME_SIZE = 8 + _FRAME.size + _DIGEST_SIZE  # 36 bytes before the payload
-
-
-def _digest(head20: bytes, payload: bytes) -> bytes:
-    """The frame's digest: BLAKE2b-128 over the first 20 bytes of the frame and the payload."""
-    h = hashlib.blake2b(digest_size=_DIGEST_SIZE)
-    h.update(head20)
-    h.update(payload)
-    return h.digest()
+FORMAT = sealed.FORMAT
+FRAME_SIZE = sealed.FRAME_SIZE
+DIGEST_BLAKE2B_16 = sealed.DIGEST_BLAKE2B_16
 
 
 @dataclass(frozen=True)
@@ -93,12 +84,11 @@ def to_bytes(state: FmuState, package_version: str = "", *, variables=None, magi
     }
     head = json.dumps(header, allow_nan=True).encode("utf-8")
     payload = struct.pack("<I", len(head)) + head + (state.solver_blob or b"")
-    head20 = magic + _FRAME.pack(FORMAT, DIGEST_BLAKE2B_16, len(payload))
-    return head20 + _digest(head20, payload) + payload
+    return sealed.seal(magic, payload)
 
 
 def _checked_payload(blob: bytes, magic: bytes) -> bytes:
-    """The payload of a format-2 frame, after checking magic, format, length and digest; raises
+    """The payload of a format-2 frame (:func:`~ldvm_cosim.aero.sealed.unseal`); raises
     ``ValueError`` saying what is wrong (an older format is named as such)."""
     if len(blob) < 12 or blob[:8] != magic:
         raise ValueError(f"FMU state: not a serialized ldvm-cosim FMU state of this model (bad magic, "
@@ -106,20 +96,7 @@ def _checked_payload(blob: bytes, magic: bytes) -> bytes:
     if _looks_like_format_1(blob):
         raise ValueError(f"FMU state: format 1 (written by an ldvm-cosim before state checksums); this build "
                          f"reads format {FORMAT} only: make the state again with this build")
-    if len(blob) < FRAME_SIZE:
-        raise ValueError(f"FMU state: truncated frame ({len(blob)} bytes, the frame alone is {FRAME_SIZE})")
-    version, kind, length = _FRAME.unpack_from(blob, 8)
-    if version != FORMAT:
-        raise ValueError(f"FMU state: format {version}, this build reads format {FORMAT}")
-    if kind != DIGEST_BLAKE2B_16:
-        raise ValueError(f"FMU state: unknown digest kind {kind} (this build knows {DIGEST_BLAKE2B_16}: BLAKE2b-128)")
-    payload = blob[FRAME_SIZE:]
-    if len(payload) != length:
-        raise ValueError(f"FMU state: payload is {len(payload)} bytes, the frame says {length} (truncated or "
-                         f"extended)")
-    if _digest(blob[:20], payload) != blob[20:FRAME_SIZE]:
-        raise ValueError("FMU state: checksum mismatch (BLAKE2b-128): the bytes are corrupted")
-    return payload
+    return sealed.unseal(blob, magic, "FMU state")
 
 
 def _looks_like_format_1(blob: bytes) -> bool:
