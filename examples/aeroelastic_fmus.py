@@ -18,8 +18,8 @@ import numpy as np
 
 from ldvm_cosim.coupling import ExplicitStaggered, ImplicitIterative
 from ldvm_cosim.coupling.fmu_components import AeroFmu, SectionFmu
-from ldvm_cosim.fmu import section_variables as sv
-from ldvm_cosim.fmu import variables as av
+from ldvm_cosim.fmu.section import variables as sv
+from ldvm_cosim.fmu.aero import variables as av
 from ldvm_cosim.fmu.build import default_fmu_path, interface_dir
 from ldvm_cosim.fmu.aero.parameters import solver_config
 from ldvm_cosim.fmu.section.parameters import typical_section

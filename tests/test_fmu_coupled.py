@@ -33,8 +33,8 @@ import fmpy  # noqa: F401
 
 from ldvm_cosim.coupling import CouplingDiverged, ExplicitStaggered, ImplicitIterative  # noqa: E402
 from ldvm_cosim.coupling.fmu_components import AeroFmu, SectionFmu  # noqa: E402
-from ldvm_cosim.fmu import section_variables as sv  # noqa: E402
-from ldvm_cosim.fmu import variables as av  # noqa: E402
+from ldvm_cosim.fmu.section import variables as sv  # noqa: E402
+from ldvm_cosim.fmu.aero import variables as av  # noqa: E402
 from ldvm_cosim.fmu.build import interface_dir  # noqa: E402
 from ldvm_cosim.fmu.aero.parameters import solver_config  # noqa: E402
 from ldvm_cosim.fmu.section.parameters import typical_section  # noqa: E402

@@ -12,8 +12,8 @@ import pytest
 import pythonfmu  # noqa: F401  (a test dependency: fail, never skip, when missing)
 import fmpy  # noqa: F401
 
-from ldvm_cosim.fmu import section_variables as sv  # noqa: E402
-from ldvm_cosim.fmu import variables as av  # noqa: E402
+from ldvm_cosim.fmu.section import variables as sv  # noqa: E402
+from ldvm_cosim.fmu.aero import variables as av  # noqa: E402
 from ldvm_cosim.fmu.drive import SlaveSession  # noqa: E402
 from ldvm_cosim.fmu.section.adapter import SectionAdapter  # noqa: E402
 from ldvm_cosim.fmu.section.parameters import typical_section  # noqa: E402
