@@ -90,13 +90,13 @@ def test_a_bundled_copy_keeps_its_cache_in_tree(tmp_path):
     from ldvm_cosim.aero import jit
 
     copy = tmp_path / "ldvm_cosim"
-    shutil.copytree(Path(jit.__file__).parent, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copytree(jit.package_dir(), copy, ignore=shutil.ignore_patterns("__pycache__"))
     (copy / jit.IN_TREE_MARKER).write_text("bundle\n")
-    code = ("import ldvm_cosim.aero.jit as j, ldvm_cosim.aero.summation as s, numpy as np; assert j.cache_dir() is None; "
-            "s.pairwise_sum(np.ones(3))")
+    code = ("import ldvm_cosim.aero.jit as j, ldvm_cosim.aero.summation as s, numpy as np; "
+            "assert j.cache_dir() is None; s.pairwise_sum(np.ones(3))")
     env = dict(os.environ, PYTHONPATH=str(tmp_path), NUMBA_CACHE_DIR=str(tmp_path / "elsewhere"))
     out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True,
                          timeout=300)
     assert out.returncode == 0, out.stderr[-2000:]
-    assert any((copy / "__pycache__").glob("summation.*.nbi"))
+    assert any((copy / "aero" / "__pycache__").glob("summation.*.nbi"))
     assert not (tmp_path / "elsewhere").exists()

@@ -11,8 +11,8 @@ install of the package as an empty namespace package).
 The folder, in this order of precedence:
 
 1. the package's own ``__pycache__`` folders when the package is a bundle that ships its cache
-   (the FMU's copy of the solver, marked by a file named :data:`IN_TREE_MARKER` beside this
-   module): the bundle's cache was compiled when it was built;
+   (the FMU's copy of the solver, marked by a file named :data:`IN_TREE_MARKER` in the package's
+   top folder): the bundle's cache was compiled when it was built;
 2. ``NUMBA_CACHE_DIR`` if the user set it (numba's own setting, read when numba is imported);
 3. otherwise the platform's per-user cache folder (``platformdirs.user_cache_dir``), subfolder
    ``numba``: ``~/.cache/ldvm-cosim/numba`` on Linux (``$XDG_CACHE_HOME`` if set),
@@ -43,9 +43,14 @@ APP_NAME = "ldvm-cosim"
 IN_TREE_MARKER = "NUMBA_CACHE_IN_TREE"
 
 
+def package_dir() -> Path:
+    """The folder of this copy of the ``ldvm_cosim`` package."""
+    return Path(__file__).resolve().parent.parent
+
+
 def _bundled() -> bool:
     """Whether this copy of the package ships its own compiled cache (see :data:`IN_TREE_MARKER`)."""
-    return (Path(__file__).resolve().parent / IN_TREE_MARKER).is_file()
+    return (package_dir() / IN_TREE_MARKER).is_file()
 
 
 def cache_dir() -> Path | None:
@@ -106,8 +111,7 @@ def clear_cache() -> tuple[Path | None, int]:
     if os.environ.get("NUMBA_CACHE_DIR", ""):
         from numba.core.caching import _CacheLocator
 
-        package = Path(__file__).resolve().parent
-        sources = {p.parent for p in package.rglob("*.py")}
+        sources = {p.parent for p in package_dir().rglob("*.py")}
         targets = [folder / _CacheLocator.get_suitable_cache_subpath(str(d / "x.py")) for d in sources]
     else:
         targets = [folder]
