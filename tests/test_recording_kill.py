@@ -23,6 +23,18 @@ from ldvm_cosim.recording import IncompleteRecordingError, read_recording, recov
 
 REPO = Path(__file__).resolve().parents[1]
 K = 10
+# The children's motion and configuration (both kill tests).
+CHILD_MOTION = textwrap.dedent(
+    """
+    def motion(t):
+        w, a0, h0 = 2.0, math.radians(10.0), 0.25
+        return BodyState(alpha=a0 * math.sin(w * t), alpha_dot=a0 * w * math.cos(w * t),
+                         h=h0 * math.sin(w * t - math.pi / 2), h_dot=h0 * w * math.cos(w * t - math.pi / 2),
+                         beta=0.1 * math.sin(w * t), beta_dot=0.2 * math.cos(w * t))
+
+    config = SolverConfig(hinge=0.75, lesp_crit=0.11, pivot=1 / 3)
+    """
+)
 CHILD = textwrap.dedent(
     """
     import math, sys
@@ -35,20 +47,14 @@ CHILD = textwrap.dedent(
         def on_snapshot(self, msg):
             print("SNAP", msg.step, flush=True)
 
-    def motion(t):
-        w, a0, h0 = 2.0, math.radians(10.0), 0.25
-        return BodyState(alpha=a0 * math.sin(w * t), alpha_dot=a0 * w * math.cos(w * t),
-                         h=h0 * math.sin(w * t - math.pi / 2), h_dot=h0 * w * math.cos(w * t - math.pi / 2),
-                         beta=0.1 * math.sin(w * t), beta_dot=0.2 * math.cos(w * t))
-
-    config = SolverConfig(hinge=0.75, lesp_crit=0.11, pivot=1 / 3)
+    __MOTION_AND_CONFIG__
     rec = Recorder(AeroSolver(config), sys.argv[1], snapshot_every=%d, listeners=[Report()])
     print("READY", flush=True)
     for i in range(1, 100000):
         rec.step(motion(i * config.dt), config.dt)
     """
     % K
-)
+).replace("__MOTION_AND_CONFIG__\n", CHILD_MOTION.lstrip("\n"))
 
 
 def motion(t: float) -> BodyState:
@@ -123,13 +129,7 @@ RANDOM_CHILD = textwrap.dedent(
     path, snapshot_every, flush_every, flush_seconds, pause = sys.argv[1:6]
     flush_seconds = None if flush_seconds == "none" else float(flush_seconds)
 
-    def motion(t):
-        w, a0, h0 = 2.0, math.radians(10.0), 0.25
-        return BodyState(alpha=a0 * math.sin(w * t), alpha_dot=a0 * w * math.cos(w * t),
-                         h=h0 * math.sin(w * t - math.pi / 2), h_dot=h0 * w * math.cos(w * t - math.pi / 2),
-                         beta=0.1 * math.sin(w * t), beta_dot=0.2 * math.cos(w * t))
-
-    config = SolverConfig(hinge=0.75, lesp_crit=0.11, pivot=1 / 3)
+    __MOTION_AND_CONFIG__
     rec = Recorder(AeroSolver(config), path, snapshot_every=int(snapshot_every), flush_every=int(flush_every),
                    flush_seconds=flush_seconds)
     print("READY", flush=True)
@@ -139,7 +139,7 @@ RANDOM_CHILD = textwrap.dedent(
         if float(pause):
             time.sleep(float(pause))
     """
-)
+).replace("__MOTION_AND_CONFIG__\n", CHILD_MOTION.lstrip("\n"))
 CONFIG = SolverConfig(hinge=0.75, lesp_crit=0.11, pivot=1 / 3)
 
 
