@@ -13,7 +13,25 @@ from ldvm_cosim.aero.summation import pairwise_sum
 
 DATA = Path(__file__).parent / "data"
 sys.path.insert(0, str(DATA))
-from step_cases import CASES, FIELDS, motion as MOTION  # noqa: E402
+from step_cases import CASES, FIELDS, motion as MOTION, numerics_fingerprint  # noqa: E402
+
+REFERENCES = DATA / "step_reference"
+
+
+def _reference():
+    """(the reference arrays, bitwise?): the reference made on this kind of machine (same numerics
+    fingerprint) is held bit for bit. On a kind of machine none was made on, every stored reference
+    is a candidate within round-off: the same formulation, other last bits of numpy's functions
+    (make one with tests/data/make_step_reference.py to hold the step bitwise there)."""
+    own = REFERENCES / f"{numerics_fingerprint()}.npz"
+    if own.is_file():
+        return [np.load(own)], True
+    return [np.load(p) for p in sorted(REFERENCES.glob("*.npz"))], False
+
+
+def _close(got, want, rel):
+    scale = max(float(np.nanmax(np.abs(want))), 1.0) if want.size else 1.0
+    return got.shape == want.shape and bool(np.all(np.abs(got - want) <= rel * scale))
 
 
 MERGING = {"flat_lev_managed"}  # runs whose far-wake merging computes the Fourier shift another way
@@ -32,16 +50,22 @@ def _run(name):
 @pytest.mark.parametrize("name", sorted(set(CASES) - MERGING))
 def test_compiled_substep_reproduces_the_numpy_formulation_bit_for_bit(name):
     """Loads of every step, the final wake and the Fourier coefficients equal those the numpy
-    formulation of the step computed (tests/data/step_reference.npz, made at commit 49c083e): flat
+    formulation of the step computed (tests/data/step_reference/, made by make_step_reference.py): flat
     plate with LEVs and the far wake removed, the closed-form loads, a cambered foil with a flap and
     sub-steps, and fast summation."""
-    ref = np.load(DATA / "step_reference.npz")
+    refs, bitwise = _reference()
     s, rows = _run(name)
-    np.testing.assert_array_equal(rows, ref[f"{name}/loads"])
-    for f in ("x", "z", "gamma", "birth", "vx", "vz"):
-        np.testing.assert_array_equal(getattr(s.wake, f), ref[f"{name}/wake_{f}"], err_msg=f)
-    np.testing.assert_array_equal(s.fourier, ref[f"{name}/fourier"])
-    assert ref[f"{name}/loads"][:, -1].max() > 0  # every case sheds LEVs
+    if bitwise:
+        ref = refs[0]
+        np.testing.assert_array_equal(rows, ref[f"{name}/loads"])
+        for f in ("x", "z", "gamma", "birth", "vx", "vz"):
+            np.testing.assert_array_equal(getattr(s.wake, f), ref[f"{name}/wake_{f}"], err_msg=f)
+        np.testing.assert_array_equal(s.fourier, ref[f"{name}/fourier"])
+    else:  # another kind of machine: one of the references to round-off (loads 1e-8, wake 1e-5 of the scale)
+        assert any(_close(rows, r[f"{name}/loads"], 1e-8) and _close(s.fourier, r[f"{name}/fourier"], 1e-8)
+                   and all(_close(getattr(s.wake, f), r[f"{name}/wake_{f}"], 1e-5) for f in ("x", "z", "gamma"))
+                   for r in refs), f"{name}: matches no stored reference to round-off"
+    assert rows[:, -1].max() > 0  # every case sheds LEVs
     if name == "flat_lev_removal":
         assert s.gamma_removed != 0.0
 
@@ -52,13 +76,15 @@ def test_with_merging_the_step_differs_from_the_numpy_formulation_by_round_off_o
     replace (substep._merge_shift), not the whole managed wake's minus the whole moved wake's: the
     same sum, so 300 LEV-shedding steps that merge from step 70 on stay within 1e-12 of the numpy
     formulation (measured: 5.7e-14 at most in the loads), and the same vortices are merged."""
-    ref = np.load(DATA / "step_reference.npz")
+    refs, bitwise = _reference()
+    ref = refs[0]
     s, rows = _run(name)
     want = ref[f"{name}/loads"]
     np.testing.assert_array_equal(rows[:, -2:], want[:, -2:])  # the same TEVs and LEVs at every step
     first = int(np.argmax(np.any(rows != want, axis=1)))
     assert 0 < first < len(rows) - 100  # merging starts early, and the run goes on well past it
-    np.testing.assert_array_equal(rows[:first], want[:first])  # bit for bit until the first merge
+    if bitwise:
+        np.testing.assert_array_equal(rows[:first], want[:first])  # bit for bit until the first merge
     np.testing.assert_allclose(rows[:, :-2], want[:, :-2], rtol=0, atol=1e-12 * np.abs(want[:, :-2]).max())
     for f in ("x", "z", "gamma"):
         np.testing.assert_allclose(getattr(s.wake, f), ref[f"{name}/wake_{f}"], rtol=0, atol=1e-12, err_msg=f)

@@ -1,9 +1,30 @@
 """The five short runs of tests/data/step_reference.npz (see make_step_reference.py): public API only,
 so that the numpy formulation's code can run them too."""
 
+import hashlib
 import math
 
+import numpy as np
+
 from ldvm_cosim import BodyState, SolverConfig, WakeManagement
+
+
+def numerics_fingerprint() -> str:
+    """12 hex digits that change when this machine's numpy or BLAS rounds differently: the bits of
+    the numpy functions and the matrix product the step uses, on fixed arguments. numpy's
+    vectorised transcendental functions and the BLAS kernels are chosen by the CPU (AVX2, AVX-512),
+    and the same code gives other last bits on another kind of CPU: a bitwise reference holds on
+    the kind of machine that made it."""
+    rng = np.random.default_rng(12345)
+    x = rng.uniform(-1.5, 1.5, 4099)
+    y = rng.uniform(-1.0, 1.0, 4099)
+    m = rng.standard_normal((71, 70))
+    v = rng.standard_normal(70)
+    h = hashlib.sha256()
+    for a in (np.tan(x), np.sin(x), np.cos(x), np.arccos(y), np.arctan2(y, x), np.hypot(x, y),
+              np.power(np.abs(x), 4.0), np.sqrt(np.abs(x)), np.exp(y), m @ v, np.sum(x)):
+        h.update(np.ascontiguousarray(a).tobytes())
+    return h.hexdigest()[:12]
 
 
 def motion(t):
