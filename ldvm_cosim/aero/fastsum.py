@@ -28,6 +28,23 @@ INV_2PI = 1.0 / (2.0 * math.pi)
 
 @njit(cache=True)
 def _near_correction(x, z, g, core4, cutoff, out_u, out_w):
+    """Add the exact core correction of every pair closer than ``cutoff`` to (``out_u``, ``out_w``).
+
+    Parameters
+    ----------
+    x, z : ndarray of float64
+        Vortex positions [length], inertial x downstream, z up.
+    g : ndarray of float64
+        Circulations Γ [length²/time], clockwise positive.
+    core4 : float
+        Core radius to the fourth power, r_c⁴ [length⁴].
+    cutoff : float
+        Pair distance [length] below which the correction is added; also the cell size of the cell
+        list (neighbours are searched in the 3 × 3 cells around each vortex).
+    out_u, out_w : ndarray of float64
+        The point-vortex velocity [length/time], incremented in place by
+        Γ (z − z_s, −(x − x_s)) / 2π · [1/√(r_c⁴ + r⁴) − 1/r²] of each near pair.
+    """
     n = x.shape[0]
     xmin, zmin = x.min(), z.min()
     nx = int((x.max() - xmin) / cutoff) + 1
@@ -69,9 +86,33 @@ def _near_correction(x, z, g, core4, cutoff, out_u, out_w):
 
 
 def fmm_self_induced_velocity(x, z, g, core_radius: float, precision: int = 2, cutoff_cores: float = 20.0):
-    """Velocity the vortices (x, z, Γ = g) induce on each other with a Vatistas core of radius
-    ``core_radius`` [length]: FMM far field (``precision`` = pyfmmlib's iprec) plus the exact
-    near-field core correction within ``cutoff_cores`` core radii."""
+    """Velocity the vortices (x, z, Γ = g) induce on each other with a Vatistas core.
+
+    FMM far field plus the exact near-field core correction (see the module docstring).
+
+    Parameters
+    ----------
+    x, z : ndarray of float64
+        Vortex positions [length], inertial x downstream, z up.
+    g : ndarray of float64
+        Circulations Γ [length²/time], clockwise positive.
+    core_radius : float
+        The Vatistas core radius r_c [length]; 0 gives point vortices (no near-field correction).
+    precision : int, optional
+        pyfmmlib's ``iprec`` (1 → 0.5e-6, 2 → 0.5e-9 relative accuracy), default 2.
+    cutoff_cores : float, optional
+        The near-field correction is added within this many core radii, default 20.
+
+    Returns
+    -------
+    u, w : ndarray of float64
+        The velocity at each vortex [length/time].
+
+    Raises
+    ------
+    RuntimeError
+        If pyfmmlib's ``lfmm2dparttarg`` reports an error (``ier`` ≠ 0).
+    """
     import pyfmmlib
 
     n = x.shape[0]

@@ -9,6 +9,8 @@ r_c = 0 gives the point vortex. Each source carries its own r_c⁴, so one pass 
 different kinds (TEV, LEV, bound panel vortices). A source on top of a target (self-induction)
 contributes exactly zero.
 
+Notes
+-----
 **How it is fast.** The targets are dealt into fixed blocks of ``BLOCK`` points; a block's running
 sums stay in the L1 cache while every source passes over it once. The inner loop runs over the
 targets of a block, which are independent of each other, so the compiler vectorises it (8 doubles
@@ -25,8 +27,8 @@ of threads and of the arrays' alignment in memory. There is no "reassoc" fast-ma
 **Threads.** The parallel pass is called from Python only (:func:`induced_velocity`), never from
 other compiled code: :func:`induce`, which the compiled sub-step calls, is the serial pass. Numba's
 cache can hold a function that calls a ``parallel=True`` function in a state that crashes a later
-process (numba issues 8578 and 10128: when the caller and its callees were compiled in different
-processes, here after an edit or a pull changed one source file and not the other).
+process when the caller and its callees were compiled in different processes (here after an edit
+or a pull changed one source file and not the other).
 
 Numba chooses the threading layer (TBB when it is installed, else OpenMP, else its own
 workqueue; ``NUMBA_THREADING_LAYER`` overrides). The package leaves that choice alone: OpenMP wakes
@@ -69,7 +71,20 @@ _RSQRT_MAGIC = 0x5FE6EB50C7B537A9
 
 @intrinsic
 def _bits_of(typingctx, x):
-    """The IEEE-754 bits of a float64 as an int64 (a reinterpretation, no conversion)."""
+    """The IEEE-754 bits of a float64 as an int64 (a reinterpretation, no conversion).
+
+    Parameters
+    ----------
+    typingctx : numba typing context
+        Supplied by numba's ``@intrinsic`` machinery.
+    x : float64
+        The value whose bits are wanted (in compiled code).
+
+    Returns
+    -------
+    tuple
+        The signature ``int64(float64)`` and the code generator (a single LLVM ``bitcast``).
+    """
     def codegen(context, builder, signature, args):
         return builder.bitcast(args[0], ir.IntType(64))
     return types.int64(types.float64), codegen
@@ -77,7 +92,20 @@ def _bits_of(typingctx, x):
 
 @intrinsic
 def _float_of(typingctx, i):
-    """The float64 whose IEEE-754 bits are the int64 ``i``."""
+    """The float64 whose IEEE-754 bits are the int64 ``i``.
+
+    Parameters
+    ----------
+    typingctx : numba typing context
+        Supplied by numba's ``@intrinsic`` machinery.
+    i : int64
+        The bit pattern (in compiled code).
+
+    Returns
+    -------
+    tuple
+        The signature ``float64(int64)`` and the code generator (a single LLVM ``bitcast``).
+    """
     def codegen(context, builder, signature, args):
         return builder.bitcast(args[0], ir.DoubleType())
     return types.float64(types.int64), codegen
@@ -95,6 +123,19 @@ WIDE_VECTORS_ATTRIBUTE = '"prefer-vector-width"="512"'
 def _prefer_wide_vectors(typingctx):
     """Mark the calling compiled function with ``WIDE_VECTORS_ATTRIBUTE`` (no code is emitted).
 
+    Parameters
+    ----------
+    typingctx : numba typing context
+        Supplied by numba's ``@intrinsic`` machinery.
+
+    Returns
+    -------
+    tuple
+        The signature ``none()`` and the code generator, which adds the attribute to the LLVM function
+        being built and returns a dummy value.
+
+    Notes
+    -----
     A hint only: on a CPU without AVX-512 it has no effect, and if llvmlite ever refuses the
     string attribute the kernel compiles as before at the default vector width.
     """
@@ -111,7 +152,24 @@ def _prefer_wide_vectors(typingctx):
 
 @njit(fastmath=_FASTMATH, error_model="numpy", inline="always", cache=True)
 def _rsqrt(q):
-    """1/√q for a normal, positive float64 q, to within 2 ulp (measured over 10⁻³⁰⁰ ≤ q ≤ 10³⁰⁸)."""
+    """1/√q for a normal, positive float64 q, to within 2 ulp (measured over 10⁻³⁰⁰ ≤ q ≤ 10³⁰⁸).
+
+    Parameters
+    ----------
+    q : float
+        A normal, positive float64.
+
+    Returns
+    -------
+    float
+        1/√q, within 2 ulp of the correctly rounded value.
+
+    Notes
+    -----
+    The first guess comes from the bits of q (``_RSQRT_MAGIC``, relative error below 3.5 %); four
+    Newton steps y ← y (3/2 − q y²/2), each squaring the relative error, take it to rounding. Only
+    multiplications and additions are used: no square root and no division.
+    """
     y = _float_of(_RSQRT_MAGIC - (_bits_of(q) >> 1))
     h = 0.5 * q
     y = y * (1.5 - h * y * y)  # each Newton step squares the relative error: 3.5e-2 → 1.8e-3
@@ -123,7 +181,27 @@ def _rsqrt(q):
 
 @njit(fastmath=_FASTMATH, error_model="numpy", cache=True)
 def _block(tx, tz, sx, sz, sg, sc4, out_u, out_w):
-    """All sources on one block of targets; the inner loop (over the targets) is vectorised."""
+    """All sources on one block of targets; the inner loop (over the targets) is vectorised.
+
+    Parameters
+    ----------
+    tx, tz : ndarray of float64
+        The block's target positions [length] (inertial x downstream, z up); their length should be a
+        multiple of ``LANES`` (see :func:`_any_block`).
+    sx, sz : ndarray of float64
+        Source positions [length].
+    sg : ndarray of float64
+        Source circulations Γ [length²/time], clockwise positive.
+    sc4 : ndarray of float64
+        Source core radii to the fourth power, r_c⁴ [length⁴].
+    out_u, out_w : ndarray of float64
+        Written in place with the induced velocity (u, w) [length/time] at the targets.
+
+    Notes
+    -----
+    Each target's sum runs over the sources in their given order, so the vector lanes do what the
+    scalar code does, bit for bit.
+    """
     _prefer_wide_vectors()
     n = tx.shape[0]
     for i in range(n):
@@ -148,10 +226,20 @@ def _block(tx, tz, sx, sz, sg, sc4, out_u, out_w):
 
 @njit(cache=True)
 def _any_block(tx, tz, sx, sz, sg, sc4, out_u, out_w):
-    """:func:`_block` for a block of any size. A size that is not a multiple of ``LANES`` is padded
-    with copies of the last target (their sums are discarded): the vectorised loop then has no
-    scalar remainder, which costs as much as a whole block in vectors (benchmarks/RESULTS.md).
-    Each real target's sum is the same either way, operation for operation."""
+    """:func:`_block` for a block of any size.
+
+    Parameters
+    ----------
+    tx, tz, sx, sz, sg, sc4, out_u, out_w : ndarray of float64
+        As for :func:`_block`; the block may have any number of targets.
+
+    Notes
+    -----
+    A size that is not a multiple of ``LANES`` is padded with copies of the last target (their sums
+    are discarded): the vectorised loop then has no scalar remainder, which costs as much as a whole
+    block in vectors (benchmarks/RESULTS.md). Each real target's sum is the same either way, operation
+    for operation.
+    """
     n = tx.shape[0]
     m = (n + LANES - 1) // LANES * LANES
     if m == n:
@@ -172,6 +260,10 @@ def _any_block(tx, tz, sx, sz, sg, sc4, out_u, out_w):
 
 @njit(cache=True)
 def _induce_serial(tx, tz, sx, sz, sg, sc4, out_u, out_w):
+    """All blocks of targets one after the other (the serial pass; writes ``out_u``, ``out_w``).
+
+    Arguments as for :func:`_block`, with any number of targets.
+    """
     n = tx.shape[0]
     for b in range((n + BLOCK - 1) // BLOCK):
         a = b * BLOCK
@@ -181,6 +273,11 @@ def _induce_serial(tx, tz, sx, sz, sg, sc4, out_u, out_w):
 
 @njit(parallel=True, cache=True)
 def _induce_parallel(tx, tz, sx, sz, sg, sc4, out_u, out_w):
+    """All blocks of targets shared among numba's threads (``prange``); the same bits as the serial pass.
+
+    Arguments as for :func:`_block`, with any number of targets. Called from Python only (see the
+    module's notes on threads).
+    """
     n = tx.shape[0]
     for b in nb.prange((n + BLOCK - 1) // BLOCK):
         a = b * BLOCK
@@ -190,14 +287,47 @@ def _induce_parallel(tx, tz, sx, sz, sg, sc4, out_u, out_w):
 
 @njit(cache=True)
 def runs_parallel(n_targets, n_sources):
-    """Whether :func:`induced_velocity` uses both cores for a pass of this size (the same bits either way)."""
+    """Whether :func:`induced_velocity` uses both cores for a pass of this size.
+
+    Parameters
+    ----------
+    n_targets, n_sources : int
+        Numbers of targets and of sources.
+
+    Returns
+    -------
+    bool
+        True when there are at least ``PARALLEL_THRESHOLD`` target × source pairs and more than one
+        block (``BLOCK``) of targets.
+
+    Notes
+    -----
+    The serial and the parallel passes give the same bits either way.
+    """
     return n_targets * n_sources >= PARALLEL_THRESHOLD and n_targets > BLOCK
 
 
 @njit(cache=True)
 def induce(tx, tz, sx, sz, sg, sc4):
-    """The serial pass for contiguous float64 arrays, callable from compiled code: returns (u, w) at
-    the targets (see :func:`induced_velocity`)."""
+    """The serial pass for contiguous float64 arrays, callable from compiled code.
+
+    Parameters
+    ----------
+    tx, tz : ndarray of float64
+        Target positions [length], inertial x (downstream) and z (up).
+    sx, sz : ndarray of float64
+        Source positions [length].
+    sg : ndarray of float64
+        Source circulations Γ [length²/time], clockwise positive.
+    sc4 : ndarray of float64
+        Source core radii to the fourth power, r_c⁴ [length⁴] (0: point vortex).
+
+    Returns
+    -------
+    u, w : ndarray of float64
+        The induced velocity at the targets [length/time] (see :func:`induced_velocity`); zeros when
+        there are no targets or no sources.
+    """
     n_t = tx.shape[0]
     out_u = np.zeros(n_t)
     out_w = np.zeros(n_t)
@@ -207,18 +337,46 @@ def induce(tx, tz, sx, sz, sg, sc4):
 
 
 def as_f64(a):
-    """``a`` as a writable, contiguous float64 array (``a`` itself when it is one already): the one
-    array type the package's compiled functions are compiled for, so that numba compiles each once."""
+    """``a`` as a writable, contiguous float64 array (``a`` itself when it is one already).
+
+    Parameters
+    ----------
+    a : array_like
+        Any array or sequence of numbers.
+
+    Returns
+    -------
+    ndarray of float64
+        Writable and C-contiguous: the one array type the package's compiled functions are compiled
+        for, so that numba compiles each once.
+    """
     return np.require(a, dtype=np.float64, requirements=("C", "W"))
 
 
 def induced_velocity(tx, tz, sx, sz, sg, sc4):
     """Velocity (u, w) induced at targets (tx, tz) by sources (sx, sz, Γ = sg, r_c⁴ = sc4).
 
-    All inputs are 1-D float64 arrays (sources of equal length). Returns two new float64 arrays
-    of the targets' length, in the inertial x (downstream) and z (up) directions. Above
-    ``PARALLEL_THRESHOLD`` pairs the blocks of targets are shared among numba's threads; the serial
-    and the parallel passes give the same bits.
+    Parameters
+    ----------
+    tx, tz : array_like, 1-D
+        Target positions [length] in the inertial frame: x downstream, z up.
+    sx, sz : array_like, 1-D
+        Source positions [length] (all source arrays of equal length).
+    sg : array_like, 1-D
+        Source circulations Γ [length²/time], clockwise positive.
+    sc4 : array_like, 1-D
+        Each source's Vatistas core radius to the fourth power, r_c⁴ [length⁴] (0: point vortex).
+
+    Returns
+    -------
+    u, w : ndarray of float64
+        Two new arrays of the targets' length [length/time], in the inertial x (downstream) and z (up)
+        directions.
+
+    Notes
+    -----
+    All inputs are converted by :func:`as_f64`. Above ``PARALLEL_THRESHOLD`` pairs the blocks of
+    targets are shared among numba's threads; the serial and the parallel passes give the same bits.
     """
     tx, tz, sx, sz, sg, sc4 = (as_f64(a) for a in (tx, tz, sx, sz, sg, sc4))
     if tx.shape[0] == 0 or sx.shape[0] == 0 or not runs_parallel(tx.shape[0], sx.shape[0]):
@@ -230,19 +388,49 @@ def induced_velocity(tx, tz, sx, sz, sg, sc4):
 
 
 def self_induced_velocity(x, z, g, core4: float):
-    """Velocity (u, w) that vortices (x, z, Γ = g) with one Vatistas core r_c⁴ = ``core4`` induce on
-    each other (a vortex on itself contributes zero).
+    """Velocity (u, w) that vortices (x, z, Γ = g) with one Vatistas core induce on each other.
 
+    Parameters
+    ----------
+    x, z : array_like, 1-D
+        Vortex positions [length], inertial x downstream, z up.
+    g : array_like, 1-D
+        Circulations Γ [length²/time], clockwise positive.
+    core4 : float
+        The common core radius to the fourth power, r_c⁴ [length⁴].
+
+    Returns
+    -------
+    u, w : ndarray of float64
+        The velocity at each vortex [length/time]; a vortex on itself contributes zero.
+
+    Notes
+    -----
     Every ordered pair is evaluated. Visiting each pair once with Newton's third law halves the
-    kernel evaluations but needs a reduction of every source's reactions, which costs as much: a symmetric pass written like this one is no faster
-    (``benchmarks/symmetric_pass.py`` measures it).
+    kernel evaluations but needs a reduction of every source's reactions, which costs as much: a
+    symmetric pass written like this one is no faster (``benchmarks/symmetric_pass.py`` measures it).
     """
     x = as_f64(x)
     return induced_velocity(x, as_f64(z), x, as_f64(z), g, np.full(x.shape[0], float(core4)))
 
 
 def induced_velocity_numpy(tx, tz, sx, sz, sg, sc4):
-    """The same sum in plain numpy (reference for tests and benchmarks; O(targets × sources) memory)."""
+    """The same sum as :func:`induced_velocity` in plain numpy.
+
+    Parameters
+    ----------
+    tx, tz, sx, sz, sg, sc4 : ndarray of float64
+        As for :func:`induced_velocity`.
+
+    Returns
+    -------
+    u, w : ndarray of float64
+        The induced velocity at the targets [length/time].
+
+    Notes
+    -----
+    The reference for tests and benchmarks; it needs O(targets × sources) memory.
+    """
     dx = tx[:, None] - sx[None, :]
     dz = tz[:, None] - sz[None, :]
     r2 = dx * dx + dz * dz

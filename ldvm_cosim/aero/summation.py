@@ -1,5 +1,7 @@
-"""Sums in compiled code with numpy's rounding: :func:`pairwise_sum` is ``np.sum`` of a contiguous
-float64 array, to the bit (numba's own ``np.sum`` adds left to right, which rounds differently).
+"""Sums in compiled code with numpy's rounding.
+
+:func:`pairwise_sum` is ``np.sum`` of a contiguous float64 array, to the bit (numba's own
+``np.sum`` adds left to right, which rounds differently).
 """
 
 from __future__ import annotations
@@ -12,7 +14,22 @@ __all__ = ["pairwise_sum"]
 
 @njit(cache=True)
 def _block_sum(a, lo, n):
-    """numpy's sum of a[lo:lo + n] for n ≤ 128: 8 partial sums, combined pairwise, then the rest."""
+    """numpy's sum of a[lo:lo + n] for n ≤ 128: 8 partial sums, combined pairwise, then the rest.
+
+    Parameters
+    ----------
+    a : ndarray of float64
+        The array.
+    lo : int
+        First index of the range.
+    n : int
+        Length of the range, at most 128.
+
+    Returns
+    -------
+    float
+        The sum, with numpy's rounding (below 8 elements, left to right).
+    """
     if n < 8:
         res = 0.0
         for i in range(lo, lo + n):
@@ -42,10 +59,24 @@ def _block_sum(a, lo, n):
 
 @njit(cache=True)
 def pairwise_sum(a):
-    """Σ a in numpy's order (``np.sum`` of a contiguous float64 array: blocks of up to 128 elements
-    summed by :func:`_block_sum`, larger ranges halved at a multiple of 8 and the halves added), so
-    that the result has the same bits. The halving is walked with an explicit stack (numba cannot
-    cache a recursive function)."""
+    """Σ a in numpy's order, so that the result has the same bits as ``np.sum``.
+
+    Parameters
+    ----------
+    a : ndarray of float64
+        A contiguous 1-D array.
+
+    Returns
+    -------
+    float
+        ``np.sum(a)``, to the bit.
+
+    Notes
+    -----
+    numpy's order for a contiguous float64 array: blocks of up to 128 elements summed by
+    :func:`_block_sum`, larger ranges halved at a multiple of 8 and the halves added. The halving is
+    walked with an explicit stack (numba cannot cache a recursive function).
+    """
     n = a.shape[0]
     if n <= 128:
         return _block_sum(a, 0, n)
