@@ -18,41 +18,94 @@ __all__ = ["CamberLine", "FlatPlate", "Naca4", "CoordinateCamber", "camber_from_
 
 
 class CamberLine:
-    """Interface: ``eta(xc)`` and ``slope(xc)`` for x/c in [0, 1]; ``breaks`` lists the chord
-    fractions where the slope (or curvature) is not smooth, so quadrature can split there."""
+    """Interface of a camber line: ``eta(xc)`` and ``slope(xc)`` for x/c in [0, 1].
+
+    Attributes
+    ----------
+    name : str
+        A name for messages and records.
+    breaks : tuple of float
+        The chord fractions where the slope (or curvature) is not smooth, so quadrature can split
+        there.
+    """
 
     name: str = "camber"
     breaks: tuple[float, ...] = ()
 
     def eta(self, xc: np.ndarray) -> np.ndarray:  # pragma: no cover - interface
+        """The camber η/c (up positive) at chord fractions ``xc``.
+
+        Parameters
+        ----------
+        xc : array_like
+            x/c in [0, 1], from the leading edge.
+
+        Returns
+        -------
+        ndarray
+            η/c, the shape of ``xc``.
+        """
         raise NotImplementedError
 
     def slope(self, xc: np.ndarray) -> np.ndarray:  # pragma: no cover - interface
+        """The slope dη/dx (dimensionless, up positive) at chord fractions ``xc``.
+
+        Parameters
+        ----------
+        xc : array_like
+            x/c in [0, 1], from the leading edge.
+
+        Returns
+        -------
+        ndarray
+            dη/dx, the shape of ``xc``.
+        """
         raise NotImplementedError
 
     @property
     def is_flat(self) -> bool:
+        """Whether the camber line is the chord line itself (η ≡ 0)."""
         return False
 
 
 @dataclass(frozen=True)
 class FlatPlate(CamberLine):
+    """The flat plate: η ≡ 0, slope ≡ 0, no breaks."""
     name: str = "flat"
 
     def eta(self, xc):
+        """Zeros of the shape of ``xc``."""
         return np.zeros_like(np.asarray(xc, dtype=float))
 
     def slope(self, xc):
+        """Zeros of the shape of ``xc``."""
         return np.zeros_like(np.asarray(xc, dtype=float))
 
     @property
     def is_flat(self) -> bool:
+        """Always True."""
         return True
 
 
 @dataclass(frozen=True)
 class Naca4(CamberLine):
-    """NACA 4-digit mean line: maximum camber m (fraction of chord) at p (fraction of chord)."""
+    """NACA 4-digit mean line: maximum camber m (fraction of chord) at p (fraction of chord).
+
+    Parameters
+    ----------
+    m : float
+        Maximum camber, a fraction of the chord (the first digit / 100).
+    p : float
+        Its chordwise position, a fraction of the chord (the second digit / 10); must be > 0 when
+        m > 0.
+    name : str, optional
+        Default "NACA"; :func:`camber_from_spec` sets the full code.
+
+    Notes
+    -----
+    η/c = m/p² (2px − x²) for x < p and m/(1 − p)² ((1 − 2p) + 2px − x²) aft of it (x = x/c); the
+    curvature jumps at p, which is therefore its break.
+    """
 
     m: float
     p: float
@@ -60,13 +113,27 @@ class Naca4(CamberLine):
 
     @property
     def breaks(self):
+        """(p,) when cambered (the curvature jumps there), else ()."""
         return (self.p,) if self.m > 0 else ()
 
     @property
     def is_flat(self) -> bool:
+        """True when m = 0."""
         return self.m == 0.0
 
     def eta(self, xc):
+        """η/c at chord fractions ``xc`` (the two parabolas, meeting at p).
+
+        Parameters
+        ----------
+        xc : array_like
+            x/c, from the leading edge.
+
+        Returns
+        -------
+        ndarray
+            η/c, up positive.
+        """
         x = np.asarray(xc, dtype=float)
         m, p = self.m, self.p
         if m == 0.0:
@@ -76,6 +143,18 @@ class Naca4(CamberLine):
         return np.where(x < p, fore, aft)
 
     def slope(self, xc):
+        """dη/dx at chord fractions ``xc``: 2m/p² (p − x) fore of p, 2m/(1 − p)² (p − x) aft.
+
+        Parameters
+        ----------
+        xc : array_like
+            x/c, from the leading edge.
+
+        Returns
+        -------
+        ndarray
+            The slope, up positive.
+        """
         x = np.asarray(xc, dtype=float)
         m, p = self.m, self.p
         if m == 0.0:
@@ -86,9 +165,29 @@ class Naca4(CamberLine):
 
 
 class CoordinateCamber(CamberLine):
-    """Camber line from an aerofoil coordinate file (Selig: one loop TE→upper→LE→lower→TE; or
-    Lednicer: counts line, then upper LE→TE and lower LE→TE). The mean of the upper and lower
-    surfaces, normalised so that the leading edge is (0, 0) and the trailing edge (1, 0)."""
+    """Camber line from an aerofoil coordinate file.
+
+    The mean of the upper and lower surfaces, normalised so that the leading edge is (0, 0) and the
+    trailing edge (1, 0).
+
+    Parameters
+    ----------
+    path : str or Path
+        A coordinate file, Selig (one loop TE→upper→LE→lower→TE) or Lednicer (counts line, then
+        upper LE→TE and lower LE→TE).
+
+    Raises
+    ------
+    FileNotFoundError
+        If there is no such file.
+    ValueError
+        If the file holds fewer than 6 coordinate pairs or the coordinates span no chord.
+
+    Notes
+    -----
+    The surfaces are interpolated linearly at 201 cosine-spaced stations, their mean is sheared so
+    that the chord line LE–TE is horizontal, and the result is a monotone cubic (PCHIP) interpolant.
+    """
 
     def __init__(self, path: str | Path):
         path = Path(path)
@@ -106,16 +205,26 @@ class CoordinateCamber(CamberLine):
 
     @property
     def is_flat(self) -> bool:
+        """True when every coefficient of the interpolant is below 1e-14."""
         return bool(np.all(np.abs(self._interp.c) < 1e-14))
 
     def eta(self, xc):
+        """η/c at chord fractions ``xc`` (clipped to [0, 1])."""
         return self._interp(np.clip(np.asarray(xc, dtype=float), 0.0, 1.0))
 
     def slope(self, xc):
+        """dη/dx at chord fractions ``xc`` (clipped to [0, 1])."""
         return self._deriv(np.clip(np.asarray(xc, dtype=float), 0.0, 1.0))
 
 
 def _read_surfaces(path: Path):
+    """Read a Selig or Lednicer coordinate file into (upper, lower) surfaces.
+
+    Each surface is sorted by x, normalised so that x runs from 0 at the leading edge to 1 at the
+    trailing edge (y scaled by the same chord), with repeated x removed. Lines that are not two
+    numbers (headers) are skipped; a Lednicer file is recognised by its first row of point counts.
+    Raises ``ValueError`` (naming ``SolverConfig.foil``) for fewer than 6 pairs or a zero chord.
+    """
     rows = []
     for line in path.read_text().splitlines():
         parts = line.replace(",", " ").split()
@@ -153,7 +262,26 @@ _NACA = re.compile(r"^(?:NACA)?\s*(\d)(\d)(\d\d)$", re.IGNORECASE)
 
 
 def camber_from_spec(spec: str) -> CamberLine:
-    """"flat" → FlatPlate; "NACA2412" / "2412" → Naca4; anything else → a coordinate file path."""
+    """The camber line that a ``SolverConfig.foil`` string names.
+
+    Parameters
+    ----------
+    spec : str
+        "flat" (also "flatplate", "flat_plate", "plate") → :class:`FlatPlate`; "NACA2412" / "2412"
+        (case, spaces and hyphens ignored) → :class:`Naca4`; anything else → a coordinate file path
+        (:class:`CoordinateCamber`).
+
+    Returns
+    -------
+    CamberLine
+
+    Raises
+    ------
+    ValueError
+        For a cambered NACA 4-digit code with p = 0, or a coordinate file that cannot be read.
+    FileNotFoundError
+        If the path names no file.
+    """
     s = spec.strip()
     if s.lower() in ("flat", "flatplate", "flat_plate", "plate"):
         return FlatPlate()

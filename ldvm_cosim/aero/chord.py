@@ -1,7 +1,7 @@
 """The chord's discretisation: nodes, quadrature, and the linear maps of the Fourier solution.
 
-Chord nodes (docs/formulation.md): θ_i = iπ/(N−1), i = 0…N−1, x_i = c(1 − cos θ_i)/2. The free vortices' velocity
-is evaluated at the nodes only; everything else lives on a quadrature grid in θ:
+Chord nodes (docs/formulation.md): θ_i = iπ/(N−1), i = 0…N−1, x_i = c(1 − cos θ_i)/2. The free
+vortices' velocity is evaluated at the nodes only; everything else lives on a quadrature grid in θ:
 
 * ``split=True`` (default scheme): Gauss–Legendre points on each piece of [0, π] between the slope
   jumps (the hinge), so the jump is integrated exactly rather than smeared. Smooth functions known
@@ -10,11 +10,15 @@ is evaluated at the nodes only; everything else lives on a quadrature grid in θ
   in θ.
 * ``split=False`` (classic): the nodes themselves with the trapezoid rule.
 
+Notes
+-----
 With W(θ) the normal velocity the bound sheet must induce (docs/formulation.md),
-A_0 = −(1/π)∫W/U dθ, A_n = (2/π)∫W/U cos nθ dθ  →  ``A = project @ W_q / U``;
-γ(θ) sin θ = 2U Σ A_n b_n(θ)  →  ``gamma_sin`` (b_0 = 1 + cos θ, b_n = sin nθ sin θ);
-∫_0^x γ dx' = cU Σ A_n g_n(θ)  →  ``circ`` (g_0 = θ + sin θ, g_1 = (θ − ½ sin 2θ)/2,
-g_n = ½[sin(n−1)θ/(n−1) − sin(n+1)θ/(n+1)]).
+
+* A_0 = −(1/π)∫W/U dθ, A_n = (2/π)∫W/U cos nθ dθ  →  ``A = project @ W_q / U``;
+* γ(θ) sin θ = 2U Σ A_n b_n(θ)  →  ``gamma_sin`` (b_0 = 1 + cos θ, b_n = sin nθ sin θ);
+* ∫_0^x γ dx' = cU Σ A_n g_n(θ)  →  ``circ`` (g_0 = θ + sin θ, g_1 = (θ − ½ sin 2θ)/2,
+  g_n = ½[sin(n−1)θ/(n−1) − sin(n+1)θ/(n+1)]).
+
 The bound sheet is lumped into N−1 panel vortices at the panel midpoints for the velocity it
 induces on the free vortices: Γ_panel = cU ``panel_circ`` @ A.
 """
@@ -27,11 +31,27 @@ __all__ = ["ChordGrid", "break_angle"]
 
 
 def break_angle(xc: float) -> float:
-    """θ of a chord fraction x/c: x/c = (1 − cos θ)/2."""
+    """θ of a chord fraction x/c: x/c = (1 − cos θ)/2.
+
+    Parameters
+    ----------
+    xc : float
+        Chord fraction x/c in [0, 1], from the leading edge.
+
+    Returns
+    -------
+    float
+        θ = arccos(1 − 2 x/c) [rad], in [0, π].
+    """
     return float(np.arccos(1.0 - 2.0 * xc))
 
 
 def _circ_basis(theta: np.ndarray, m: int) -> np.ndarray:
+    """The bound-circulation basis g_0 … g_m at the angles ``theta`` (one row per angle).
+
+    g_0 = θ + sin θ, g_1 = (θ − ½ sin 2θ)/2, g_n = ½[sin(n−1)θ/(n−1) − sin(n+1)θ/(n+1)], so that
+    ∫_0^x γ dx' = cU Σ A_n g_n(θ) (module docstring).
+    """
     g = np.empty((theta.size, m + 1))
     g[:, 0] = theta + np.sin(theta)
     if m >= 1:
@@ -44,9 +64,42 @@ def _circ_basis(theta: np.ndarray, m: int) -> np.ndarray:
 class ChordGrid:
     """Nodes, quadrature points and the precomputed matrices of the thin-aerofoil solution.
 
-    Parameters: ``n_nodes`` N, ``n_fourier`` M (coefficients A_0…A_M), ``breaks`` (chord fractions
-    of slope jumps, e.g. the hinge), ``split`` (see module docstring). All arrays are read-only
-    after construction; positions are chord fractions (multiply by c).
+    Parameters
+    ----------
+    n_nodes : int
+        N, the number of chord nodes (also the Gauss–Legendre order of each piece with ``split``).
+    n_fourier : int
+        M: the coefficients are A_0 … A_M.
+    breaks : sequence of float, optional
+        Chord fractions of slope jumps, e.g. the hinge; with ``split`` the quadrature is split there.
+    split : bool, optional
+        The quadrature scheme (see the module docstring): Gauss–Legendre pieces with DCT-I
+        interpolation (True, default) or the nodes with the trapezoid rule (False).
+
+    Attributes
+    ----------
+    theta, xc : ndarray
+        The nodes, θ_i and x_i/c.
+    theta_q, weight_q, xc_q, sin_q : ndarray
+        The quadrature points, their weights in θ, their x/c and sin θ.
+    interp : ndarray
+        Values at the nodes → values at the quadrature points (identity without ``split``).
+    project : ndarray, (M+1, n_q)
+        W/U at the quadrature points → A.
+    project_nodes : ndarray
+        W/U at the nodes (smooth part) → A directly (``project @ interp``).
+    gamma_sin : ndarray, (n_q, M+1)
+        A → γ sin θ / (2U) at the quadrature points (the basis b_n).
+    circ : ndarray, (n_q, M+1)
+        A → ∫_0^x γ dx' / (cU) at the quadrature points (the basis g_n).
+    panel_circ : ndarray, (N−1, M+1)
+        A → the panel vortices' Γ / (cU).
+    xc_panel : ndarray
+        The panel midpoints' x/c.
+
+    Notes
+    -----
+    All arrays are read-only after construction; positions are chord fractions (multiply by c).
     """
 
     def __init__(self, n_nodes: int, n_fourier: int, breaks=(), split: bool = True):
@@ -98,7 +151,20 @@ class ChordGrid:
 
     @staticmethod
     def _dct_interpolation(theta_nodes: np.ndarray, theta_out: np.ndarray) -> np.ndarray:
-        """Matrix mapping values at uniform θ nodes on [0, π] to their cosine interpolant at θ_out."""
+        """Matrix mapping values at uniform θ nodes on [0, π] to their cosine interpolant at θ_out.
+
+        Parameters
+        ----------
+        theta_nodes : ndarray
+            The uniform nodes θ_j = jπ/(n−1).
+        theta_out : ndarray
+            Where the interpolant is wanted.
+
+        Returns
+        -------
+        ndarray, (theta_out.size, theta_nodes.size)
+            The DCT-I of the node values followed by the cosine series at ``theta_out``.
+        """
         n = theta_nodes.size
         k = np.arange(n)
         w = np.ones(n)

@@ -24,13 +24,47 @@ __all__ = ["kelvin_tev", "kelvin_tev_lev", "bound_circulation"]
 
 
 def bound_circulation(a, chord: float, u_ref: float) -> float:
-    """Γ_b = π c U (A_0 + A_1/2), clockwise positive [length²/time]."""
+    """The bound circulation Γ_b = π c U (A_0 + A_1/2), clockwise positive.
+
+    Parameters
+    ----------
+    a : sequence of float
+        The Fourier coefficients A_0, A_1, … (dimensionless).
+    chord : float
+        c [length].
+    u_ref : float
+        The reference speed U [length/time].
+
+    Returns
+    -------
+    float
+        Γ_b [length²/time].
+    """
     return math.pi * chord * u_ref * (a[0] + 0.5 * a[1])
 
 
 @njit(cache=True)
 def kelvin_tev(a0, a_t, s, k):
-    """The 1×1 solve: Γ_t and A = A⁰ + Γ_t a_t. ``s`` = S, ``k`` = πcU."""
+    """The 1×1 solve (TEV only): Γ_t and A = A⁰ + Γ_t a_t.
+
+    Parameters
+    ----------
+    a0 : ndarray of float64
+        A⁰, the coefficients without the new vortices.
+    a_t : ndarray of float64
+        The coefficients a unit TEV induces at its placement point [1/(length²/time)].
+    s : float
+        S = Σ Γ_free + Γ_removed [length²/time].
+    k : float
+        πcU [length²/time].
+
+    Returns
+    -------
+    gt : float
+        Γ_t = −(πcU(A⁰_0 + A⁰_1/2) + S) / (1 + πcU(a_t0 + a_t1/2)) [length²/time].
+    a : ndarray of float64
+        A = A⁰ + Γ_t a_t.
+    """
     gt = -(k * (a0[0] + 0.5 * a0[1]) + s) / (1.0 + k * (a_t[0] + 0.5 * a_t[1]))
     a = np.empty(a0.shape[0])
     for j in range(a0.shape[0]):
@@ -40,8 +74,32 @@ def kelvin_tev(a0, a_t, s, k):
 
 @njit(cache=True)
 def kelvin_tev_lev(a0, a_t, a_l, s, target_a0, k):
-    """The 2×2 solve with A_0 = ``target_a0`` (±LESP_crit): (solvable, det, Γ_t, Γ_l, A). Not solvable
-    when |det| ≤ 1e-300 or det is not finite (the LEV on top of the TEV); Γ_t = Γ_l = 0 then."""
+    """The 2×2 solve (TEV + LEV) with A_0 = ``target_a0`` (±LESP_crit).
+
+    Parameters
+    ----------
+    a0, a_t : ndarray of float64
+        As for :func:`kelvin_tev`.
+    a_l : ndarray of float64
+        The coefficients a unit LEV induces at its placement point.
+    s : float
+        S = Σ Γ_free + Γ_removed [length²/time].
+    target_a0 : float
+        The A_0 to reach, ±LESP_crit.
+    k : float
+        πcU [length²/time].
+
+    Returns
+    -------
+    solvable : bool
+        False when |det| ≤ 1e-300 or det is not finite (the LEV on top of the TEV).
+    det : float
+        The determinant of the 2×2 system.
+    gt, gl : float
+        Γ_t and Γ_l [length²/time]; both 0 when not solvable.
+    a : ndarray of float64
+        A = A⁰ + Γ_t a_t + Γ_l a_l (a copy of A⁰ when not solvable).
+    """
     m00 = 1.0 + k * (a_t[0] + 0.5 * a_t[1])
     m01 = 1.0 + k * (a_l[0] + 0.5 * a_l[1])
     m10 = a_t[0]
