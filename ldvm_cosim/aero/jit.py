@@ -44,7 +44,13 @@ IN_TREE_MARKER = "NUMBA_CACHE_IN_TREE"
 
 
 def package_dir() -> Path:
-    """The folder of this copy of the ``ldvm_cosim`` package."""
+    """The folder of this copy of the ``ldvm_cosim`` package.
+
+    Returns
+    -------
+    Path
+        The resolved folder that holds ``ldvm_cosim/`` (where :data:`IN_TREE_MARKER` is looked for).
+    """
     return Path(__file__).resolve().parent.parent
 
 
@@ -54,8 +60,15 @@ def _bundled() -> bool:
 
 
 def cache_dir() -> Path | None:
-    """The folder numba caches this package's compiled functions in; ``None`` means the package's
-    own ``__pycache__`` folders (a bundle that ships its cache). See the module docstring."""
+    """The folder numba caches this package's compiled functions in.
+
+    Returns
+    -------
+    Path or None
+        ``None`` means the package's own ``__pycache__`` folders (a bundle that ships its cache);
+        otherwise ``NUMBA_CACHE_DIR`` if set, else the per-user cache folder. See the module
+        docstring for the order of precedence.
+    """
     if _bundled():
         return None
     user_set = os.environ.get("NUMBA_CACHE_DIR", "")
@@ -80,7 +93,28 @@ def _numba_cache_dir(folder: Path | None):
 def njit(*args, **options):
     """``numba.njit`` whose cache (``cache=True``) lives in :func:`cache_dir`.
 
+    Parameters
+    ----------
+    *args : callable, optional
+        Only for the bare ``@njit`` form: the function to compile.
+    **options
+        numba's ``njit`` options (``cache``, ``fastmath``, ``parallel``, ...), as keywords.
+
+    Returns
+    -------
+    callable
+        The decorator (or, in the bare form, the compiled function).
+
+    Raises
+    ------
+    TypeError
+        If positional arguments other than the bare form's function are given (signatures are not
+        used here).
+
+    Notes
+    -----
     Used as ``@njit(cache=True, ...)`` with numba's options; the bare ``@njit`` form also works.
+    Without ``cache=True`` it is ``numba.njit`` unchanged.
     """
     if args and callable(args[0]) and len(args) == 1 and not options:
         return njit()(args[0])
@@ -97,8 +131,17 @@ def njit(*args, **options):
 
 
 def clear_cache() -> tuple[Path | None, int]:
-    """Delete this package's compiled cache; returns (the folder, the number of files removed).
+    """Delete this package's compiled cache.
 
+    Returns
+    -------
+    folder : Path or None
+        The cache folder (``None``: a bundle's in-tree cache, which is left alone).
+    n_removed : int
+        The number of files removed (0 for a bundle or a missing folder).
+
+    Notes
+    -----
     Needed after editing a compiled module by hand: numba checks only the source file of each
     cached function, so a function compiled into another module's cached code keeps the old
     version. In the package's own per-user folder everything goes (other installs and versions

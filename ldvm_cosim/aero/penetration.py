@@ -16,8 +16,13 @@ loads do not jump.
 
 :func:`mirror_crossed` is the compiled pass the sub-step calls, once per step over the whole wake
 (one pass, no temporaries); :func:`keep_sides` with :class:`PlatePose` is the documented Python
-entry to it, for a wake and two poses given by hand. ``PlatePose.offset`` and ``PlatePose.to_inertial`` are the same arithmetic in numpy,
-the reference that the tests hold the compiled pass to, bit for bit. Body coordinates (docs/formulation.md §1): x_rel along the chord from the pivot (downstream
+entry to it, for a wake and two poses given by hand. ``PlatePose.offset`` and
+``PlatePose.to_inertial`` are the same arithmetic in numpy, the reference that the tests hold the
+compiled pass to, bit for bit.
+
+Notes
+-----
+Body coordinates (docs/formulation.md §1): x_rel along the chord from the pivot (downstream
 positive), n along the normal (up positive at α = 0); inertial X = x_p + x_rel cos α + n sin α,
 Z = h − x_rel sin α + n cos α.
 """
@@ -37,9 +42,16 @@ __all__ = ["PlatePose", "keep_sides", "mirror_crossed"]
 class PlatePose:
     """Where the camber line is at one instant.
 
-    ``x_rel`` [length]: the chord nodes' body x from the pivot, increasing from the LE to the TE;
-    ``eta`` [length]: the camber line's normal offset at those nodes (flap included); ``alpha`` [rad]
-    nose-up; ``x_pivot``, ``h`` [length]: the pivot's inertial position.
+    Parameters
+    ----------
+    x_rel : ndarray
+        The chord nodes' body x from the pivot [length], increasing from the LE to the TE.
+    eta : ndarray
+        The camber line's normal offset at those nodes [length] (flap included).
+    alpha : float
+        Pitch angle [rad], nose-up.
+    x_pivot, h : float
+        The pivot's inertial position [length] (x downstream, h up).
     """
 
     x_rel: np.ndarray
@@ -49,8 +61,22 @@ class PlatePose:
     h: float
 
     def offset(self, x: np.ndarray, z: np.ndarray):
-        """For inertial points: whether each lies over the aerofoil (strictly between LE and TE),
-        its body x and its signed normal distance from the camber line (positive on the upper side)."""
+        """Where inertial points are relative to the camber line.
+
+        Parameters
+        ----------
+        x, z : ndarray
+            Inertial positions [length].
+
+        Returns
+        -------
+        over : ndarray of bool
+            Whether each lies over the aerofoil (body x strictly between LE and TE).
+        xr : ndarray
+            Its body x from the pivot [length].
+        d : ndarray
+            Its signed normal distance from the camber line [length], positive on the upper side.
+        """
         ca, sa = math.cos(self.alpha), math.sin(self.alpha)
         dx, dz = x - self.x_pivot, z - self.h
         xr = dx * ca - dz * sa
@@ -59,7 +85,20 @@ class PlatePose:
         return over, xr, n - np.interp(xr, self.x_rel, self.eta)
 
     def to_inertial(self, xr: np.ndarray, d: np.ndarray):
-        """Inertial position of the body point at chord station ``xr``, distance ``d`` off the camber line."""
+        """Inertial position of the body point at chord station ``xr``, distance ``d`` off the camber line.
+
+        Parameters
+        ----------
+        xr : ndarray
+            Body x from the pivot [length].
+        d : ndarray
+            Normal distance from the camber line [length], positive on the upper side.
+
+        Returns
+        -------
+        x, z : ndarray
+            Inertial positions [length].
+        """
         n = np.interp(xr, self.x_rel, self.eta) + d
         ca, sa = math.cos(self.alpha), math.sin(self.alpha)
         return self.x_pivot + xr * ca + n * sa, self.h - xr * sa + n * ca
@@ -68,10 +107,29 @@ class PlatePose:
 def keep_sides(x0, z0, before: PlatePose, x1, z1, after: PlatePose):
     """Positions (x1, z1) with every vortex that crossed the aerofoil mirrored back.
 
-    (x0, z0) are the vortices' positions when the aerofoil was at ``before``, (x1, z1) their positions
-    now, with the aerofoil at ``after``. A vortex crossed when it is over the aerofoil at both instants
-    with the camber-line distance of opposite signs. Returns (x, z, n_crossed); the input arrays are not
-    modified (new arrays are returned when anything moved).
+    Parameters
+    ----------
+    x0, z0 : array_like
+        The vortices' inertial positions [length] when the aerofoil was at ``before``.
+    before : PlatePose
+        The aerofoil's pose then.
+    x1, z1 : array_like
+        Their positions now [length].
+    after : PlatePose
+        The aerofoil's pose now.
+
+    Returns
+    -------
+    x, z : ndarray
+        The positions now with the crossed vortices mirrored (``x1``, ``z1`` themselves when none
+        crossed; new arrays when anything moved: the inputs are not modified).
+    n_crossed : int
+        How many vortices crossed.
+
+    Notes
+    -----
+    A vortex crossed when it is over the aerofoil at both instants with the camber-line distance of
+    opposite signs.
     """
     x, z = np.array(x1, dtype=np.float64), np.array(z1, dtype=np.float64)
     n = mirror_crossed(np.ascontiguousarray(x0, dtype=np.float64), np.ascontiguousarray(z0, dtype=np.float64),
@@ -82,6 +140,7 @@ def keep_sides(x0, z0, before: PlatePose, x1, z1, after: PlatePose):
 
 
 def _pose_args(p: PlatePose):
+    """A pose as the compiled pass takes it: (x_rel, eta, cos α, sin α, x_pivot, h)."""
     return (np.ascontiguousarray(p.x_rel, dtype=np.float64), np.ascontiguousarray(p.eta, dtype=np.float64),
             math.cos(p.alpha), math.sin(p.alpha), float(p.x_pivot), float(p.h))
 
@@ -102,8 +161,29 @@ def _camber_at(xr, x_rel, eta):
 
 @njit(cache=True)
 def mirror_crossed(x0, z0, b_xrel, b_eta, b_ca, b_sa, b_xp, b_h, x, z, a_xrel, a_eta, a_ca, a_sa, a_xp, a_h):
-    """Mirror, in place in (x, z), every vortex that crossed; returns how many did. The arithmetic is
-    ``PlatePose.offset`` / ``to_inertial`` term by term (no fused multiply-adds)."""
+    """Mirror, in place in (x, z), every vortex that crossed the aerofoil; returns how many did.
+
+    Parameters
+    ----------
+    x0, z0 : ndarray of float64
+        Inertial positions [length] before the step.
+    b_xrel, b_eta, b_ca, b_sa, b_xp, b_h : ndarray, ndarray, float, float, float, float
+        The pose before (:func:`_pose_args` of a :class:`PlatePose`): body x of the nodes and camber
+        offsets [length], cos α and sin α, and the pivot's inertial position [length].
+    x, z : ndarray of float64
+        Inertial positions [length] now; crossed vortices are mirrored in place.
+    a_xrel, a_eta, a_ca, a_sa, a_xp, a_h : ndarray, ndarray, float, float, float, float
+        The pose now, likewise.
+
+    Returns
+    -------
+    int
+        The number of vortices that crossed.
+
+    Notes
+    -----
+    The arithmetic is ``PlatePose.offset`` / ``to_inertial`` term by term (no fused multiply-adds).
+    """
     n_crossed = 0
     b_le, b_te = b_xrel[0], b_xrel[b_xrel.shape[0] - 1]
     a_le, a_te = a_xrel[0], a_xrel[a_xrel.shape[0] - 1]

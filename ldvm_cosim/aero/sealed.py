@@ -33,6 +33,7 @@ FRAME_SIZE = 8 + _FRAME.size + _DIGEST_SIZE  # 36 bytes before the payload
 
 
 def _digest(head20: bytes, payload: bytes) -> bytes:
+    """The 16-byte BLAKE2b digest of the 20-byte frame head followed by the payload."""
     h = hashlib.blake2b(digest_size=_DIGEST_SIZE)
     h.update(head20)
     h.update(payload)
@@ -40,7 +41,25 @@ def _digest(head20: bytes, payload: bytes) -> bytes:
 
 
 def seal(magic: bytes, payload: bytes) -> bytes:
-    """``payload`` in a frame tagged ``magic`` (8 bytes)."""
+    """``payload`` in a frame tagged ``magic``.
+
+    Parameters
+    ----------
+    magic : bytes
+        8 bytes naming the kind of state (``LDVMST02`` a solver, ``LDVMFMU1`` an aerofoil FMU, ...).
+    payload : bytes
+        The state's bytes.
+
+    Returns
+    -------
+    bytes
+        The 36-byte frame (magic, format, digest kind, length, digest) followed by the payload.
+
+    Raises
+    ------
+    ValueError
+        If ``magic`` is not 8 bytes long.
+    """
     if len(magic) != 8:
         raise ValueError(f"seal: magic = {magic!r}: must be 8 bytes")
     head20 = magic + _FRAME.pack(FORMAT, DIGEST_BLAKE2B_16, len(payload))
@@ -48,9 +67,29 @@ def seal(magic: bytes, payload: bytes) -> bytes:
 
 
 def unseal(blob: bytes, magic: bytes, what: str) -> bytes:
-    """The payload of a frame made by :func:`seal` with ``magic``, after checking the magic, the
-    format, the length and the digest; raises ``ValueError`` starting with ``what`` and saying
-    what is wrong."""
+    """The payload of a frame made by :func:`seal` with ``magic``, after checking it.
+
+    Parameters
+    ----------
+    blob : bytes
+        The sealed bytes.
+    magic : bytes
+        The 8-byte magic expected.
+    what : str
+        The start of every error message (what is being restored).
+
+    Returns
+    -------
+    bytes
+        The payload.
+
+    Raises
+    ------
+    ValueError
+        Starting with ``what`` and saying what is wrong: a bad magic, a truncated frame, another
+        format, an unknown digest kind, a payload length other than the frame's, or a digest mismatch
+        (corrupted bytes). The magic, the format, the length and the digest are checked, in that order.
+    """
     if len(blob) < 8 or blob[:8] != magic:
         raise ValueError(f"{what}: bad magic (expected {magic!r}): not this kind of state")
     if len(blob) < FRAME_SIZE:

@@ -27,6 +27,24 @@ _MAGIC_FORMAT_1 = b"LDVMST01"
 
 
 def pack(config: dict, scalars: dict, arrays: dict) -> bytes:
+    """A state as sealed bytes: the JSON header and the arrays' little-endian bytes.
+
+    Parameters
+    ----------
+    config : dict
+        The configuration, as plain JSON data (a state is never loaded into a solver of another
+        configuration).
+    scalars : dict
+        The scalar fields, as JSON data (floats are written with ``repr``, which round-trips exactly).
+    arrays : dict of array_like
+        The arrays by name, written in this order (multi-byte dtypes as little-endian).
+
+    Returns
+    -------
+    bytes
+        The sealed frame (magic ``MAGIC``) around the header length (uint32 LE), the UTF-8 JSON header
+        (keys sorted) and the arrays' bytes. Equal states give equal bytes.
+    """
     specs, blobs = [], []
     for name, arr in arrays.items():
         a = np.ascontiguousarray(arr)
@@ -39,8 +57,27 @@ def pack(config: dict, scalars: dict, arrays: dict) -> bytes:
 
 
 def unpack(blob: bytes) -> tuple[dict, dict, dict]:
-    """(configuration, scalars, arrays) of bytes made by :func:`pack`; ``ValueError`` saying what is
-    wrong otherwise."""
+    """(configuration, scalars, arrays) of bytes made by :func:`pack`.
+
+    Parameters
+    ----------
+    blob : bytes, bytearray or memoryview
+        The state's bytes.
+
+    Returns
+    -------
+    config, scalars : dict
+        As given to :func:`pack`.
+    arrays : dict of ndarray
+        New arrays in native byte order, by name.
+
+    Raises
+    ------
+    ValueError
+        Saying what is wrong: not bytes, a format-1 state (``LDVMST01``, written by ldvm-cosim 0.1),
+        a bad magic, a frame that fails :func:`~ldvm_cosim.aero.sealed.unseal`'s checks, a truncated or
+        corrupt header, a truncated array, or trailing bytes after the last array.
+    """
     if not isinstance(blob, (bytes, bytearray, memoryview)):
         raise ValueError(f"state: expected bytes, got {type(blob).__name__}")
     blob = bytes(blob)

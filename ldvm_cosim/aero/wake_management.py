@@ -23,6 +23,10 @@ Merging is a single pass in shedding order (compiled), so its cost is linear in 
 :class:`~ldvm_cosim.aero.wake.Wake` from Python (the documented entry for a wake given by hand).
 :func:`manage` also returns the vortices a merge changed, as they were and as they are: what the
 plate sees of the merge is their difference alone (the solver shifts its Fourier history by it).
+
+References
+----------
+P. R. Spalart, "Vortex methods for separated flows", NASA TM 100068 (1988): the merging criterion.
 """
 
 from __future__ import annotations
@@ -40,9 +44,27 @@ __all__ = ["manage_wake", "manage", "fade", "thresholds"]
 
 @njit(cache=True)
 def fade(gamma, x, x_te, outer, width):
-    """The circulation each vortex induces with: Γ·w, w the smoothstep of s = clip((outer − (x − x_TE))
-    / width, 0, 1), w = s²(3 − 2s): 1 up to ``outer − width`` downstream of the TE, 0 from ``outer`` on
-    (``outer`` = R(1 + fade), ``width`` = R·fade, R = ``remove_beyond`` × chord)."""
+    """The circulation each vortex induces with: Γ·w, w a cubic smoothstep of the distance from the TE.
+
+    Parameters
+    ----------
+    gamma : ndarray of float64
+        Circulations Γ [length²/time], clockwise positive.
+    x : ndarray of float64
+        Inertial x of the vortices [length], downstream positive.
+    x_te : float
+        Inertial x of the trailing edge [length].
+    outer : float
+        R(1 + fade) [length], where w reaches 0 (R = ``remove_beyond`` × chord).
+    width : float
+        R·fade [length], the length over which w falls.
+
+    Returns
+    -------
+    ndarray of float64
+        Γ·w with s = clip((outer − (x − x_TE)) / width, 0, 1) and w = s²(3 − 2s): w = 1 up to
+        ``outer − width`` downstream of the TE and 0 from ``outer`` on.
+    """
     out = np.empty(x.shape[0])
     for i in range(x.shape[0]):
         s = min(max((outer - (x[i] - x_te)) / width, 0.0), 1.0)
@@ -52,6 +74,14 @@ def fade(gamma, x, x_te, outer, width):
 
 @njit(cache=True)
 def _merge_pass(x, z, g, kind, birth, vx, vz, x_te, z_te, start_dx, tol_v, d0):
+    """One merging pass in shedding order, in place in (x, z, g, birth, vx, vz); returns (keep, grew).
+
+    Beyond ``start_dx`` downstream of the TE, each vortex is merged into the current accumulator of
+    its kind when the two have the same sign and Spalart's criterion (with ``tol_v`` = tol·U·√c and
+    D0 = ``d0``) holds; otherwise it becomes the accumulator. ``keep`` marks the vortices that remain,
+    ``grew`` the accumulators that took in another vortex. The merged velocity is NaN when either
+    velocity is (no Adams–Bashforth history yet).
+    """
     n = x.shape[0]
     keep = np.ones(n, dtype=np.bool_)
     grew = np.zeros(n, dtype=np.bool_)  # the accumulators that took in another vortex
@@ -105,7 +135,7 @@ def _kept(mask, x, z, g, kind):
 
 @njit(cache=True)
 def _kept_wake(mask, x, z, g, kind, birth, vx, vz):
-    """The wake arrays where ``mask`` holds."""
+    """The wake arrays (x, z, Γ, kind, birth, vx, vz) where ``mask`` holds."""
     ox, oz, og, ok = _kept(mask, x, z, g, kind)
     n = ox.shape[0]
     ob, ovx, ovz = np.empty(n), np.empty(n), np.empty(n)
@@ -119,15 +149,44 @@ def _kept_wake(mask, x, z, g, kind, birth, vx, vz):
 
 @njit(cache=True)
 def manage(x, z, g, kind, birth, vx, vz, x_te, z_te, remove_on, remove_at, merge_on, merge_start, merge_tol, chord):
-    """Removal (x − x_TE ≥ ``remove_at``) then merging (beyond ``merge_start``, Spalart's criterion
-    with ``merge_tol`` = tol·U·√c). The inputs are not modified. Returns
+    """Removal then merging of the far wake (the compiled entry the sub-step calls).
 
-    * the wake arrays after it (x, z, Γ, kind, birth, vx, vz),
-    * the circulation removed, and whether anything changed,
-    * ``was`` (x, z, Γ, kind): the vortices that merging changed, as they were (every vortex merged
-      into another, and each vortex that took one in, before it did),
-    * ``now`` (x, z, Γ, kind): those that took one in, as they are.
+    Parameters
+    ----------
+    x, z, g, kind, birth, vx, vz : ndarray
+        The wake's arrays (see :class:`~ldvm_cosim.aero.wake.Wake`); they are not modified.
+    x_te, z_te : float
+        Inertial position of the trailing edge [length].
+    remove_on : bool
+        Whether removal is on.
+    remove_at : float
+        Vortices with x − x_TE ≥ ``remove_at`` [length] are removed (R(1 + fade), where their fade
+        reaches 0).
+    merge_on : bool
+        Whether merging is on.
+    merge_start : float
+        Merging applies beyond ``merge_start`` [length] downstream of the TE.
+    merge_tol : float
+        tol·U·√c of Spalart's criterion [length^{3/2}/time].
+    chord : float
+        c [length], also D0 of the criterion.
 
+    Returns
+    -------
+    x, z, g, kind, birth, vx, vz : ndarray
+        The wake arrays after removal and merging.
+    removed : float
+        The circulation removed [length²/time].
+    changed : bool
+        Whether anything changed.
+    was : tuple of ndarray
+        (x, z, Γ, kind) of the vortices that merging changed, as they were: every vortex merged into
+        another, and each vortex that took one in, before it did.
+    now : tuple of ndarray
+        (x, z, Γ, kind) of those that took one in, as they are.
+
+    Notes
+    -----
     The wake after merging is the wake before it minus ``was`` plus ``now``. (A removed vortex is
     in neither: beyond ``remove_at`` the fade has already taken its induced velocity to zero.)
     """
@@ -154,8 +213,24 @@ def manage(x, z, g, kind, birth, vx, vz, x_te, z_te, remove_on, remove_at, merge
 
 
 def thresholds(settings, chord: float, u_ref: float) -> dict:
-    """The distances and the tolerance of ``settings`` (a :class:`~ldvm_cosim.aero.config.WakeManagement`)
-    in the solver's units, as :func:`fade` and :func:`manage` take them."""
+    """The distances and the tolerance of ``settings`` in the solver's units.
+
+    Parameters
+    ----------
+    settings : ldvm_cosim.aero.config.WakeManagement
+        ``remove_beyond``, ``merge_beyond`` (chords, or None: off), ``fade`` and ``merge_tolerance``.
+    chord : float
+        c [length].
+    u_ref : float
+        U [length/time].
+
+    Returns
+    -------
+    dict
+        ``remove_on``, ``outer`` = R(1 + fade), ``width`` = R·fade (R = ``remove_beyond`` × c),
+        ``merge_on``, ``merge_start`` = ``merge_beyond`` × c and ``merge_tol`` = tol·U·√c, as
+        :func:`fade` and :func:`manage` take them.
+    """
     r = (settings.remove_beyond or 0.0) * chord
     return {"remove_on": settings.remove_beyond is not None, "outer": r * (1.0 + settings.fade),
             "width": r * settings.fade, "merge_on": settings.merge_beyond is not None,
@@ -164,8 +239,28 @@ def thresholds(settings, chord: float, u_ref: float) -> dict:
 
 
 def manage_wake(wake: Wake, x_te: float, z_te: float, settings, chord: float, u_ref: float) -> tuple[Wake, float]:
-    """Apply removal and merging; returns the new wake (the same object if nothing changed) and
-    the circulation removed from it."""
+    """Apply removal and merging to a :class:`~ldvm_cosim.aero.wake.Wake`.
+
+    Parameters
+    ----------
+    wake : Wake
+        The free vortices.
+    x_te, z_te : float
+        Inertial position of the trailing edge [length].
+    settings : ldvm_cosim.aero.config.WakeManagement
+        The removal and merging settings (see :func:`thresholds`).
+    chord : float
+        c [length].
+    u_ref : float
+        U [length/time].
+
+    Returns
+    -------
+    wake : Wake
+        The new wake (the same object if nothing changed).
+    removed : float
+        The circulation removed from it [length²/time].
+    """
     t = thresholds(settings, chord, u_ref)
     *arrays, removed, changed, _, _ = manage(wake.x, wake.z, wake.gamma, wake.kind, wake.birth, wake.vx, wake.vz,
                                              float(x_te), float(z_te), t["remove_on"], t["outer"], t["merge_on"],
