@@ -49,7 +49,7 @@ def package_dir() -> Path:
     Returns
     -------
     Path
-        The resolved ``ldvm_cosim`` folder itself, its top folder (where :data:`IN_TREE_MARKER` is looked for).
+        The resolved ``ldvm_cosim`` folder (where :data:`IN_TREE_MARKER` is looked for).
     """
     return Path(__file__).resolve().parent.parent
 
