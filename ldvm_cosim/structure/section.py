@@ -61,7 +61,27 @@ _KIND = "typical_section"
 
 
 def speed_index_to_omega_alpha(speed_index: float, chord: float = 1.0, u_ref: float = 1.0) -> float:
-    """ω_α [rad/time] from U* = U/(bω_α), b = chord/2. Non-dimensional (c = U = 1): ω_α = 2/U*."""
+    """The pitch frequency ω_α that a speed index U* = U/(bω_α) gives, b = chord/2.
+
+    Parameters
+    ----------
+    speed_index : float
+        U* = U/(bω_α), finite and > 0.
+    chord : float, optional
+        c [length], default 1.
+    u_ref : float, optional
+        U [length/time], default 1.
+
+    Returns
+    -------
+    float
+        ω_α = U/(b U*) [rad/time]. Non-dimensional (c = U = 1): ω_α = 2/U*.
+
+    Raises
+    ------
+    ValueError
+        If ``speed_index`` is not finite and > 0.
+    """
     if not (math.isfinite(speed_index) and speed_index > 0):
         raise ValueError(f"speed index U* = {speed_index!r}: must be finite and > 0")
     return u_ref / (0.5 * chord * speed_index)
@@ -72,14 +92,26 @@ class Spring:
     """Restoring law of one degree of freedom, over its linear stiffness.
 
     g(q) = e + ``cubic``·e³ with e = q − clip(q, −``freeplay``, ``freeplay``); q in semichords for
-    the heave (h/b) and in radians for pitch and flap. ``cubic`` ≥ 0 (stiffening) [1/unit²];
-    ``freeplay`` ≥ 0 is the half-width of the gap in which the spring carries no load [unit].
+    the heave (h/b) and in radians for pitch and flap.
+
+    Parameters
+    ----------
+    cubic : float, optional
+        κ ≥ 0, the cubic stiffening [1/unit²]; default 0.
+    freeplay : float, optional
+        δ ≥ 0, the half-width of the gap in which the spring carries no load [unit]; default 0.
+
+    Raises
+    ------
+    ValueError
+        If either is not a finite number ≥ 0.
     """
 
     cubic: float = 0.0
     freeplay: float = 0.0
 
     def __post_init__(self):
+        """Check that ``cubic`` and ``freeplay`` are finite numbers ≥ 0."""
         for name in ("cubic", "freeplay"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
@@ -87,20 +119,21 @@ class Spring:
 
     @property
     def is_linear(self) -> bool:
+        """Whether g(q) = q (no cubic term, no freeplay)."""
         return self.cubic == 0.0 and self.freeplay == 0.0
 
     def engaged(self, q: float) -> float:
-        """e: the deflection beyond the freeplay."""
+        """e: the deflection beyond the freeplay, q − clip(q, −δ, δ)."""
         d = self.freeplay
         return q - min(max(q, -d), d)
 
     def force(self, q: float) -> float:
-        """g(q)."""
+        """g(q) = e + κ e³."""
         e = self.engaged(q)
         return e + self.cubic * e**3
 
     def tangent(self, q: float) -> float:
-        """dg/dq (0 inside the freeplay; the right-hand value at its edges)."""
+        """dg/dq = 1 + 3κe² (0 inside the freeplay; the right-hand value at its edges)."""
         if abs(q) < self.freeplay:
             return 0.0
         e = self.engaged(q)
@@ -113,6 +146,10 @@ class Spring:
 
 
 def _as_springs(springs, ndof: int) -> tuple[Spring, ...]:
+    """One :class:`Spring` per DOF from ``None`` (all linear), a dict keyed by "h", "alpha", "beta"
+    (missing DOFs linear) or a sequence of ``ndof`` entries; ``ValueError`` for unknown DOFs or a wrong
+    count.
+    """
     if springs is None:
         return (Spring(),) * ndof
     if isinstance(springs, dict):
@@ -128,6 +165,7 @@ def _as_springs(springs, ndof: int) -> tuple[Spring, ...]:
 
 
 def _spring(s, name) -> Spring:
+    """A :class:`Spring` from a Spring or a dict(cubic=..., freeplay=...); ``ValueError`` otherwise."""
     if isinstance(s, Spring):
         return s
     if isinstance(s, dict):
@@ -143,22 +181,47 @@ class TypicalSection:
 
     Parameters
     ----------
-    params:
+    params : SectionParameters
         The non-dimensional section (:class:`SectionParameters`).
-    speed_index:
+    speed_index : float, optional
         U* = U/(bω_α); sets ω_α = u_ref/(b U*). Give this or ``omega_alpha``.
-    omega_alpha:
+    omega_alpha : float, optional
         The uncoupled pitch frequency ω_α [rad per time unit].
-    chord, u_ref, rho:
+    chord, u_ref, rho : float, optional
         The aerofoil's chord c (b = c/2), reference speed and fluid density (those of its
-        ``SolverConfig``, so that its dimensional loads are the forces here).
-    springs:
+        ``SolverConfig``, so that its dimensional loads are the forces here); default 1 each.
+    springs : sequence of Spring or dict, optional
         Restoring laws per DOF: a sequence of :class:`Spring` (h, α(, β)) or a dict keyed by
         "h", "alpha", "beta"; default linear.
-    initial:
+    initial : BodyState, optional
         The state at t = 0 (a :class:`BodyState`: α, α̇, h, ḣ, β, β̇), default rest at zero.
-    newmark:
-        (γ, β) of Newmark's method; default (½, ¼), average acceleration.
+    newmark : tuple of float, optional
+        (γ, β) of Newmark's method; default (½, ¼), average acceleration. Unconditional stability
+        needs 2β ≥ γ ≥ ½.
+    newton_tol : float, optional
+        Newton's method stops when every residual component is within ``newton_tol`` times its scale
+        (default 1e-12).
+    max_newton : int, optional
+        The most Newton iterations of a step (default 60).
+
+    Attributes
+    ----------
+    mass_matrix, damping_matrix, stiffness_matrix : ndarray
+        The dimensional M, C, K for x = [h, α(, β)], h positive up.
+    load_scale : ndarray
+        Reference magnitudes of Q: ½ρU²c for the lift, ½ρU²c² for the moments (Q / load_scale are
+        the coefficients Cl, Cm, Ch).
+    newton_iterations : int
+        Newton iterations of the last step (0: linear solve).
+    omega_alpha, speed_index, semichord : float
+        ω_α, U* and b.
+
+    Raises
+    ------
+    ValueError
+        If ``params`` is not :class:`SectionParameters`, if chord, u_ref or rho is not finite and > 0,
+        unless exactly one of ``speed_index`` and ``omega_alpha`` is given (finite and > 0), if
+        ``newmark`` is not unconditionally stable, or if ``springs`` or ``initial`` is invalid.
     """
 
     def __init__(self, params: SectionParameters, speed_index: float | None = None, *,
@@ -214,15 +277,47 @@ class TypicalSection:
     def for_aerofoil(cls, params: SectionParameters, config, speed_index: float, **kwargs) -> "TypicalSection":
         """A section scaled by the aerofoil ``config``'s chord, u_ref and rho, at speed index U*.
 
-        Checks that the config's pivot and hinge are the section's (x_p/c = (1 + a)/2,
-        x_b/c = (1 + c)/2) and refuses a mismatch, naming it.
+        Parameters
+        ----------
+        params : SectionParameters
+            The non-dimensional section.
+        config : SolverConfig
+            The aerofoil's configuration (chord, u_ref, rho, pivot, hinge).
+        speed_index : float
+            U* = U/(bω_α).
+        **kwargs
+            Further arguments of :class:`TypicalSection` (springs, initial, newmark, ...).
+
+        Returns
+        -------
+        TypicalSection
+
+        Raises
+        ------
+        ValueError
+            If the config's pivot and hinge are not the section's (x_p/c = (1 + a)/2, x_b/c = (1 + c)/2);
+            the message names the mismatch.
         """
         check_aerofoil_matches(params, config)
         return cls(params, speed_index, chord=config.chord, u_ref=config.u_ref, rho=config.rho, **kwargs)
 
     # ------------------------------------------------------------------ state
     def reset(self, initial: BodyState | None = None, loads=None) -> None:
-        """Back to t = 0 at ``initial`` (default rest), with the force ``loads`` acting (default 0)."""
+        """Back to t = 0 at ``initial`` (default rest), with the force ``loads`` acting (default 0).
+
+        Parameters
+        ----------
+        initial : BodyState, optional
+            The motion at t = 0 (α [rad], h [length] up, β [rad] and their rates); β and β̇ must be 0
+            without a flap.
+        loads : loads-like or array_like, optional
+            The generalised force acting at t = 0 (see :meth:`generalised_force`).
+
+        Raises
+        ------
+        ValueError
+            If ``initial`` is not a :class:`BodyState`, is not finite, or moves a flap the section lacks.
+        """
         body = initial or BodyState()
         if not isinstance(body, BodyState):
             raise ValueError(f"TypicalSection.reset: initial must be a BodyState, got {type(body).__name__}")
@@ -239,50 +334,83 @@ class TypicalSection:
 
     @property
     def time(self) -> float:
+        """The time t now [time]."""
         return self._t
 
     @property
     def step_count(self) -> int:
+        """The number of steps taken since t = 0."""
         return self._n
 
     @property
     def displacement(self) -> np.ndarray:
-        """x = [h, α(, β)] now (a copy)."""
+        """x = [h, α(, β)] now (a copy): h [length] up, α nose-up and β TE down [rad]."""
         return self._x.copy()
 
     @property
     def velocity(self) -> np.ndarray:
+        """ẋ = [ḣ, α̇(, β̇)] now (a copy) [length/time, rad/time]."""
         return self._v.copy()
 
     @property
     def force(self) -> np.ndarray:
-        """Q acting now (a copy)."""
+        """Q acting now (a copy): [lift up, moment nose-up, hinge moment] per span."""
         return self._q.copy()
 
     @property
     def acceleration(self) -> np.ndarray:
+        """ẍ = M⁻¹(Q − C ẋ − f(x)) now, derived from the state."""
         return self._accel(self._x, self._v, self._q)
 
     def body_state(self) -> BodyState:
-        """The motion now, as the aerofoil takes it."""
+        """The motion now, as the aerofoil takes it.
+
+        Returns
+        -------
+        BodyState
+            α, α̇, h, ḣ and β, β̇ (0 without a flap).
+        """
         x, v = self._x, self._v
         beta, beta_dot = (float(x[2]), float(v[2])) if self.ndof == 3 else (0.0, 0.0)
         return BodyState(alpha=float(x[1]), alpha_dot=float(v[1]), h=float(x[0]), h_dot=float(v[0]),
                          beta=beta, beta_dot=beta_dot)
 
     def description(self) -> dict:
-        """Plain data that defines this section (stored in its state blobs)."""
+        """Plain data that defines this section (stored in its state blobs).
+
+        Returns
+        -------
+        dict
+            Kind, parameters, ω_α, chord, u_ref, rho, springs and Newmark's (γ, β).
+        """
         return {"kind": _KIND, "params": asdict(self.params), "omega_alpha": self.omega_alpha,
                 "chord": self.chord, "u_ref": self.u_ref, "rho": self.rho,
                 "springs": [asdict(s) for s in self.springs], "newmark": [self.gamma, self.beta]}
 
     def get_state(self) -> bytes:
-        """(t, x, ẋ, Q) and the step count as bytes; equal states give equal bytes."""
+        """(t, x, ẋ, Q) and the step count as bytes; equal states give equal bytes.
+
+        Returns
+        -------
+        bytes
+            A sealed state (:mod:`ldvm_cosim.aero.statefile`) holding also :meth:`description`.
+        """
         return pack(self.description(), {"time": self._t, "step": self._n},
                     {"x": self._x, "v": self._v, "q": self._q})
 
     def set_state(self, blob: bytes) -> None:
-        """Restore a state from :meth:`get_state`; refuses one made by a different section."""
+        """Restore a state from :meth:`get_state`.
+
+        Parameters
+        ----------
+        blob : bytes
+            Bytes made by :meth:`get_state`.
+
+        Raises
+        ------
+        ValueError
+            If the state was made by a different section, or the bytes are not a valid state.
+        """
         desc, s, arr = unpack(blob)
         if desc != json.loads(json.dumps(self.description(), sort_keys=True)):
             raise ValueError("TypicalSection.set_state: the state was made by a different section")
@@ -293,8 +421,22 @@ class TypicalSection:
     def generalised_force(self, loads) -> np.ndarray:
         """Q = [lift, moment, hinge moment][:ndof] from a loads-like object or an array.
 
-        A loads-like object has ``lift``, ``moment`` (and ``hinge_moment`` with a flap) attributes,
-        dimensional with this section's c, U, ρ (an aerofoil ``Loads``); an array is taken as Q.
+        Parameters
+        ----------
+        loads : loads-like or array_like
+            A loads-like object has ``lift``, ``moment`` (and ``hinge_moment`` with a flap) attributes,
+            dimensional with this section's c, U, ρ (an aerofoil ``Loads``); an array is taken as Q.
+
+        Returns
+        -------
+        ndarray
+            Q: lift up [force/span], moment about the pivot nose-up and hinge moment in the +β sense
+            [force·length/span] (a new array).
+
+        Raises
+        ------
+        ValueError
+            If an array has not ``ndof`` components, or Q is not finite.
         """
         if hasattr(loads, "lift"):
             values = [loads.lift, loads.moment] + ([loads.hinge_moment] if self.ndof == 3 else [])
@@ -313,18 +455,32 @@ class TypicalSection:
         return zip(self._k_diag, self._unit, self.springs, x, strict=True)
 
     def restoring_force(self, x: np.ndarray) -> np.ndarray:
-        """f(x): the springs' forces [force/span, moments/span]."""
+        """f(x): the springs' forces, f_i = K_ii s_i g_i(x_i/s_i).
+
+        Parameters
+        ----------
+        x : ndarray
+            Displacements [h, α(, β)].
+
+        Returns
+        -------
+        ndarray
+            [force/span, moments/span].
+        """
         if self._linear:
             return self._k_diag * x
         return np.array([k * s * sp.force(xi / s) for k, s, sp, xi in self._per_dof(x)])
 
     def _restoring_tangent(self, x):
+        """The diagonal of df/dx: K_ii g_i'(x_i/s_i)."""
         return np.array([k * sp.tangent(xi / s) for k, s, sp, xi in self._per_dof(x)])
 
     def _restoring_energy(self, x) -> float:
+        """The strain energy Σ K_ii s_i² G_i(x_i/s_i) [energy/span]."""
         return float(sum(k * s * s * sp.energy(xi / s) for k, s, sp, xi in self._per_dof(x)))
 
     def _accel(self, x, v, q):
+        """a = M⁻¹(Q − C ẋ − f(x))."""
         return self._minv @ (q - self.damping_matrix @ v - self.restoring_force(x))
 
     def energy(self) -> float:
@@ -333,14 +489,40 @@ class TypicalSection:
 
     # ------------------------------------------------------------------ the step
     def set_loads(self, loads) -> None:
-        """Replace the generalised force acting now (the motion is unchanged)."""
+        """Replace the generalised force acting now (the motion is unchanged).
+
+        Parameters
+        ----------
+        loads : loads-like or array_like
+            As for :meth:`generalised_force`.
+        """
         self._q = self.generalised_force(loads)
 
     def step(self, loads, dt: float) -> BodyState:
-        """Advance by ``dt`` with ``loads`` acting at the end of the step; returns the motion at t + dt.
+        """Advance by ``dt`` with ``loads`` acting at the end of the step.
 
-        The state is only changed when the step succeeds (``ValueError`` for bad input,
-        ``RuntimeError`` if Newton's method fails; both leave the state as it was).
+        Parameters
+        ----------
+        loads : loads-like or array_like
+            The generalised force at t + dt (see :meth:`generalised_force`).
+        dt : float
+            The time step [time], finite and > 0.
+
+        Returns
+        -------
+        BodyState
+            The motion at t + dt.
+
+        Raises
+        ------
+        ValueError
+            For bad input, or when the motion is not finite.
+        RuntimeError
+            If Newton's method fails.
+
+        Notes
+        -----
+        The state is only changed when the step succeeds (both errors leave the state as it was).
         """
         try:
             dt = float(dt)
@@ -379,7 +561,11 @@ class TypicalSection:
         return self._eff_cache[1], self._eff_cache[2]
 
     def _newton(self, k_eff, x_hat, rhs, x_start):
-        """Solve R(x) = K_eff (x − x̂) + f(x) − rhs = 0, R = ∇Φ, Φ strictly convex (κ ≥ 0)."""
+        """Solve R(x) = K_eff (x − x̂) + f(x) − rhs = 0, R = ∇Φ, Φ strictly convex (κ ≥ 0).
+
+        Newton's method with a backtracking line search on Φ or on the residual, from ``x_start``;
+        ``RuntimeError`` after ``max_newton`` iterations without convergence.
+        """
 
         def potential(x):
             d = x - x_hat
@@ -414,12 +600,27 @@ class TypicalSection:
                            f"iterations (residual {r!r})")
 
     def __repr__(self) -> str:
+        """U*, ω_α, t and x."""
         return (f"TypicalSection(U* = {self.speed_index:.6g}, omega_alpha = {self.omega_alpha:.6g}, "
                 f"t = {self._t:.6g}, x = {self._x.tolist()})")
 
 
 def check_aerofoil_matches(params: SectionParameters, config) -> None:
-    """Raise ``ValueError`` if the aerofoil ``config``'s pivot or hinge is not the section's."""
+    """Check that the aerofoil ``config``'s pivot and hinge are the section's.
+
+    Parameters
+    ----------
+    params : SectionParameters
+        The section: pivot x_p/c = (1 + a)/2, hinge x_b/c = (1 + c)/2.
+    config : SolverConfig
+        The aerofoil's configuration (``pivot``, ``hinge`` as chord fractions).
+
+    Raises
+    ------
+    ValueError
+        If the pivot or the hinge differs by more than 1e-9 (chord fractions), or one has a flap and
+        the other not; the message names the mismatch.
+    """
     xp = params.pivot_fraction
     if abs(config.pivot - xp) > 1e-9:
         raise ValueError(f"aerofoil pivot = {config.pivot!r} (x_p/c) but the section's a = {params.a!r} "
