@@ -24,6 +24,14 @@ Approximations (sums of exponentials, each the step response of a first-order la
 
 * R. T. Jones (1938): φ ≈ 1 − 0.165 e^{−0.0455 s} − 0.335 e^{−0.3 s}
 * W. R. Sears (Sears & Sparks 1941, as usually quoted): ψ ≈ 1 − 0.5 e^{−0.13 s} − 0.5 e^{−s}
+
+References
+----------
+R. T. Jones, "Operational treatment of the nonuniform-lift theory in airplane dynamics",
+NACA Report 667 (1938).
+
+W. R. Sears and B. O. Sparks, "On the reaction of an elastic wing to vertical gusts",
+Journal of the Aeronautical Sciences 9 (1941).
 """
 
 from __future__ import annotations
@@ -57,7 +65,20 @@ _K_SPLIT = 2.0
 
 
 def exponential_indicial(s, terms):
-    """1 − Σ A_i exp(−b_i s) for s ≥ 0 and 0 for s < 0; ``terms`` = ((A1, b1), (A2, b2), …)."""
+    """1 − Σ A_i exp(−b_i s) for s ≥ 0 and 0 for s < 0.
+
+    Parameters
+    ----------
+    s : float or array_like
+        Semichords travelled, s = 2Ut/c.
+    terms : sequence of (float, float)
+        ((A1, b1), (A2, b2), …).
+
+    Returns
+    -------
+    ndarray
+        The step response, the shape of ``s`` (0-d for a scalar).
+    """
     s = np.asarray(s, dtype=float)
     out = np.ones_like(s)
     for amp, rate in terms:
@@ -68,7 +89,17 @@ def exponential_indicial(s, terms):
 def exponential_lift_deficiency(k, terms=WAGNER_JONES):
     """Frequency response of 1 − Σ A_i e^{−b_i s}: 1 − Σ A_i ik/(ik + b_i) (k = ωb/U).
 
-    With the default terms this is Jones' approximation of Theodorsen's C(k).
+    Parameters
+    ----------
+    k : float or array_like
+        Reduced frequency k = ωb/U.
+    terms : sequence of (float, float), optional
+        ((A1, b1), (A2, b2), …); default :data:`WAGNER_JONES`, with which this is Jones'
+        approximation of Theodorsen's C(k).
+
+    Returns
+    -------
+    complex or ndarray of complex
     """
     ik = 1j * np.asarray(k, dtype=float)
     out = np.ones_like(ik)
@@ -78,14 +109,27 @@ def exponential_lift_deficiency(k, terms=WAGNER_JONES):
 
 
 def sears_function(k):
-    """Sears' function S(k) = [J0(k) − iJ1(k)] C(k) + i J1(k), gust referred to the mid-chord."""
+    """Sears' function S(k) = [J0(k) − iJ1(k)] C(k) + i J1(k), gust referred to the mid-chord.
+
+    Parameters
+    ----------
+    k : float or array_like
+        Reduced frequency k = ωb/U.
+
+    Returns
+    -------
+    complex or ndarray of complex
+    """
     k = np.asarray(k, dtype=float)
     out = (j0(k) - 1j * j1(k)) * theodorsen_function(k) + 1j * j1(k)
     return out if np.ndim(out) else complex(out)
 
 
 def _invert(s, response, terms):
-    """x(s) = x_a(s) + (2/π)∫ Re[H − H_a] sin(ks)/k dk (module docstring), s a float."""
+    """x(s) = x_a(s) + (2/π)∫ Re[H − H_a] sin(ks)/k dk (module docstring), s a float.
+
+    QUADPACK's sine-weighted integrals: QAWO on [0, ``_K_SPLIT``], QAWF on [``_K_SPLIT``, ∞).
+    """
     if s < 0.0:
         return 0.0
     base = float(exponential_indicial(s, terms))
@@ -133,6 +177,7 @@ def _wagner_exact(s: np.ndarray) -> np.ndarray:
 
 
 def _vectorise(fun, s):
+    """``fun`` at each element of ``s`` (finite, else ``ValueError``); a float for a scalar."""
     arr = np.asarray(s, dtype=float)
     if not np.all(np.isfinite(arr)):
         raise ValueError("s must be finite")
@@ -143,8 +188,25 @@ def _vectorise(fun, s):
 def wagner(s, method: str = "exact"):
     """Wagner's function φ(s), s = 2Ut/c (semichords travelled); scalar or array.
 
-    ``method="exact"`` inverts C(k) numerically (accurate to about 1e-6, vectorised: thousands of
-    points in a fraction of a second); ``"jones"`` is Jones' approximation 1 − 0.165e^{−0.0455 s} − 0.335e^{−0.3 s} (within about 1% of the exact function).
+    Parameters
+    ----------
+    s : float or array_like
+        Semichords travelled since the step, s = 2Ut/c; must be finite. φ = 0 for s < 0.
+    method : {"exact", "jones"}, optional
+        ``"exact"`` (default) inverts C(k) numerically (accurate to about 1e-6, vectorised over
+        thousands of points at once); ``"jones"`` is Jones' approximation
+        1 − 0.165e^{−0.0455 s} − 0.335e^{−0.3 s} (within about 1% of the exact function).
+
+    Returns
+    -------
+    float or ndarray
+        φ(s): the circulatory lift after a step change of the three-quarter-chord downwash, over its
+        steady value.
+
+    Raises
+    ------
+    ValueError
+        For another ``method`` or a non-finite ``s``.
     """
     if method == "jones":
         out = exponential_indicial(s, WAGNER_JONES)
@@ -166,8 +228,24 @@ def _gust_response_le(k):
 def kussner(s, method: str = "exact"):
     """Küssner's function ψ(s), s = 2Ut/c since the gust front reached the leading edge.
 
-    ``method="exact"`` inverts the Sears function numerically; ``"sears"`` is Sears' approximation
-    1 − 0.5e^{−0.13 s} − 0.5e^{−s}.
+    Parameters
+    ----------
+    s : float or array_like
+        Semichords travelled since the gust front reached the leading edge; must be finite.
+        ψ = 0 for s < 0.
+    method : {"exact", "sears"}, optional
+        ``"exact"`` (default) inverts the Sears function numerically; ``"sears"`` is Sears'
+        approximation 1 − 0.5e^{−0.13 s} − 0.5e^{−s}.
+
+    Returns
+    -------
+    float or ndarray
+        ψ(s): the lift after the entry of a sharp-edged vertical gust, over its steady value.
+
+    Raises
+    ------
+    ValueError
+        For another ``method`` or a non-finite ``s``.
     """
     if method == "sears":
         out = exponential_indicial(s, KUSSNER_SEARS)
