@@ -39,6 +39,13 @@ flap, some quasi-steady camber terms that Theodorsen books there); the second is
 the only one lagged by C(k).  Q = Q0·q + Q1·q' is the downwash at the three-quarter chord in
 Theodorsen's generalised sense (Q/U = α + h' + (½ − a)α' + T10 β/π + T11 β'/(2π)), and
 r = [−2π, 2π(a + ½), −T12].
+
+References
+----------
+T. Theodorsen, "General theory of aerodynamic instability and the mechanism of flutter",
+NACA Report 496 (1935).
+
+H. Glauert, *The Elements of Aerofoil and Airscrew Theory*, Cambridge University Press (1926).
 """
 
 from __future__ import annotations
@@ -73,9 +80,20 @@ __all__ = [
 def theodorsen_function(k):
     """Theodorsen's lift-deficiency function C(k) = F + iG.
 
-    C(k) = H1⁽²⁾(k) / (H1⁽²⁾(k) + i H0⁽²⁾(k)), Hankel functions of the second kind, k = ωb/U.
-    C(0) = 1 (steady limit); C(−k) = conj(C(k)) extends it to negative k. Accepts scalars or
-    arrays; returns a complex scalar or array of the same shape.
+    Parameters
+    ----------
+    k : float or array_like
+        Reduced frequency k = ωb/U (b the semichord); negative k allowed.
+
+    Returns
+    -------
+    complex or ndarray of complex
+        C(k), a complex scalar or an array of the shape of ``k``.
+
+    Notes
+    -----
+    C(k) = H1⁽²⁾(k) / (H1⁽²⁾(k) + i H0⁽²⁾(k)), Hankel functions of the second kind.
+    C(0) = 1 (steady limit); C(−k) = conj(C(k)) extends it to negative k.
     """
     k_arr = np.asarray(k, dtype=float)
     kk = np.abs(k_arr)
@@ -98,12 +116,34 @@ def theodorsen_function(k):
 
 
 def pivot_to_a(pivot: float) -> float:
-    """Pivot x_p/c (from the leading edge) → Theodorsen's a (semichords aft of mid-chord)."""
+    """Pivot x_p/c (from the leading edge) → Theodorsen's a (semichords aft of mid-chord).
+
+    Parameters
+    ----------
+    pivot : float
+        x_p/c.
+
+    Returns
+    -------
+    float
+        a = 2 x_p/c − 1.
+    """
     return 2.0 * pivot - 1.0
 
 
 def hinge_to_c(hinge: float) -> float:
-    """Hinge x_b/c (from the leading edge) → Theodorsen's c (semichords aft of mid-chord)."""
+    """Hinge x_b/c (from the leading edge) → Theodorsen's c (semichords aft of mid-chord).
+
+    Parameters
+    ----------
+    hinge : float
+        x_b/c.
+
+    Returns
+    -------
+    float
+        c = 2 x_b/c − 1.
+    """
     return 2.0 * hinge - 1.0
 
 
@@ -111,6 +151,17 @@ def hinge_to_c(hinge: float) -> float:
 class TFunctions:
     """Theodorsen's T1 … T14 for hinge c and elastic axis a (both semichords from mid-chord).
 
+    Parameters
+    ----------
+    a : float
+        Elastic axis, semichords aft of mid-chord.
+    c : float
+        Hinge, semichords aft of mid-chord.
+    T1, T2, T3, T4, T5, T6, T7, T8, T9, T10, T11, T12, T13, T14 : float
+        The T-functions (below).
+
+    Notes
+    -----
     T1 … T8, T10 … T12 depend on c only; T9, T13, T14 also on a. Definitions (NACA Report 496),
     with φ = arccos c and s = √(1 − c²):
 
@@ -149,9 +200,24 @@ class TFunctions:
 
 
 def t_functions(c: float, a: float) -> TFunctions:
-    """Theodorsen's T-functions for hinge ``c`` and elastic axis ``a`` (semichords from mid-chord).
+    """Theodorsen's T-functions for hinge ``c`` and elastic axis ``a``.
 
-    ``c`` must lie in [−1, 1] (c = 1: a flap of zero chord, all flap terms vanish).
+    Parameters
+    ----------
+    c : float
+        Hinge, semichords from mid-chord; must lie in [−1, 1] (c = 1: a flap of zero chord, all flap
+        terms vanish).
+    a : float
+        Elastic axis, semichords from mid-chord.
+
+    Returns
+    -------
+    TFunctions
+
+    Raises
+    ------
+    ValueError
+        If ``c`` is outside [−1, 1].
     """
     if not (-1.0 <= c <= 1.0):
         raise ValueError(f"hinge c = {c!r} semichords: must lie in [-1, 1]")
@@ -192,7 +258,18 @@ class AeroOperators:
 
         F = −(mass @ q'' + damping @ q' + stiffness @ q) + r · C · (q0 @ q + q1 @ q')
 
-    ``mass`` (apparent mass) is symmetric. ``r``, ``q0``, ``q1`` are vectors of the DOF size.
+    Parameters
+    ----------
+    a : float
+        Elastic axis, semichords aft of mid-chord.
+    c : float or None
+        Hinge, semichords aft of mid-chord (None: no flap).
+    mass : ndarray, (ndof, ndof)
+        Apparent mass (symmetric).
+    damping, stiffness : ndarray, (ndof, ndof)
+        The non-circulatory damping and stiffness.
+    r, q0, q1 : ndarray, (ndof,)
+        Vectors of the DOF size: the circulatory force distribution and the downwash Q's coefficients.
     """
 
     a: float
@@ -206,13 +283,26 @@ class AeroOperators:
 
     @property
     def ndof(self) -> int:
+        """The number of degrees of freedom (2 or 3)."""
         return self.mass.shape[0]
 
 
 def theodorsen_operators(a: float, c: float | None = None) -> AeroOperators:
     """The matrices of Theodorsen's P, M_α, M_β (NACA Report 496) for pivot ``a`` and hinge ``c``.
 
-    ``a`` and ``c`` in semichords aft of mid-chord; ``c=None`` gives the 2-DOF (h, α) operators.
+    Parameters
+    ----------
+    a : float
+        Pivot (elastic axis), semichords aft of mid-chord.
+    c : float or None, optional
+        Hinge, semichords aft of mid-chord; ``None`` gives the 2-DOF (h, α) operators.
+
+    Returns
+    -------
+    AeroOperators
+
+    Notes
+    -----
     Written out (ρ = U = b = 1, prime = d/ds):
 
         P   = −[π α' + π h'' − π a α'' − T4 β' − T1 β''] − 2π C Q
@@ -263,9 +353,21 @@ def theodorsen_operators(a: float, c: float | None = None) -> AeroOperators:
 def aero_matrix(k: float, ops: AeroOperators, lift_deficiency: complex | None = None):
     """Complex aerodynamic matrices at reduced frequency k (Theodorsen signs, ρ = U = b = 1).
 
-    Returns ``(total, noncirculatory, circulatory)``, each ndof × ndof, such that the amplitude of
-    F is ``total @ q_hat`` for q = Re[q_hat e^{iks}]. ``lift_deficiency`` replaces C(k) (for example
-    by an approximation of it); by default C(k) is Theodorsen's function.
+    Parameters
+    ----------
+    k : float
+        Reduced frequency k = ωb/U.
+    ops : AeroOperators
+        From :func:`theodorsen_operators`.
+    lift_deficiency : complex, optional
+        Replaces C(k) (for example by an approximation of it); by default C(k) is Theodorsen's
+        function.
+
+    Returns
+    -------
+    total, noncirculatory, circulatory : ndarray of complex, (ndof, ndof)
+        Such that the amplitude of F is ``total @ q_hat`` for q = Re[q_hat e^{iks}]
+        (total = noncirculatory + circulatory).
     """
     ck = theodorsen_function(k) if lift_deficiency is None else complex(lift_deficiency)
     ik = 1j * k
@@ -283,11 +385,25 @@ def aero_matrix(k: float, ops: AeroOperators, lift_deficiency: complex | None = 
 class HarmonicLoads:
     """Complex load amplitudes of a harmonic motion, project conventions (see module docstring).
 
-    Cl(t) = Re[cl e^{iωt}], likewise cm (about ``moment_about``) and ch (about the hinge; ``None``
-    without a flap). ``*_circulatory`` are the parts multiplied by C(k), ``*_noncirculatory`` the
-    rest, in Theodorsen's split (total = circulatory + noncirculatory). ``cm_pivot`` is the moment
-    about the pivot, the one that does work with α̇. ``alpha``, ``h``, ``beta`` are the complex motion
-    amplitudes used (α, β in rad; h in chords, positive up).
+    Cl(t) = Re[cl e^{iωt}], likewise cm and ch. Cl over ½ρU²c, Cm and Ch over ½ρU²c².
+
+    Parameters
+    ----------
+    k : float
+        Reduced frequency k = ωc/(2U).
+    cl, cm, ch : complex
+        Lift (up), moment about ``moment_about`` (nose-up) and hinge moment (+β sense; ``None``
+        without a flap).
+    cl_circulatory, cm_circulatory, ch_circulatory : complex
+        The parts multiplied by C(k).
+    cl_noncirculatory, cm_noncirculatory, ch_noncirculatory : complex
+        The rest, in Theodorsen's split (total = circulatory + noncirculatory).
+    cm_pivot : complex
+        The moment about the pivot, the one that does work with α̇.
+    pivot, hinge, moment_about : float
+        x/c from the leading edge (``hinge`` None without a flap).
+    alpha, h, beta : complex
+        The complex motion amplitudes used (α, β in rad; h in chords, positive up).
     """
 
     k: float
@@ -332,16 +448,41 @@ def harmonic_loads(
 ) -> HarmonicLoads:
     """Theodorsen (1935) loads of a flat plate with an optional flap in harmonic motion.
 
-    Motion (project conventions, docs/formulation.md §1), ω = 2kU/c:
-        α(t) = Re[α0 e^{i(ωt + phase_alpha)}]   [rad, nose-up]
-        h(t) = Re[h0 e^{i(ωt + phase_h)}]       [chords, pivot heave, positive UP]
-        β(t) = Re[β0 e^{i(ωt + phase_beta)}]    [rad, trailing-edge down]
-    ``pivot`` and ``hinge`` are x/c from the leading edge; ``hinge=None`` means no flap (β0 must then
-    be 0). ``moment_about`` (x/c) is the point of the returned ``cm``, the pivot by default.
+    Parameters
+    ----------
+    k : float
+        Reduced frequency k = ωc/(2U), finite and ≥ 0; ω = 2kU/c.
+    alpha0, h0, beta0 : float, optional
+        Amplitudes (project conventions, docs/formulation.md §1)::
 
-    Returns :class:`HarmonicLoads` with Cl(t) = Re[cl e^{iωt}] etc. Cl over ½ρU²c, Cm and Ch over
-    ½ρU²c²; Cm nose-up, Ch positive in the +β sense. The Theodorsen formulas and the sign conversions
-    are in the module docstring and in :func:`theodorsen_operators`.
+            α(t) = Re[α0 e^{i(ωt + phase_alpha)}]   [rad, nose-up]
+            h(t) = Re[h0 e^{i(ωt + phase_h)}]       [chords, pivot heave, positive UP]
+            β(t) = Re[β0 e^{i(ωt + phase_beta)}]    [rad, trailing-edge down]
+
+    phase_alpha, phase_h, phase_beta : float, optional
+        Their phases [rad].
+    pivot : float, optional
+        x_p/c from the leading edge (default 0.25).
+    hinge : float or None, optional
+        x_b/c from the leading edge, in (0, 1]; ``None`` means no flap (β0 must then be 0).
+    moment_about : float or None, optional
+        x/c of the point of the returned ``cm``, the pivot by default.
+
+    Returns
+    -------
+    HarmonicLoads
+        Cl(t) = Re[cl e^{iωt}] etc. Cl over ½ρU²c, Cm and Ch over ½ρU²c²; Cm nose-up, Ch positive
+        in the +β sense.
+
+    Raises
+    ------
+    ValueError
+        If k is negative or not finite, β0 ≠ 0 without a hinge, or the hinge is outside (0, 1].
+
+    Notes
+    -----
+    The Theodorsen formulas and the sign conversions are in the module docstring and in
+    :func:`theodorsen_operators`.
     """
     if not (k >= 0.0 and math.isfinite(k)):
         raise ValueError(f"k = {k!r}: the reduced frequency must be finite and >= 0")
@@ -398,8 +539,16 @@ def harmonic_loads(
 class SteadyLoads:
     """Steady thin-aerofoil loads of a flat plate at α with a flap at β (project conventions).
 
-    ``a0``, ``a1``, ``a2`` are the Glauert coefficients of docs/formulation.md (a0 is the LESP); ``cm`` is about
-    the pivot, ``ch`` about the hinge (``None`` without a flap).
+    Parameters
+    ----------
+    a0, a1, a2 : float
+        The Glauert coefficients of docs/formulation.md (a0 is the LESP).
+    cl : float
+        Lift coefficient (up), over ½ρU²c.
+    cm : float
+        Moment coefficient about the pivot (nose-up), over ½ρU²c².
+    ch : float or None
+        Hinge moment coefficient about the hinge (+β sense), over ½ρU²c² (``None`` without a flap).
     """
 
     a0: float
@@ -415,6 +564,28 @@ def steady_thin_aerofoil(
 ) -> SteadyLoads:
     """Steady (quasi-steady) thin-aerofoil theory of a flat plate with a plain flap.
 
+    Parameters
+    ----------
+    alpha : float, optional
+        Angle of attack [rad], nose-up.
+    beta : float, optional
+        Flap deflection [rad], trailing-edge down; must be 0 without a hinge.
+    pivot : float, optional
+        x_p/c of the moment point (default 0.25).
+    hinge : float or None, optional
+        x_b/c of the hinge; None: no flap.
+
+    Returns
+    -------
+    SteadyLoads
+
+    Raises
+    ------
+    ValueError
+        If ``beta`` ≠ 0 without a hinge.
+
+    Notes
+    -----
     With the hinge at θ_h (x_b/c = (1 − cos θ_h)/2) the flap camber slope is −β aft of θ_h, so
 
         A0  = α + β (1 − θ_h/π)                  (hinge 0.75c: θ_h = 2π/3, A0 = α + β/3)
