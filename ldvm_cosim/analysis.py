@@ -3,6 +3,11 @@
 Conventions (docs/formulation.md §1): thrust CT = −mean(Cd); input power by the actuators
 CP = −mean(Cl ḣ/U + Cm α̇ c/U + Ch β̇ c/U) (heave, pitch and flap parts reported separately);
 propulsive efficiency η = CT / CP.
+
+Uncertainty (:func:`mean_stderr`, :func:`ratio_stderr`): with leading-edge shedding a run is one
+sample of a flow that amplifies round-off, so the cycle means come with the standard error of the
+mean over cycles, estimated from the per-cycle means with their serial correlation taken into
+account (Geyer's initial positive sequence; see :func:`mean_stderr`).
 """
 
 from __future__ import annotations
@@ -12,7 +17,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["first_harmonic", "CycleAnalysis", "cycle_analysis", "power_coefficients"]
+__all__ = ["first_harmonic", "CycleAnalysis", "cycle_analysis", "power_coefficients", "mean_stderr",
+           "ratio_stderr", "MIN_STDERR_SAMPLES"]
+
+MIN_STDERR_SAMPLES = 4  # fewer per-cycle values than this: the standard errors are NaN
 
 
 def first_harmonic(t: np.ndarray, y: np.ndarray, omega: float, t_from: float | None = None,
@@ -40,13 +48,121 @@ def power_coefficients(hist, chord: float = 1.0, u_ref: float = 1.0) -> dict[str
     return {"heave": heave, "pitch": pitch, "flap": flap, "total": heave + pitch + flap}
 
 
+def _autocovariances(x: np.ndarray) -> np.ndarray:
+    """Sample autocovariances γ̂_k = (1/n) Σ_i (x_i − x̄)(x_{i+k} − x̄), k = 0..n−1 (the biased form,
+    which keeps the sequence positive semi-definite)."""
+    n = x.size
+    d = x - x.mean()
+    return np.array([float(np.dot(d[: n - k], d[k:])) / n for k in range(n)])
+
+
+def _asymptotic_variance(x: np.ndarray) -> tuple[float, float]:
+    """σ̂² = γ̂_0 + 2 Σ_{k≥1} γ̂_k over Geyer's initial monotone positive sequence, and γ̂_0."""
+    g = _autocovariances(x)
+    if g[0] <= 0.0:
+        return 0.0, 0.0
+    total = -g[0]
+    prev = math.inf
+    for m in range(x.size // 2):
+        pair = g[2 * m] + g[2 * m + 1]   # Γ_m = γ_2m + γ_2m+1: positive for a reversible process
+        if pair <= 0.0:
+            break
+        pair = min(pair, prev)           # and non-increasing (the initial monotone sequence)
+        total += 2.0 * pair
+        prev = pair
+    return total, float(g[0])
+
+
+def mean_stderr(x) -> float:
+    """Standard error of the mean of a serially correlated series (per-cycle means, say).
+
+    Parameters
+    ----------
+    x : array_like
+        The values x_1..x_n, in their order (cycle 1, 2, ...).
+
+    Returns
+    -------
+    float
+        The estimated standard deviation of the sample mean x̄; 0 for a constant series; NaN for
+        n < :data:`MIN_STDERR_SAMPLES` (4) or a non-finite value.
+
+    Notes
+    -----
+    Consecutive cycles of a run are not independent (a vortex shed in one cycle acts on the next),
+    so s/√n, the iid standard error, is too small when they are positively correlated. The variance
+    of the mean is σ²/n_eff with σ² = γ_0 + 2 Σ_k γ_k the sum of the autocovariances (the integrated
+    autocorrelation time τ = σ²/γ_0 counts how many cycles one independent sample is worth).
+
+    * σ² is estimated by Geyer's (1992) initial monotone positive sequence: the sample
+      autocovariances γ̂_k (divisor n) are summed in pairs Γ_m = γ̂_2m + γ̂_2m+1 while the pairs stay
+      positive, each pair capped by the one before. The truncation adapts to the data (no lag
+      parameter to choose) and discards the noisy tail of the sum, which for the mean-centred
+      sample autocovariances sums to zero over all lags.
+    * The mean-centring biases γ̂_0 low by the factor (1 − τ/n); the variance of the mean is therefore
+      σ̂² / (n − τ̂), which for an iid series (τ̂ = 1) is exactly the usual s²/n with s² on n − 1
+      degrees of freedom. The denominator is kept ≥ 1.
+    * τ̂ is not allowed below 1: an apparent anti-correlation in a handful of cycles is more likely
+      noise than a real reduction of the error, and the iid error is the conservative choice.
+    * With fewer than 4 values neither the variance nor the correlation can be estimated: NaN.
+
+    The estimate is itself uncertain: with n values its relative error is of order
+    √(2τ/(n − 1)); with 4–6 cycles read it as a scale, not a figure.
+    """
+    x = np.asarray(x, dtype=float).ravel()
+    n = x.size
+    if n < MIN_STDERR_SAMPLES or not np.all(np.isfinite(x)):
+        return math.nan
+    sigma2, g0 = _asymptotic_variance(x)
+    if g0 <= 0.0:
+        return 0.0
+    tau = max(sigma2 / g0, 1.0)
+    return math.sqrt(tau * g0 / max(n - tau, 1.0))
+
+
+def ratio_stderr(x, y) -> float:
+    """Standard error of r = x̄ / ȳ (η = mean CT / mean CP) by the delta method.
+
+    Parameters
+    ----------
+    x, y : array_like
+        The two series (per-cycle CT and CP), of equal length, in their order.
+
+    Returns
+    -------
+    float
+        The estimated standard deviation of x̄ / ȳ; NaN as :func:`mean_stderr`, or when ȳ = 0.
+
+    Notes
+    -----
+    To first order r̂ − r = (x̄ − r ȳ)/ȳ, so var(r̂) = [var(x̄) − 2 r cov(x̄, ȳ) + r² var(ȳ)] / ȳ². That
+    is the variance of the mean of the linearised series z_i = (x_i − r y_i)/ȳ, whose
+    autocovariances are the auto- and cross-covariances of the two series at every lag; its
+    standard error by :func:`mean_stderr` therefore takes the covariance of the two means and the
+    serial correlation into account in one estimate, which cannot come out negative.
+    """
+    x = np.asarray(x, dtype=float).ravel()
+    y = np.asarray(y, dtype=float).ravel()
+    if x.shape != y.shape:
+        raise ValueError(f"ratio_stderr: series of unequal lengths {x.size} and {y.size}")
+    if x.size < MIN_STDERR_SAMPLES:
+        return math.nan
+    ym = float(np.mean(y))
+    if ym == 0.0 or not math.isfinite(ym):
+        return math.nan
+    r = float(np.mean(x)) / ym
+    return mean_stderr((x - r * y) / ym)
+
+
 @dataclass(frozen=True)
 class CycleAnalysis:
     """Cycle-averaged thrust, power and efficiency over whole cycles, with a periodicity check.
 
     ``ct``, ``cp``, ``eta`` over the chosen cycles; ``cp_heave``, ``cp_pitch``, ``cp_flap`` the split
     of the power; ``per_cycle`` a dict of arrays (ct, cp) per cycle; ``cycle_change`` the relative
-    change of CT and CP between the last two analysed cycles (a periodic state gives small values).
+    change of CT and CP between the last two analysed cycles (a periodic state gives small values);
+    ``ct_stderr``, ``cp_stderr``, ``eta_stderr`` the standard errors of the three means over the
+    cycles (:func:`mean_stderr`, :func:`ratio_stderr`; NaN with fewer than 4 cycles).
     """
 
     ct: float
@@ -58,11 +174,20 @@ class CycleAnalysis:
     cycles: tuple[int, int]
     per_cycle: dict
     cycle_change: dict
+    ct_stderr: float = math.nan
+    cp_stderr: float = math.nan
+    eta_stderr: float = math.nan
+
+    @property
+    def n_cycles(self) -> int:
+        """Number of cycles averaged."""
+        return self.cycles[1] - self.cycles[0] + 1
 
     def as_dict(self) -> dict:
         return {"ct": self.ct, "cp": self.cp, "eta": self.eta, "cp_heave": self.cp_heave,
                 "cp_pitch": self.cp_pitch, "cp_flap": self.cp_flap, "cycles": list(self.cycles),
-                "cycle_change": self.cycle_change}
+                "cycle_change": self.cycle_change, "ct_stderr": self.ct_stderr, "cp_stderr": self.cp_stderr,
+                "eta_stderr": self.eta_stderr}
 
 
 def _cycle_mean(t, y, t0, t1):
@@ -75,8 +200,30 @@ def _cycle_mean(t, y, t0, t1):
 
 def cycle_analysis(hist, period: float, cycles: tuple[int, int] | None = None, chord: float = 1.0,
                    u_ref: float = 1.0, t_start: float = 0.0) -> CycleAnalysis:
-    """Mean CT, CP and η over whole cycles ``cycles = (first, last)`` (1-based, inclusive; default:
-    all complete cycles after the first). ``hist`` needs t, cd, cl, cm, ch and the input rates."""
+    """Mean CT, CP and η over whole cycles, with their standard errors over the cycles.
+
+    Parameters
+    ----------
+    hist : mapping
+        Time histories: t, cd, cl, cm, ch and the input rates h_dot, alpha_dot, beta_dot.
+    period : float
+        The motion's period.
+    cycles : tuple of int, optional
+        ``(first, last)``, 1-based and inclusive; default: all complete cycles after the first.
+    chord, u_ref : float
+        Reference length and speed of the coefficients.
+    t_start : float
+        Time at which cycle 1 begins.
+
+    Returns
+    -------
+    CycleAnalysis
+        The means over the window; ``ct_stderr``, ``cp_stderr`` the standard errors of the mean of
+        the per-cycle CT and CP (:func:`mean_stderr`: serial correlation between cycles taken into
+        account by the integrated autocorrelation time, Geyer's initial positive sequence);
+        ``eta_stderr`` that of η = CT/CP by the delta method with the covariance of the two means
+        (:func:`ratio_stderr`). With fewer than 4 cycles the standard errors are NaN.
+    """
     t = np.asarray(hist["t"], dtype=float)
     half_step = 0.5 * (t[-1] - t[-2]) if t.size > 1 else 0.0  # a cycle that ends within half a step counts
     n_complete = int(math.floor((t[-1] - t_start + half_step) / period))
@@ -102,5 +249,7 @@ def cycle_analysis(hist, period: float, cycles: tuple[int, int] | None = None, c
     if len(ct_c) >= 2:
         change = {"ct": abs(ct_c[-1] - ct_c[-2]) / max(abs(ct_c[-1]), 1e-12),
                   "cp": abs(cp_c[-1] - cp_c[-2]) / max(abs(cp_c[-1]), 1e-12)}
+    ct_c, cp_c = np.array(ct_c), np.array(cp_c)
     return CycleAnalysis(ct, cp, ct / cp if cp != 0 else math.nan, parts["heave"], parts["pitch"], parts["flap"],
-                         (first, last), {"ct": np.array(ct_c), "cp": np.array(cp_c)}, change)
+                         (first, last), {"ct": ct_c, "cp": cp_c}, change,
+                         mean_stderr(ct_c), mean_stderr(cp_c), ratio_stderr(ct_c, cp_c))

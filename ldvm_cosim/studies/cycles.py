@@ -13,7 +13,10 @@ every cycle after the first ``skip``. It reports:
 * ``cycles`` — (first, last) averaged, 1-based inclusive;
 * ``change`` — max(|ΔCT|, |ΔCP|) / |CP| between the last two cycles: the periodicity measure;
 * ``spread`` — max deviation of the averaged cycles' CT, CP from their mean, over |CP|;
-* ``periodic`` — ``change <= tol``.
+* ``periodic`` — ``change <= tol``;
+* ``ct_stderr``, ``cp_stderr``, ``eta_stderr`` — standard errors of the means over the averaged
+  cycles, serial correlation included (:func:`ldvm_cosim.analysis.mean_stderr`; NaN with fewer
+  than 4 averaged cycles).
 
 Conventions as in :mod:`ldvm_cosim.analysis`: CT = −mean Cd, CP = −mean(Cl ḣ/U + Cm α̇ c/U +
 Ch β̇ c/U), η = CT/CP; coefficients over ½ρU²c (forces), ½ρU³c (power).
@@ -61,7 +64,8 @@ class PeriodicAnalysis:
         return {"ct": a.ct, "cp": a.cp, "eta": a.eta, "cp_heave": a.cp_heave, "cp_pitch": a.cp_pitch,
                 "cp_flap": a.cp_flap, "first_cycle": self.cycles[0], "last_cycle": self.cycles[1],
                 "n_cycles": self.n_complete, "cycle_change": self.change, "cycle_spread": self.spread,
-                "periodic": self.periodic}
+                "periodic": self.periodic, "ct_stderr": a.ct_stderr, "cp_stderr": a.cp_stderr,
+                "eta_stderr": a.eta_stderr}
 
 
 def count_cycles(hist, period: float, t_start: float = 0.0) -> int:
