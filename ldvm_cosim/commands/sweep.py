@@ -48,8 +48,10 @@ def _main(args) -> int:
     if args.dry_run:
         with ResultsWriter(out) as w:
             todo = [p for p in spec.points if p.key not in w.done_keys]
+        runs = sum(p.n_runs for p in todo)
+        extra = f" ({runs} runs with the replicas)" if runs != len(todo) else ""
         print(f"{spec.name}: {len(spec)} points over {', '.join(spec.swept_keys)}; "
-              f"{len(spec) - len(todo)} done in {out}, {len(todo)} to run")
+              f"{len(spec) - len(todo)} done in {out}, {len(todo)} to run{extra}")
         for p in todo[:20]:
             print(f"  {p.key}  {p.label()}")
         if len(todo) > 20:
@@ -95,7 +97,11 @@ def _export(spec, key: str) -> int:
             run = case.setdefault("run", {})
             run.pop("steps_per_cycle", None)
             run.pop("max_dt", None)
+            note = ""
+            if run.pop("replicas", None) is not None:
+                run.pop("perturbation", None)
+                note = "# replica 0 (unperturbed) of the point's replicas (ldvm_cosim.sweep.replicas)\n"
             case.setdefault("solver", {})["dt"] = parsed.config.dt
-            sys.stdout.write(f"# sweep point {key}: {p.label()}\n" + tomli_w.dumps(case))
+            sys.stdout.write(f"# sweep point {key}: {p.label()}\n" + note + tomli_w.dumps(case))
             return 0
     raise ValueError(f"--export-case {key!r}: no point of {spec.name} has that key")

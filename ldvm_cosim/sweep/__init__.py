@@ -12,6 +12,8 @@ cluster), and a tidy results table.
 The file format is in :mod:`ldvm_cosim.sweep.spec`, the columns in :mod:`ldvm_cosim.sweep.evaluate`.
 Command line: ``ldvm-cosim sweep SWEEP.toml [--workers N] [--scheduler ADDR] [--out results.csv]``;
 ``--recheck N`` runs N finished points again and compares them bit for bit (:func:`recheck`).
+``[run] replicas = N`` runs every point N times with tiny perturbations of the pitch amplitude and
+records one row of replica means and spreads (:mod:`ldvm_cosim.sweep.replicas`).
 """
 
 from .build import build_case

@@ -43,12 +43,52 @@ def _analysis_options(d: dict) -> dict:
     return {"cycles": cycles, "skip": skip, "tol": float(tol)}
 
 
+# the motion parameter that a replica perturbs, by motion kind (radians; a ``_deg`` key is in degrees)
+PERTURBED_PARAMETER = {"anderson": "alpha0", "harmonic": "alpha_amp"}
+DEFAULT_PERTURBATION = 1e-9  # rad
+
+
+def _replica_options(replicas, perturbation, motion: dict) -> dict:
+    """Checked ``[run] replicas`` and ``[run] perturbation`` of a point (see :mod:`.replicas`).
+
+    Parameters
+    ----------
+    replicas : int or None
+        Runs of the point (None: a single, unperturbed run, as without the key).
+    perturbation : float or None
+        The step ε [rad] of the perturbation k·ε (default :data:`DEFAULT_PERTURBATION`).
+    motion : dict
+        The point's ``[motion]`` table (its kind decides the perturbed parameter).
+
+    Returns
+    -------
+    dict
+        ``replicas`` and ``perturbation``.
+    """
+    if replicas is None:
+        if perturbation is not None:
+            raise ValueError("[run] perturbation needs [run] replicas")
+        return {"replicas": None, "perturbation": DEFAULT_PERTURBATION}
+    if isinstance(replicas, bool) or not isinstance(replicas, int) or replicas < 1:
+        raise ValueError(f"[run] replicas = {replicas!r}: must be an integer >= 1")
+    eps = DEFAULT_PERTURBATION if perturbation is None else perturbation
+    if isinstance(eps, bool) or not isinstance(eps, (int, float)) or not (0 < eps <= 1e-3):
+        raise ValueError(f"[run] perturbation = {eps!r}: must be an angle in radians, 0 < perturbation <= 1e-3")
+    kind = motion.get("kind")
+    if kind not in PERTURBED_PARAMETER:
+        raise ValueError(f"[run] replicas: motion kind {kind!r} has no pitch amplitude to perturb "
+                         f"(replicas work with {sorted(PERTURBED_PARAMETER)})")
+    return {"replicas": replicas, "perturbation": float(eps)}
+
+
 def build_case(case: dict):
     """The point's :class:`ldvm_cosim.case.Case` and its analysis options.
 
     ``case`` holds the case-file sections (``solver``, ``motion``, ``run``) plus the sweep-only
-    ``[analysis]`` and ``[run] steps_per_cycle`` (dt = period / steps_per_cycle, the count raised
-    so that dt <= ``[run] max_dt`` when that is given); the case-file part goes through
+    ``[analysis]``, ``[run] steps_per_cycle`` (dt = period / steps_per_cycle, the count raised
+    so that dt <= ``[run] max_dt`` when that is given) and ``[run] replicas`` / ``perturbation``
+    (:mod:`.replicas`; checked here, returned as the options ``replicas`` (None without) and
+    ``perturbation``; the case built is the unperturbed one); the case-file part goes through
     :func:`ldvm_cosim.case.parse_case`, so it is checked exactly as a case file is.
     """
     import tomli_w
@@ -60,6 +100,8 @@ def build_case(case: dict):
     run = case.setdefault("run", {})
     spc = run.pop("steps_per_cycle", None)
     max_dt = run.pop("max_dt", None)
+    options.update(_replica_options(run.pop("replicas", None), run.pop("perturbation", None),
+                                    case.get("motion", {})))
     parsed = parse_case(tomli_w.dumps(case), name="point")
     if max_dt is not None and spc is None:
         raise ValueError("[run] max_dt needs [run] steps_per_cycle")

@@ -17,7 +17,13 @@ Row columns (a tidy table: one run per row):
   Anderson kinematics ``alpha_amp_deg`` is the pitch amplitude θ0 of the chosen reading);
 * the propulsion over the chosen cycles (:mod:`ldvm_cosim.studies.cycles`): ``ct``, ``cp``, ``eta``,
   ``cp_heave``, ``cp_pitch``, ``cp_flap``, ``first_cycle``, ``last_cycle``, ``n_cycles``,
-  ``cycle_change``, ``cycle_spread``, ``periodic``;
+  ``cycle_change``, ``cycle_spread``, ``periodic``; ``ct_stderr``, ``cp_stderr``, ``eta_stderr``,
+  the standard errors of the three means over the averaged cycles, serial correlation included
+  (:func:`ldvm_cosim.analysis.mean_stderr`; NaN with fewer than 4 averaged cycles);
+* with ``[run] replicas = N``: one row for the N replicas of the point (:mod:`.replicas`): the
+  means over the replicas, ``ct_spread``, ``cp_spread``, ``eta_spread`` (their standard deviation),
+  ``ct_stderr`` etc. then the standard error of the replica mean, ``ct_cycle_stderr`` etc. the mean
+  of the runs' cycle standard errors, and ``n_replicas``;
 * ``n_tev``, ``n_lev`` (free vortices at the end), ``lev_steps`` (fraction of steps that shed an
   LEV), ``max_abs_cl``, ``max_abs_cd`` over the averaged cycles, ``load_spike`` (max |Cl| over the
   median |Cl| there: about 1.4 for a harmonic Cl, a few with LEV bursts; above ``SPIKE_LIMIT`` the
@@ -105,7 +111,13 @@ def _single_thread(threads: int | None) -> int:
 
 
 def evaluate_point(case: dict, threads: int | None = 1) -> dict:
-    """Simulate one resolved case and return its results row (see the module docstring)."""
+    """Simulate one resolved case and return its results row (see the module docstring); a case
+    with ``[run] replicas`` runs its replicas here, one after the other, into one row
+    (:mod:`.replicas`)."""
+    if case.get("run", {}).get("replicas") is not None:
+        from .replicas import evaluate_replicated
+
+        return evaluate_replicated(case, threads)
     from .. import __version__
     from ..simulate import simulate
     from ..studies.cycles import periodic_analysis

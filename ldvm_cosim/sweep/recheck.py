@@ -4,7 +4,8 @@ A results table keeps its rows whatever solver made them (a resumed sweep skips 
 and each row names its solver code (``code``). After an upgrade, ``recheck`` answers the question
 "do my tables still hold?" without running the whole sweep: it re-evaluates ``n`` of the table's
 successful rows (spread evenly over the table in key order, so the choice is reproducible), exactly
-as the sweep ran them, and compares the results columns. The table is not modified.
+as the sweep ran them (a row of replicas: all its replicas, combined again), and compares the
+results columns. The table is not modified.
 
 Equal bits mean the current code computes these points exactly as the table's code did. A
 difference is not by itself an error: with LEV shedding the cycle means scatter under round-off by a
@@ -82,7 +83,7 @@ def recheck(table_path: str | Path, n: int, workers: int | None = None, progress
     """Re-evaluate ``n`` ok rows of the table at ``table_path`` (local processes, one thread each)
     and compare :data:`COMPARED_COLUMNS` with the stored values (bitwise, as the table stores
     ``repr`` of each float); ``progress`` shows a progress bar."""
-    from .local import run_local
+    from .replicas import run_cases
 
     if not (isinstance(n, int) and n >= 1):
         raise ValueError(f"recheck: n = {n!r}: must be an integer >= 1")
@@ -117,7 +118,7 @@ def recheck(table_path: str | Path, n: int, workers: int | None = None, progress
             bar.update(1)
 
     try:
-        run_local([json.loads(r["case"]) for r in chosen], compare, workers=workers)
+        run_cases([json.loads(r["case"]) for r in chosen], compare, workers=workers)
     finally:
         if bar is not None:
             bar.close()

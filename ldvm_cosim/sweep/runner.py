@@ -5,7 +5,8 @@
     report.table["eta"]
 
 Local worker processes by default; a dask.distributed cluster when ``scheduler`` is an address
-(or "local" for a LocalCluster on this machine).
+(or "local" for a LocalCluster on this machine). A point with ``[run] replicas = N`` is N runs
+(one task each) that are combined into its one row when the last of them ends (:mod:`.replicas`).
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from .replicas import run_cases
 from .results import ResultsTable, ResultsWriter
 from .spec import SweepSpec
 
@@ -58,29 +60,23 @@ def run_sweep(spec: SweepSpec, out: str | Path, workers: int | None = None, sche
         if progress and todo:
             from tqdm import tqdm
 
-            bar = tqdm(total=len(todo), unit="run", desc=spec.name, dynamic_ncols=True)
+            bar = tqdm(total=sum(p.n_runs for p in todo), unit="run", desc=spec.name, dynamic_ncols=True)
 
         def on_result(row: dict) -> None:
             nonlocal failed
             writer.add(row)
             if row.get("status") != "ok":
                 failed += 1
-            if bar is not None:
-                bar.update(1)
-                if failed:
+                if bar is not None:
                     bar.set_postfix(failed=failed)
 
+        def on_run(row: dict) -> None:
+            if bar is not None:
+                bar.update(1)
+
         try:
-            if scheduler:
-                from .distributed import run_dask
-
-                run_dask([p.case for p in todo], [p.key for p in todo], on_result, scheduler, workers)
-                runner = f"dask ({scheduler})"
-            else:
-                from .local import run_local
-
-                run_local([p.case for p in todo], on_result, workers)
-                runner = "local process"
+            run_cases([p.case for p in todo], on_result, workers, scheduler, on_run=on_run)
+            runner = f"dask ({scheduler})" if scheduler else "local process"
         finally:
             if bar is not None:
                 bar.close()

@@ -7,6 +7,9 @@ two more sections::
     cycles = 4                 # as in a case file
     steps_per_cycle = 120      # sweep files only: dt = period / steps_per_cycle (periodic motions)
     max_dt = 0.03              # sweep files only: more steps per cycle where the period is long
+    replicas = 8               # sweep files only: run each point 8 times, the pitch amplitude
+    perturbation = 1e-9        #   raised by k·perturbation rad in run k = 0..7; one row of replica
+                               #   means and spreads (ldvm_cosim.sweep.replicas)
 
     [analysis]                 # optional: how the cycles are averaged (ldvm_cosim.studies.cycles)
     cycles = "auto"            # or [first, last] (1-based, inclusive)
@@ -63,6 +66,11 @@ class SweepPoint:
     params: dict
     case: dict
     key: str
+
+    @property
+    def n_runs(self) -> int:
+        """Runs of the point: its ``[run] replicas`` (1 without)."""
+        return int(self.case.get("run", {}).get("replicas") or 1)
 
     def label(self) -> str:
         return ", ".join(f"{k} = {v!r}" for k, v in self.params.items()) or "base case"
