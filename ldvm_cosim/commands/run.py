@@ -107,13 +107,28 @@ def execute(case: Case, progress: bool = True, live: bool = False) -> dict:
         n_cyc = int(math.floor(hist["t"][-1] / case.period + 1e-9))
         if n_cyc >= 2:
             ca = cycle_analysis(hist, case.period, cycles=(2, n_cyc), chord=cfg.chord, u_ref=cfg.u_ref)
-            summary["propulsion"] = {k: (float(v) if not isinstance(v, (list, dict)) else v)
+            # NaN (a standard error from fewer than 4 cycles) is null in the JSON
+            summary["propulsion"] = {k: (_finite_or_none(v) if not isinstance(v, (list, dict)) else v)
                                      for k, v in ca.as_dict().items()}
+            summary["propulsion"]["n_cycles"] = ca.n_cycles
             summary["period"] = case.period
     return summary
 
 
-def print_summary(s: dict, file=sys.stdout) -> None:
+def _finite_or_none(v) -> float | None:
+    v = float(v)
+    return v if math.isfinite(v) else None
+
+
+def _pm(value: float, err: float | None, digits: int) -> str:
+    """``value ± err`` (or the value alone when there is no standard error)."""
+    return f"{value:.{digits}f}" + ("" if err is None else f" ± {err:.{digits}f}")
+
+
+def print_summary(s: dict, file=None) -> None:
+    """Print the summary of :func:`execute`: the loads and, for a periodic motion, the cycle means
+    with their standard errors over the cycles (:func:`ldvm_cosim.analysis.cycle_analysis`)."""
+    file = sys.stdout if file is None else file
     sv = s["solver"]
     hinge = "none" if sv["hinge"] is None else f"{sv['hinge']:.3g}c"
     lesp = "off" if sv["lesp_crit"] is None else f"{sv['lesp_crit']:.3g}"
@@ -129,8 +144,16 @@ def print_summary(s: dict, file=sys.stdout) -> None:
     if p:
         c0, c1 = p["cycles"]
         ch = p["cycle_change"]
-        w(f"  cycles {c0}-{c1}: CT = {p['ct']:.4f}, CP = {p['cp']:.4f} (heave {p['cp_heave']:.4f}, pitch "
-          f"{p['cp_pitch']:.4f}, flap {p['cp_flap']:.4f}), efficiency = {p['eta']:.3f}\n")
+        ct_e, cp_e, eta_e = p.get("ct_stderr"), p.get("cp_stderr"), p.get("eta_stderr")
+        w(f"  cycles {c0}-{c1}: CT = {_pm(p['ct'], ct_e, 4)}, CP = {_pm(p['cp'], cp_e, 4)} (heave "
+          f"{p['cp_heave']:.4f}, pitch {p['cp_pitch']:.4f}, flap {p['cp_flap']:.4f}), "
+          f"efficiency = {_pm(p['eta'], eta_e, 3)}\n")
+        if ct_e is not None:
+            w(f"  (± one standard error of the mean over cycles {c0}-{c1}, correlation between cycles "
+              "included)\n")
+        else:
+            w(f"  (no standard error: it needs at least 4 averaged cycles, cycles {c0}-{c1} are "
+              f"{c1 - c0 + 1}; run more cycles)\n")
         w(f"  change over the last cycle: CT {100 * ch['ct']:.2f} %, CP {100 * ch['cp']:.2f} %\n")
     if s.get("output"):
         w(f"  time histories: {s['output']}\n")
