@@ -17,7 +17,7 @@ import numpy as np
 
 from ..sweep import SPIKE_LIMIT, ResultsTable
 from .linear import anderson_linear
-from .plotting import READING_LABEL, pyplot, save
+from .plotting import READING_LABEL, error_bars, pyplot, save
 from .reference import CASES, AndersonCase, ReferenceData, load_reference
 
 __all__ = ["runs_of", "good_runs", "headline_rows", "lesp_scores", "best_lesp", "max_angle_of_attack", "case_figure",
@@ -118,8 +118,10 @@ def max_angle_of_attack(case: AndersonCase, st: float, reading: str) -> float:
 
 
 def _ldvm_series(ax, runs: ResultsTable, column: str, label: str, **style):
+    """An LDVM series against St, with ± one standard error where the table has it."""
     if len(runs):
-        ax.plot(runs["motion.strouhal"], runs[column], marker="o", label=label, **style)
+        (line,) = ax.plot(runs["motion.strouhal"], runs[column], marker="o", label=label, **style)
+        error_bars(ax, runs["motion.strouhal"], runs, column, color=line.get_color(), alpha=line.get_alpha() or 1.0)
 
 
 def case_figure(table: ResultsTable, case: AndersonCase, path, lesp_values=(None,), ref: ReferenceData | None = None,

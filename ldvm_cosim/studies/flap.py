@@ -21,7 +21,7 @@ import numpy as np
 
 from ..sweep import ResultsTable
 from .anderson import good_runs
-from .plotting import pyplot, save
+from .plotting import error_bars, pyplot, save
 
 __all__ = ["FlapCase", "FLAP_CASES", "flap_runs", "GainRow", "gain_rows", "eta_vs_beta_figure",
            "eta_map_figure", "wake_pictures", "lev_settings"]
@@ -115,8 +115,9 @@ def eta_vs_beta_figure(table: ResultsTable, case: FlapCase, path) -> Path:
             runs = flap_runs(good, case, lc, hinge)
             for k, ph in enumerate(phases):
                 r = runs.where(**{"motion.beta_phase_deg": ph}).sort("motion.beta_amp_deg")
-                ax.plot(r["motion.beta_amp_deg"], r["eta"], marker="o", ms=3, color=cmap(k / max(len(phases) - 1, 1)),
-                        label=f"φ = {ph:g}°")
+                colour = cmap(k / max(len(phases) - 1, 1))
+                ax.plot(r["motion.beta_amp_deg"], r["eta"], marker="o", ms=3, color=colour, label=f"φ = {ph:g}°")
+                error_bars(ax, r["motion.beta_amp_deg"], r, "eta", color=colour)
             ax.axhline(_rigid(runs), color="k", lw=0.8, ls="--", label="rigid foil")
             ax.set_title(f"hinge {hinge:g}c, {_lev_title(lc)}")
             if i == len(levs) - 1:

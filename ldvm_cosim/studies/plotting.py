@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["pyplot", "save", "STUDY_STYLE", "READING_LABEL", "LEV_LABEL"]
+__all__ = ["pyplot", "save", "error_bars", "STUDY_STYLE", "READING_LABEL", "LEV_LABEL"]
 
 READING_LABEL = {"max_aoa": "α0 = max. angle of attack", "pitch_amplitude": "α0 = pitch amplitude (2016)"}
 
@@ -50,6 +50,41 @@ def pyplot(style: dict | None = STUDY_STYLE):
     if style is not None:
         plt.rcParams.update(style)
     return plt
+
+
+def error_bars(ax, x, table, column: str, color=None, alpha: float = 1.0):
+    """Error bars of ± one standard error on a plotted series, where the table has them.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes the series is drawn in.
+    x : array_like
+        The series' abscissae (one per row of ``table``).
+    table : ResultsTable
+        The rows plotted; its ``<column>_stderr`` column (standard error over the cycles of a run,
+        or of the replica mean: :mod:`ldvm_cosim.sweep.replicas`) gives the bars.
+    column : str
+        The plotted column (``ct``, ``cp``, ``eta``).
+    color, alpha
+        The series' colour and opacity.
+
+    Returns
+    -------
+    matplotlib.container.ErrorbarContainer or None
+        The bars; None when the table has no standard errors for ``column`` (tables made before
+        they were recorded, or runs with fewer than 4 averaged cycles).
+    """
+    import numpy as np
+
+    name = f"{column}_stderr"
+    if name not in table or len(table) == 0:
+        return None
+    err = np.asarray(table[name], dtype=float)
+    if not np.isfinite(err).any():
+        return None
+    return ax.errorbar(np.asarray(x, dtype=float), np.asarray(table[column], dtype=float), yerr=np.nan_to_num(err),
+                       fmt="none", ecolor=color, elinewidth=0.8, capsize=2, alpha=alpha)
 
 
 def save(fig, path: str | Path) -> Path:

@@ -18,7 +18,7 @@ import numpy as np
 from ..motion import anderson
 from ..sweep import ResultsTable
 from .anderson import good_runs, runs_of
-from .plotting import LEV_LABEL, pyplot, save
+from .plotting import LEV_LABEL, error_bars, pyplot, save
 from .reference import CASES, AndersonCase, ReferenceData, load_reference
 
 __all__ = ["headline_point", "basis_rows", "basis_figure"]
@@ -81,6 +81,7 @@ def basis_figure(heave: ResultsTable, te: ResultsTable, path, lesp_values=(None,
                     if len(runs):
                         ax.plot(runs["motion.strouhal"], runs[col], marker="o", color=color, ls=ls,
                                 mfc="white" if j else None, label=f"LDVM, {name}, {LEV_LABEL(lc)}")
+                        error_bars(ax, runs["motion.strouhal"], runs, col, color=color)
             ax.axvline(case.headline_st, color="0.6", lw=0.8, ls=":")
             ax.set_xlim(0, 0.52)
             ax.set_xlabel("St = f A / U")
