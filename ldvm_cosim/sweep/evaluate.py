@@ -67,9 +67,10 @@ def _flat_scalars(case: dict, prefix: str = "") -> dict:
 
 
 # The code that decides a run's numbers: the solver core (every module of ``aero/``), the motions,
-# the driver, and the cycle analysis that picks the averaged cycles
-# (tests/test_sweep_results.py checks that this covers everything the solver imports).
-_DRIVER_SOURCES = ("motion.py", "simulate.py", "timeseries.py", "analysis.py", "studies/cycles.py")
+# the driver, the cycle analysis that picks the averaged cycles, and the replicas' perturbation and
+# combination (tests/test_sweep_results.py checks that this covers everything the solver imports).
+_DRIVER_SOURCES = ("motion.py", "simulate.py", "timeseries.py", "analysis.py", "studies/cycles.py",
+                   "sweep/replicas.py")
 _code_hash = None
 
 
