@@ -30,6 +30,15 @@ the loads. The contract of ``step`` (numbered, as the rest of the package relies
    bound sheet.
 5. ``get_state()`` returns the whole state as bytes; ``set_state(blob)`` restores it; continuing from a
    restored state is bitwise identical to never having stopped.
+7. ``gust`` (optional, default 0) is the vertical gust velocity (positive up, in the units of
+   ``u_ref``) that reaches the **leading edge** at the end of the step. The gust is frozen: in the
+   inertial frame it does not move, and the fluid at X carries the input given when the leading
+   edge first reached X (:mod:`ldvm_cosim.aero.gust`). Each chord point and each free vortex sees
+   the gust at its X. Between the step's two ends the input varies linearly in time (like the
+   forward speed; a gust has no rate to build a cubic from); before the first step it is 0. A
+   gust that is not a real number, not finite, or beyond ``SPEED_LIMIT`` × ``u_ref`` raises
+   ``ValueError`` naming ``gust``. With the gust identically 0 every result is bit for bit the
+   result without the argument.
 
 The arithmetic of a sub-step is compiled (:mod:`ldvm_cosim.aero.substep`); this module keeps what is
 Python's business: the input checks, the sub-step interpolation, the camber deformation (pluggable),
@@ -43,10 +52,11 @@ time 0.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from . import gust as _gust
 from .camber import camber_from_spec
 from .chord import ChordGrid
 from .config import SolverConfig
@@ -93,6 +103,7 @@ class _State:
     pending: float = 0.0                 # time accepted beyond ``time`` but not integrated (short steps)
     pending_body: BodyState | None = None  # the body state at ``time + pending``
     last_loads: Loads | None = None      # the loads of the last integrated step
+    gust: _gust.GustHistory = field(default_factory=_gust.GustHistory.empty)  # the gust's inputs (aero/gust.py)
 
     @classmethod
     def initial(cls, n_coefficients: int, body: BodyState | None = None) -> "_State":
@@ -218,10 +229,12 @@ class AeroSolver:
                    "gamma_le": st.gamma_le, "gamma_le_prev": st.gamma_le_prev, "gamma_le_prev2": st.gamma_le_prev2,
                    "gamma_removed": st.gamma_removed, "lev_active": st.lev_active, "pending": st.pending,
                    "has_pending_body": st.pending_body is not None,
-                   "last_loads": None if st.last_loads is None else st.last_loads.as_dict()}
+                   "last_loads": None if st.last_loads is None else st.last_loads.as_dict(),
+                   "gust_last": st.gust.last}
         arrays = {"body": _body_array(st.body), "pending_body": _body_array(st.pending_body),
                   "a_now": st.a_now, "a_prev": st.a_prev, "a_prev2": st.a_prev2,
-                  **{f"wake_{k}": v for k, v in st.wake.arrays().items()}}
+                  **{f"wake_{k}": v for k, v in st.wake.arrays().items()},
+                  "gust_t": st.gust.t, "gust_x": st.gust.x, "gust_w": st.gust.w}
         return pack(self.config.as_dict(), scalars, arrays)
 
     def set_state(self, blob: bytes) -> None:
@@ -241,7 +254,8 @@ class AeroSolver:
                         gamma_le_prev2=float(s["gamma_le_prev2"]), gamma_removed=float(s["gamma_removed"]),
                         lev_active=bool(s["lev_active"]), wake=wake, pending=float(s["pending"]),
                         pending_body=_body_from(arr["pending_body"]) if s["has_pending_body"] else None,
-                        last_loads=None if loads is None else Loads(**loads))
+                        last_loads=None if loads is None else Loads(**loads),
+                        gust=_gust.GustHistory.from_state(s, arr))
         except (KeyError, TypeError, ValueError) as exc:
             raise ValueError(f"set_state: not a state of this solver ({exc})") from None
         m = self.config.n_fourier + 1
@@ -269,19 +283,36 @@ class AeroSolver:
         return self.grid.project @ self._kinematic_downwash(body, u)[2] / self.config.u_ref
 
     # ------------------------------------------------------------------ the step
-    def step(self, body: BodyState, dt: float) -> Loads:
-        """Advance by ``dt`` to the body state ``body`` (at the end of the step); see the contract above."""
+    def step(self, body: BodyState, dt: float, gust: float = 0.0) -> Loads:
+        """Advance by ``dt`` to the body state ``body`` (at the end of the step); see the contract above.
+
+        Parameters
+        ----------
+        body : BodyState
+            The body's state at the end of the step.
+        dt : float
+            The step, in the configuration's time unit.
+        gust : float, optional
+            The vertical gust velocity (positive up, units of ``u_ref``) reaching the leading edge
+            at the end of the step (contract item 7). |gust| ≤ ``SPEED_LIMIT`` × ``u_ref``.
+
+        Returns
+        -------
+        Loads
+            The loads at the end of the step.
+        """
         cfg = self.config
         if not isinstance(body, BodyState):
             raise ValueError(f"step: body must be a BodyState, got {type(body).__name__}")
         dt = real_number("step: dt", dt)
         if not (math.isfinite(dt) and dt > 0.0):
             raise ValueError(f"step: dt = {dt!r}: must be finite and > 0")
+        gust = _gust.checked_input(gust, SPEED_LIMIT * cfg.u_ref)
         body.validate(cfg.alpha_limit, cfg.beta_limit, SPEED_LIMIT * cfg.u_ref, cfg.chord)
         st = self._st
         span = st.pending + dt  # what this step integrates: with any short steps before it
         if span < MIN_STEP_FRACTION * cfg.dt:
-            return self._defer(body, span)
+            return self._defer(body, span, gust)
         ratio = span / cfg.dt * (1.0 - 1e-12) - MIN_STEP_FRACTION
         if ratio > MAX_SUBSTEPS:
             raise ValueError(f"step: dt = {dt!r} needs more than {MAX_SUBSTEPS} sub-steps of config.dt = {cfg.dt!r}")
@@ -297,26 +328,28 @@ class AeroSolver:
                 except ValueError as exc:
                     raise ValueError(f"step: interpolated sub-step {k}/{n}: {exc}") from None
         h = span / n
+        gusts = _gust.linear_inputs(st.gust.last, gust, n)
         loads = None
         for k, b in enumerate(bodies):
-            st, loads = self._advance(st, b, h, want_loads=(k == n - 1))
+            st, loads = self._advance(st, b, h, want_loads=(k == n - 1), gust=gusts[k])
         self._st = st  # commit only when every sub-step succeeded
         return loads
 
-    def _defer(self, body: BodyState, span: float) -> Loads:
+    def _defer(self, body: BodyState, span: float, gust: float = 0.0) -> Loads:
         """A step too short to integrate (contract item 6): remembered, merged into the next."""
         st = self._st
         t = st.time + span
         if st.last_loads is not None:
             loads = replace(st.last_loads, time=t)
         else:  # nothing integrated yet: the loads of a trial step (not kept)
-            loads = replace(self._advance(st, body, span)[1], time=t, step=st.step)
+            loads = replace(self._advance(st, body, span, gust=gust)[1], time=t, step=st.step)
         self._st = replace(st, pending=span, pending_body=body)
         return loads
 
-    def _advance(self, st: _State, body: BodyState, dt: float, want_loads: bool = True):
+    def _advance(self, st: _State, body: BodyState, dt: float, want_loads: bool = True, gust: float = 0.0):
         """One sub-step (contract, item 4): the camber deformation here, the arithmetic compiled in
-        :mod:`ldvm_cosim.aero.substep`; returns the new state and the loads (None unless ``want_loads``)."""
+        :mod:`ldvm_cosim.aero.substep`; returns the new state and the loads (None unless ``want_loads``).
+        ``gust``: the input reaching the leading edge at the end of the sub-step (contract, item 7)."""
         cfg, g = self.config, self.grid
         c, U = cfg.chord, float(cfg.u_ref)
         t1 = st.time + dt
@@ -349,9 +382,17 @@ class AeroSolver:
             before = (self._x_rel_nodes, eta0, math.cos(b0.alpha), math.sin(b0.alpha), st.x_pivot, float(b0.h))
         else:
             before = (self._x_rel_nodes, self._eta_af_nodes, 1.0, 0.0, 0.0, 0.0)  # not used
+        # the frozen gust: the leading edge's position at both ends of the sub-step, the input history
+        history = st.gust
+        if history.t.shape[0] == 0:  # no input yet: the field is 0 downstream of the LE at the start
+            b0 = st.body if st.body is not None else extrapolated_start(body, dt)
+            history = history.started(st.time, self._leading_edge_x(b0, st.x_pivot))
+        eta_le = float(self._eta_af_nodes[0] + c * deform[0][0])
+        x_le = x_piv + float(self._x_rel_nodes[0]) * ca + eta_le * sa
+        history = history.appended(t1, x_le, gust)
         r = substep.step(self._params, self._grid_arrays, self._geometry, wake_arrays, body_args, deform, hist, dt,
                          t1, want_loads, check_sides, before, self._x_rel_nodes, cfg.fast_summation,
-                         cfg.core_radius * c, self._panel_core4)
+                         cfg.core_radius * c, self._panel_core4, history.field())
         self._check(r.status, r.det, t1)
         loads = st.last_loads
         if want_loads:
@@ -370,8 +411,20 @@ class AeroSolver:
                         n_hist=min(st.n_hist + 1, 2), a_now=r.a, a_prev=r.a_hist0, a_prev2=r.a_hist1,
                         gamma_le=r.gamma_le, gamma_le_prev=st.gamma_le, gamma_le_prev2=st.gamma_le_prev,
                         gamma_removed=gamma_removed, lev_active=bool(r.shed), wake=Wake(*r.wake),
-                        eta_nodes=r.eta_nodes, last_loads=loads)
+                        eta_nodes=r.eta_nodes, last_loads=loads,
+                        gust=history.pruned(_gust.reach(x_le + c, r.wake[0], c)))
         return st_new, loads
+
+    def _leading_edge_x(self, body: BodyState, x_pivot: float) -> float:
+        """Inertial X of the leading edge for ``body`` with the pivot at ``x_pivot``."""
+        c = self.config.chord
+        eta = float(self._eta_af_nodes[0] + c * self.deformation.shape(self.grid.xc[:1], body)[0][0])
+        return x_pivot + float(self._x_rel_nodes[0]) * math.cos(body.alpha) + eta * math.sin(body.alpha)
+
+    @property
+    def gust_history(self) -> "_gust.GustHistory":
+        """The gust inputs the solver keeps (times, leading-edge X, values; see :mod:`.gust`)."""
+        return self._st.gust
 
     @staticmethod
     def _check(status: int, det: float, t1: float) -> None:

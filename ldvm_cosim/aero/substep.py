@@ -71,9 +71,10 @@ _TEV, _LEV = 0, 1
 WakeArrays = namedtuple("WakeArrays", ["x", "z", "gamma", "kind", "birth", "vx", "vz"])
 
 #: The aerofoil at the end of the sub-step (:func:`_kinematics`): η and inertial X, Z at the nodes;
-#: η, ∂η/∂x and the motion's normal velocity W_kin at the quadrature points; U cos α + ḣ sin α.
+#: η, ∂η/∂x and the motion's normal velocity W_kin at the quadrature points (with the gust's part);
+#: U cos α + ḣ sin α; the gust's vertical velocity w_g at the quadrature points (empty without a gust).
 Kinematics = namedtuple("Kinematics", ["eta_nodes", "x_nodes", "z_nodes", "eta_q", "eta_x_q", "w_kin",
-                                       "tangential"])
+                                       "tangential", "gust_q"])
 
 #: The Kelvin/LESP solution (:func:`_kelvin_lesp`): status (``OK``, or why the step is refused),
 #: the 2×2 determinant (NaN without an LEV), A_0…A_M, Γ of the new TEV and LEV, whether an LEV was
@@ -304,12 +305,31 @@ def _last_of(kind, k):
     return -1
 
 
+@njit(cache=True)
+def _gust_at(x, gust):
+    """The frozen gust's vertical velocity w_g at inertial abscissae ``x``. ``gust`` = (gx, gw, w_up):
+    the field's points in increasing X (the leading edge's positions when each input arrived) and
+    their values, linear in X between them; downstream of the last point its value, upstream of
+    the first point (fluid the leading edge has not reached) the newest input ``w_up``. Empty
+    ``gx``: no gust (not called)."""
+    gx, gw, w_up = gust
+    n = x.shape[0]
+    out = np.empty(n)
+    vals = np.interp(x, gx, gw)
+    x_front = gx[0]
+    for i in range(n):
+        out[i] = w_up if x[i] < x_front else vals[i]
+    return out
+
+
 # ---------------------------------------------------------------------------------------- phases
 @njit(cache=True)
-def _kinematics(p, geom, deform, body):
+def _kinematics(p, geom, deform, body, gust):
     """The aerofoil at t1: the deformed camber line at the nodes (η and inertial X, Z) and at the
     quadrature points (η, ∂η/∂x), and the motion's normal velocity there,
-    W_kin = −U sin α + ḣ cos α − α̇ (x − x_p) + ∂η/∂t + ∂η/∂x (U cos α + ḣ sin α − α̇ η)."""
+    W_kin = −U sin α + ḣ cos α − α̇ (x − x_p) + ∂η/∂t + ∂η/∂x (U cos α + ḣ sin α − α̇ η);
+    with a gust w_g (``gust``, see :func:`_gust_at`, taken at each point's inertial X) also
+    − w_g cos α and, in the slope term, − w_g sin α: a local plunge ḣ = −w_g."""
     c = p.chord
     alpha, ca, sa, ad, h, hd, uf1, x_piv = body
     eta_d_n, rate_d_n, eta_d_q, slope_d_q, rate_d_q, eta_d_p = deform
@@ -327,7 +347,17 @@ def _kinematics(p, geom, deform, body):
         eta_q[i] = eta_af_q[i] + c * eta_d_q[i]
         etax_q[i] = slope_af_q[i] + slope_d_q[i]
         w_kin[i] = (s_kin - ad * x_rel_q[i] + c * rate_d_q[i]) + etax_q[i] * (s_tan - ad * eta_q[i])
-    return Kinematics(eta_n, xn, zn, eta_q, etax_q, w_kin, s_tan)
+    gust_q = np.zeros(0)
+    if gust[0].shape[0] > 0:  # (without a gust the arithmetic above is untouched, to the bit)
+        x_q = np.empty(n_q)
+        for i in range(n_q):
+            x_q[i] = x_piv + x_rel_q[i] * ca + eta_q[i] * sa
+        gust_q = _gust_at(x_q, gust)
+        for i in range(n_q):
+            wg = gust_q[i]
+            w_kin[i] = ((s_kin - wg * ca) - ad * x_rel_q[i] + c * rate_d_q[i]) + etax_q[i] * (
+                (s_tan - wg * sa) - ad * eta_q[i])
+    return Kinematics(eta_n, xn, zn, eta_q, etax_q, w_kin, s_tan, gust_q)
 
 
 @njit(cache=True)
@@ -356,9 +386,10 @@ def _tev_position(p, wake, kin, body, dt):
 
 
 @njit(cache=True)
-def _lev_position(p, geom, deform, wake, kin, body, dt, lev_active):
+def _lev_position(p, geom, deform, wake, kin, body, dt, lev_active, gust):
     """Where a new LEV goes: a third of the way from the leading edge to the last LEV while an
-    episode of shedding goes on, else half a step of the flow's motion relative to the LE."""
+    episode of shedding goes on, else half a step of the flow's motion relative to the LE (the
+    fluid there moving with the gust's w_g, if any)."""
     c = p.chord
     alpha, ca, sa, ad, h, hd, uf1, x_piv = body
     wx, wz, wg, wk, wb, wvx, wvz = wake
@@ -370,11 +401,13 @@ def _lev_position(p, geom, deform, wake, kin, body, dt, lev_active):
     er_dot = c * deform[1][0]
     vx_le = -uf1 + ad * (-xr * sa + er * ca) + er_dot * sa
     vz_le = hd + ad * (-xr * ca - er * sa) + er_dot * ca
+    if gust[0].shape[0] > 0:
+        vz_le = vz_le - _gust_at(np.array([x_le]), gust)[0]
     return x_le - 0.5 * dt * vx_le, z_le - 0.5 * dt * vz_le
 
 
 @njit(cache=True)
-def _kelvin_lesp(p, grid, geom, deform, wake, kin, body, hist, dt, pow4):
+def _kelvin_lesp(p, grid, geom, deform, wake, kin, body, hist, dt, gust, pow4):
     """The new TEV and Kelvin's theorem (1×1); when |A_0| then exceeds LESP_crit, the new LEV and
     Kelvin with A_0 = ±LESP_crit (2×2). Returns :data:`Shedding`."""
     c, U = p.chord, p.u_ref
@@ -410,7 +443,7 @@ def _kelvin_lesp(p, grid, geom, deform, wake, kin, body, hist, dt, pow4):
     status = OK
     det = math.nan
     if shed:
-        plx, plz = _lev_position(p, geom, deform, wake, kin, body, dt, lev_active)
+        plx, plz = _lev_position(p, geom, deform, wake, kin, body, dt, lev_active, gust)
         ub_l, a_l = _unit_influence(p, grid, plx, plz, p.c4_lev, xn, zn, ca, sa, etax_q)
         solvable, det, gt, gl, a = kelvin_tev_lev(a_base, a_t, a_l, s_free, math.copysign(p.lesp_crit, a[0]), k)
         if not solvable:
@@ -475,6 +508,9 @@ def _load_coefficients(p, grid, geom, kin, body, hist, sh, dt):
     for i in range(n_nodes):
         u_total[i] = sh.u_nodes[i] + gt * sh.u_tev[i] + (gl * sh.u_lev[i] if shed else 0.0)
     u_q = grid[2] @ u_total
+    if kin.gust_q.shape[0] > 0:  # the gust's chordwise velocity, − w_g sin α, with the free vortices'
+        for i in range(u_q.shape[0]):
+            u_q[i] = u_q[i] - kin.gust_q[i] * sa
     if p.closed_form:
         return closed_form_coefficients(grid[4], grid[6], grid[8], a, a_dot, gle_dot, uf1 * ca + hd * sa, u_q,
                                         ca, sa, c, U, p.pivot, p.cm_a1_coeff)
@@ -499,7 +535,7 @@ def _bound_sheet(p, grid, geom, deform, body, a):
 
 
 @njit(cache=True)
-def _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, pow4):
+def _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, gust, pow4):
     """Kinematics, Kelvin/LESP, shedding, loads and (serial direct pass) the convection velocities
     of one sub-step; returns :data:`Solved`.
 
@@ -511,10 +547,11 @@ def _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_vel
     ``hist`` (a_prev, a_prev2, dt_prev, n_hist, Γ_LE, Γ_LE,prev, Γ_removed, lev_active);
     ``with_velocities``: whether to compute the free vortices' convection velocities here (the
     serial direct pass) or leave them to the caller (empty vx, vz: fast summation, or the parallel
-    pass, which is called from Python only; see :mod:`~ldvm_cosim.aero.kernels`).
+    pass, which is called from Python only; see :mod:`~ldvm_cosim.aero.kernels`);
+    ``gust`` the gust field at t1 (gx, gw, w_up; empty arrays: none; see :func:`_gust_at`).
     """
-    kin = _kinematics(p, geom, deform, body)
-    sh = _kelvin_lesp(p, grid, geom, deform, wake, kin, body, hist, dt, pow4)
+    kin = _kinematics(p, geom, deform, body, gust)
+    sh = _kelvin_lesp(p, grid, geom, deform, wake, kin, body, hist, dt, gust, pow4)
     new = _with_new_vortices(wake, sh, t1)
     gamma_le = hist[4] + sh.gamma_lev
     coef = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
@@ -537,16 +574,24 @@ def _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_vel
 
 @njit(cache=True)
 def _convect(p, grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, check_sides,
-             xn, zn, ca, sa, etax_q, a, a_prev, pow4):
+             xn, zn, ca, sa, etax_q, a, a_prev, gust, pow4):
     """Move the free vortices by one sub-step, keep them off the plate, manage the far wake.
 
     ``new``: the wake arrays after :func:`solve` (old vortices first, ``m_old`` of them, at x0, z0
-    before the step); ``vx, vz`` their velocities; ``before``/``after``: the aerofoil's pose
+    before the step); ``vx, vz`` their induced velocities; ``before``/``after``: the aerofoil's pose
     (x_rel, η, cos α, sin α, x_pivot, h) at the start and the end of the step; ``check_sides``:
-    whether to mirror vortices that crossed it. Returns :data:`Convected`.
+    whether to mirror vortices that crossed it; ``gust``: the gust field (:func:`_gust_at`), whose
+    w_g at each vortex is added to its vertical velocity (also in the velocity kept for the next
+    Adams–Bashforth step). Returns :data:`Convected`.
     """
     nx_, nz_, ng, nk, nb_, nvx, nvz = new
     n = nx_.shape[0]
+    if gust[0].shape[0] > 0 and n > 0:
+        wg = _gust_at(nx_, gust)
+        vz_g = np.empty(n)
+        for i in range(n):
+            vz_g[i] = vz[i] + wg[i]
+        vz = vz_g
     if p.ab2:
         r = dt / dt_prev if dt_prev > 0 else 0.0
         ex = np.empty(n)
@@ -609,27 +654,29 @@ def _counts(kind):
 # Called from Python. ``pt`` is the run's Params as a plain tuple: numba types a plain tuple in C
 # when a call is dispatched, a namedtuple in Python (several times slower per call).
 @njit(cache=True)
-def solve(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, pow4):
+def solve(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, gust, pow4):
     """:func:`_solve` (the caller convects: fast summation, or the parallel direct pass)."""
-    return _solve(Params(*pt), grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, pow4)
+    return _solve(Params(*pt), grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, gust,
+                  pow4)
 
 
 @njit(cache=True)
 def convect(pt, grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, check_sides,
-            xn, zn, ca, sa, etax_q, a, a_prev, pow4):
+            xn, zn, ca, sa, etax_q, a, a_prev, gust, pow4):
     """:func:`_convect`."""
     return _convect(Params(*pt), grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, check_sides,
-                    xn, zn, ca, sa, etax_q, a, a_prev, pow4)
+                    xn, zn, ca, sa, etax_q, a, a_prev, gust, pow4)
 
 
 @njit(cache=True)
-def advance(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sides, before, x_rel_nodes, pow4):
+def advance(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sides, before, x_rel_nodes, gust,
+            pow4):
     """One whole sub-step in one call when the convection velocities come from the serial direct
     pass: :func:`_solve` then :func:`_convect` (``before`` as there; ``hist`` as in :func:`_solve`).
     Returns :data:`SubStep`; when its ``status`` is not ``OK`` the wake is returned unmoved and
     nothing else is meaningful."""
     p = Params(*pt)
-    s = _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, True, pow4)
+    s = _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, True, gust, pow4)
     n_tev, n_lev = _counts(s.wake.kind)
     if s.status != OK:
         return SubStep(s.status, s.det, s.wake, s.a, s.a, s.a, 0.0, s.gamma_tev, s.gamma_lev, s.shed, s.gamma_le,
@@ -637,14 +684,17 @@ def advance(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_
     alpha, ca, sa, ad, h, hd, uf1, x_piv = body
     after = (x_rel_nodes, s.eta_nodes, ca, sa, x_piv, h)
     cv = _convect(p, grid, s.wake, s.vx, s.vz, dt, hist[2], wake[0].shape[0], wake[0], wake[1], before, after,
-                  check_sides, s.x_nodes, s.z_nodes, ca, sa, s.eta_x_q, s.a, hist[0], pow4)
+                  check_sides, s.x_nodes, s.z_nodes, ca, sa, s.eta_x_q, s.a, hist[0], gust, pow4)
     return SubStep(s.status, s.det, cv.wake, s.a, cv.a_hist0, cv.a_hist1, cv.removed, s.gamma_tev, s.gamma_lev,
                    s.shed, s.gamma_le, s.coef, s.eta_nodes, n_tev, n_lev)
 
 
 def step(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sides, before, x_rel_nodes,
-         fast_summation, core, panel_core4):
+         fast_summation, core, panel_core4, gust):
     """One sub-step, whatever the wake's size; returns :data:`SubStep` (see :func:`advance`).
+
+    ``gust``: the gust field at t1, (gx, gw, w_up) as :func:`_gust_at` takes it (float64 arrays, a
+    float); empty arrays for no gust, which leaves every result bit for bit as without the argument.
 
     Small and medium wakes: :func:`advance`, one compiled call. Large wakes: :func:`solve`, then the
     convection velocities from Python (the FMM above ``fast_summation`` vortices, with ``core`` the
@@ -654,8 +704,8 @@ def step(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sid
     fs = fast_summation
     if (fs is None or m_max <= fs) and not runs_parallel(m_max, m_max + panel_core4.shape[0]):
         return advance(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sides, before,
-                       x_rel_nodes, POW4)
-    s = solve(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, False, POW4)
+                       x_rel_nodes, gust, POW4)
+    s = solve(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, False, gust, POW4)
     n_tev, n_lev = _counts(s.wake.kind)
     if s.status != OK:
         return SubStep(s.status, s.det, s.wake, s.a, s.a, s.a, 0.0, s.gamma_tev, s.gamma_lev, s.shed, s.gamma_le,
@@ -672,7 +722,7 @@ def step(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sid
     alpha, ca, sa, ad, h, hd, uf1, x_piv = body
     after = (x_rel_nodes, s.eta_nodes, ca, sa, x_piv, h)
     cv = convect(pt, grid, new, vx, vz, dt, hist[2], wake[0].shape[0], wake[0], wake[1], before, after, check_sides,
-                 s.x_nodes, s.z_nodes, ca, sa, s.eta_x_q, s.a, hist[0], POW4)
+                 s.x_nodes, s.z_nodes, ca, sa, s.eta_x_q, s.a, hist[0], gust, POW4)
     return SubStep(s.status, s.det, cv.wake, s.a, cv.a_hist0, cv.a_hist1, cv.removed, s.gamma_tev, s.gamma_lev,
                    s.shed, s.gamma_le, s.coef, s.eta_nodes, n_tev, n_lev)
 

@@ -1,0 +1,132 @@
+"""The frozen vertical gust: its field in the inertial frame, and the history of inputs that defines it.
+
+A gust enters the solver as one number per step (:meth:`AeroSolver.step`'s ``gust``): the vertical
+velocity w (positive up, units of ``u_ref``) that reaches the **leading edge** at the end of the
+step. The gust is frozen and convected with the freestream, so in the solver's inertial frame (fixed
+to the undisturbed fluid; the aerofoil moves in −X) it does not move:
+
+    w_g(X) = the input given when the leading edge first reached X.
+
+The solver keeps the inputs as a history of points (t_k, X_k, w_k): the time, the leading edge's
+inertial X then, and the input. A point is added only when the leading edge has gone upstream of
+every earlier point (the "front", the most upstream X reached so far), so the X_k decrease strictly
+with k and the field is single-valued even if pitching carries the leading edge back downstream for
+a while. The field between points is linear in X; downstream of the oldest point it is the oldest
+point's value; upstream of the front (fluid the leading edge has not reached) it is the newest input.
+
+* Before the first step the input is 0: the first point is (t_0, X_LE(t_0), 0), so the field is 0 in
+  the fluid downstream of where the leading edge started.
+* Between a step's two ends the input is interpolated linearly in time (as the forward speed is; a
+  gust has no rate for the cubic Hermite interpolation of α, h, β), one point per sub-step.
+* Points farther downstream than the wake reaches (the farthest of the trailing edge and the free
+  vortices, plus one chord) are dropped, but for the last one beyond it, which keeps the field
+  exact wherever it is used.
+
+:class:`GustHistory` is that history (immutable; part of the solver's state and of its bytes);
+:meth:`GustHistory.field` is what the compiled sub-step takes (``substep._gust_at`` evaluates it).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .state import real_number
+
+__all__ = ["GustHistory", "checked_input", "linear_inputs", "reach", "NO_GUST"]
+
+#: The field handed to the compiled sub-step when there is no gust: empty arrays (one set of types).
+NO_GUST = (np.zeros(0), np.zeros(0), 0.0)
+
+
+@dataclass(frozen=True, eq=False)
+class GustHistory:
+    """The gust inputs: times ``t``, the leading edge's X ``x`` (strictly decreasing) and the values
+    ``w`` (float64 arrays, oldest first), and ``last``, the newest input (at the solver's time)."""
+
+    t: np.ndarray
+    x: np.ndarray
+    w: np.ndarray
+    last: float = 0.0
+
+    @classmethod
+    def empty(cls) -> "GustHistory":
+        """No input yet."""
+        return cls(np.zeros(0), np.zeros(0), np.zeros(0), 0.0)
+
+    @classmethod
+    def from_state(cls, scalars: dict, arrays: dict) -> "GustHistory":
+        """The history kept in a state's bytes (none in a state written before gusts existed)."""
+        if "gust_t" not in arrays:
+            return cls.empty()
+        t, x, w = (np.ascontiguousarray(arrays[k], dtype=np.float64) for k in ("gust_t", "gust_x", "gust_w"))
+        if not (t.shape == x.shape == w.shape and t.ndim == 1):
+            raise ValueError("the gust history's arrays differ in length")
+        return cls(t, x, w, float(scalars.get("gust_last", 0.0)))
+
+    def started(self, t0: float, x_le: float) -> "GustHistory":
+        """The first point: the leading edge at ``x_le`` at time ``t0`` with the current input."""
+        return GustHistory(np.array([t0]), np.array([x_le]), np.array([self.last]), self.last)
+
+    def appended(self, t1: float, x_le: float, w: float) -> "GustHistory":
+        """The input ``w`` reaching the leading edge at ``x_le`` at time ``t1``: a new point if the
+        leading edge has passed the front (else only the newest input changes)."""
+        if self.x.shape[0] == 0 or x_le < self.x[-1]:
+            return GustHistory(np.append(self.t, t1), np.append(self.x, x_le), np.append(self.w, w), w)
+        return GustHistory(self.t, self.x, self.w, w)
+
+    def pruned(self, x_reach: float) -> "GustHistory":
+        """Without the points downstream of ``x_reach``, but for the nearest of them."""
+        beyond = int(np.count_nonzero(self.x > x_reach))  # a prefix: x decreases
+        if beyond < 2:
+            return self
+        k = beyond - 1
+        return GustHistory(self.t[k:].copy(), self.x[k:].copy(), self.w[k:].copy(), self.last)
+
+    def is_zero(self) -> bool:
+        """Whether the field is 0 everywhere (every input so far 0)."""
+        return self.last == 0.0 and not np.any(self.w != 0.0)
+
+    def field(self) -> tuple:
+        """(X increasing, w, newest input) for the compiled sub-step; :data:`NO_GUST` when the field
+        is 0 everywhere (the sub-step then runs exactly the arithmetic it runs without a gust)."""
+        if self.x.shape[0] == 0 or self.is_zero():
+            return NO_GUST
+        return (np.ascontiguousarray(self.x[::-1], dtype=np.float64),
+                np.ascontiguousarray(self.w[::-1], dtype=np.float64), float(self.last))
+
+    def velocity_at(self, x) -> np.ndarray:
+        """w_g at inertial abscissae ``x`` (numpy; the same rule as the compiled sub-step)."""
+        x = np.asarray(x, dtype=float)
+        if self.x.shape[0] == 0:
+            return np.zeros_like(x)
+        gx, gw, w_up = self.x[::-1], self.w[::-1], self.last
+        return np.where(x < gx[0], w_up, np.interp(x, gx, gw))
+
+
+def checked_input(value, limit: float) -> float:
+    """``value`` as a float, or ``ValueError`` naming ``gust`` if it is not a real number, not
+    finite, or beyond ``limit`` in magnitude."""
+    w = real_number("step: gust", value)
+    if not math.isfinite(w):
+        raise ValueError(f"step: gust = {w!r}: must be finite")
+    if abs(w) > limit:
+        raise ValueError(f"step: gust = {w!r}: |gust| must be <= {limit!r} (SPEED_LIMIT x u_ref)")
+    return w + 0.0  # -0.0 as 0.0
+
+
+def linear_inputs(w0: float, w1: float, n: int) -> list[float]:
+    """The inputs at the ends of n equal sub-steps from ``w0`` to ``w1`` (linear in time; the last
+    is ``w1`` itself)."""
+    if n == 1:
+        return [w1]
+    return [w0 + (w1 - w0) * (k / n) for k in range(1, n)] + [w1]
+
+
+def reach(x_te: float, wake_x: np.ndarray, chord: float) -> float:
+    """The farthest X where the field can be needed before the next step: the farthest of the
+    trailing edge and the free vortices, plus one chord."""
+    far = float(wake_x.max()) if wake_x.shape[0] > 0 else -math.inf
+    return max(x_te, far) + chord
