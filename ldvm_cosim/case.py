@@ -8,6 +8,8 @@
     [run]         duration (time units) or cycles (periodic motions) or n_steps; output (a .csv or
                   .npz path for the time histories, relative to the case file).
     [recording]   path (an .mcap file, relative to the case file) and snapshot_every.
+    [gust]        optional: kind = sharp | one_minus_cosine | harmonic | tabulated, and its
+                  parameters (see ldvm_cosim.atmosphere.profiles.gust_from_dict).
 
 Unknown sections or keys are errors that name them.
 """
@@ -29,7 +31,7 @@ from .motion import Motion, motion_from_dict
 
 __all__ = ["Case", "load_case", "parse_case", "demo_case_text"]
 
-_SECTIONS = {"solver", "motion", "run", "recording"}
+_SECTIONS = {"solver", "motion", "run", "recording", "gust"}
 _RUN_KEYS = {"duration", "cycles", "n_steps", "output"}
 _REC_KEYS = {"path", "snapshot_every"}
 
@@ -46,6 +48,7 @@ class Case:
     source: str = ""
     name: str = "case"
     raw: dict = field(default_factory=dict)
+    gust: object = None  # a gust profile t -> w (ldvm_cosim.atmosphere), or None
 
 
 def _solver_config(d: dict) -> SolverConfig:
@@ -110,7 +113,12 @@ def parse_case(text: str, base: Path | None = None, name: str = "case") -> Case:
     every = int(rec.get("snapshot_every", 10))
     if every < 1:
         raise ValueError(f"case [recording]: snapshot_every = {every}: must be >= 1")
-    return Case(config, motion, n_steps, period, output, record_path, every, text, name, raw)
+    gust = None
+    if "gust" in raw:
+        from .atmosphere.profiles import gust_from_dict
+
+        gust = gust_from_dict(raw["gust"], config.chord, config.u_ref, base)
+    return Case(config, motion, n_steps, period, output, record_path, every, text, name, raw, gust)
 
 
 def load_case(path: str | Path) -> Case:

@@ -56,7 +56,8 @@ class _Collector:
 
 def simulate(config: SolverConfig | None, motion: Callable[[float], BodyState], duration: float | None = None,
              n_steps: int | None = None, dt: float | None = None, solver=None, stepper=None,
-             progress: bool = False, callback: Callable[[int, BodyState, Loads], None] | None = None) -> History:
+             progress: bool = False, callback: Callable[[int, BodyState, Loads], None] | None = None,
+             gust: Callable[[float], float] | None = None) -> History:
     """Run ``motion`` through the solver and return the time histories.
 
     * ``config`` — a :class:`SolverConfig` (ignored when ``solver`` is given).
@@ -65,6 +66,9 @@ def simulate(config: SolverConfig | None, motion: Callable[[float], BodyState], 
     * ``solver`` — an existing :class:`AeroSolver` to continue; ``stepper`` — an object with
       ``step(body, dt)`` wrapping that solver (a Recorder), used instead of ``solver.step``.
     * ``progress`` — show a progress bar; ``callback(k, body, loads)`` after every step.
+    * ``gust`` — a gust profile ``t -> w`` (:mod:`ldvm_cosim.atmosphere`): ``gust(t)`` at the end of
+      every step is the step's ``gust`` (the vertical velocity reaching the leading edge), and the
+      history gets a ``gust`` column. None: no gust (the step is called without the argument).
 
     The step k (1-based) ends at t = t_start + k·dt, where t_start is the solver's time at the start.
     A fresh solver is first told the body state at t_start (``reset(motion(t_start))``).
@@ -91,6 +95,7 @@ def simulate(config: SolverConfig | None, motion: Callable[[float], BodyState], 
         solver.reset(motion(t_start))
     step = (stepper or solver).step
     out = _Collector(n_steps)
+    gust_col = np.zeros(n_steps) if gust is not None else None
     bar = None
     if progress:
         from tqdm import tqdm
@@ -102,8 +107,14 @@ def simulate(config: SolverConfig | None, motion: Callable[[float], BodyState], 
             bar.set_description_str("compiling the solver (first run only, 15–20 s)")
     try:
         for k in range(1, n_steps + 1):
-            body = motion(t_start + k * dt)
-            loads = step(body, dt)
+            t_end = t_start + k * dt
+            body = motion(t_end)
+            if gust is None:
+                loads = step(body, dt)
+            else:
+                w = gust(t_end)
+                loads = step(body, dt, gust=w)
+                gust_col[k - 1] = w
             out.add(body, loads)
             if callback is not None:
                 callback(k, body, loads)
@@ -114,4 +125,7 @@ def simulate(config: SolverConfig | None, motion: Callable[[float], BodyState], 
     finally:
         if bar is not None:
             bar.close()
-    return History(out.columns(), cfg)
+    columns = out.columns()
+    if gust_col is not None:
+        columns["gust"] = gust_col[: len(columns["t"])]
+    return History(columns, cfg)

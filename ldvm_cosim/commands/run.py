@@ -78,7 +78,8 @@ def execute(case: Case, progress: bool = True, live: bool = False) -> dict:
             add_live_viewer(stepper)
     t0 = time.perf_counter()
     try:
-        hist = simulate(None, case.motion, n_steps=case.n_steps, solver=solver, stepper=stepper, progress=progress)
+        hist = simulate(None, case.motion, n_steps=case.n_steps, solver=solver, stepper=stepper, progress=progress,
+                        gust=case.gust)
     finally:
         if stepper is not None:
             stepper.close()

@@ -210,13 +210,13 @@ class Recorder:
         self._file.write(builder.end())
 
     # -- the step ---------------------------------------------------------------------------------
-    def step(self, state, dt: float):
-        """``solver.step(state, dt)``, then one ``/step`` message (and a snapshot when due).
+    def step(self, state, dt: float, gust: float = 0.0):
+        """``solver.step(state, dt, gust)``, then one ``/step`` message (and a snapshot when due).
 
         Returns the solver's ``Loads`` unchanged. If the solver raises, nothing is written.
         """
         self._check_open()
-        loads = self.solver.step(state, dt)
+        loads = self.solver.step(state, dt, gust)
         msg = self._filler.fill(state, dt, loads)
         log_time = md.time_to_ns(msg.t)
         self._writer.add_message(self._step_channel, log_time, msg.SerializeToString(), log_time,
