@@ -55,6 +55,21 @@ def test_simulate_fmu_matches_python_api(fmu, h):
     assert got[-1, OUTPUTS.index("n_tev")] == round(times[-1] / 0.015)
 
 
+@pytest.mark.parametrize("h", [0.015, 0.045])
+def test_gust_velocity_input_matches_python_api_bit_for_bit(fmu, h):
+    """The ``gust_velocity`` input is ``AeroSolver.step``'s ``gust`` at the end of the step (also over
+    sub-steps): the same loads as the Python API, to the bit."""
+    times = communication_times(0.0, h, int(round(1.8 / h)))
+    motion = harmonic_motion(times)
+    motion["gust_velocity"] = 0.05 * (1.0 - np.cos(np.pi * np.clip(times - 0.1, 0.0, 1.0)))
+    result = _simulate(fmu, times, end_of_step_inputs(times, **motion))
+    got = _rows(result)
+    want = np.array(reference_run(CONFIG, times, motion), dtype=float)
+    np.testing.assert_array_equal(got[1:], want)
+    calm = np.array(reference_run(CONFIG, times, harmonic_motion(times)), dtype=float)
+    assert np.abs(want[:, 0] - calm[:, 0]).max() > 1e-3  # the gust shows in Cl
+
+
 def test_plain_table_lags_one_step(fmu):
     """With a plain table, doStep(t_k, h) sees the motion at t_k: the Python API fed the states at
     t_k for the step ending at t_{k+1} (and the state at t_0 twice) gives the same loads."""

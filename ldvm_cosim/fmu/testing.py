@@ -53,13 +53,18 @@ def reference_run(config, times, signals, fields=("cl", "cd", "cm", "ch", "lesp"
     list of tuples of ``fields``, one per step."""
     from ..aero.solver import AeroSolver
 
+    body_names = [n for n in INPUT_NAMES if n != "gust_velocity"]
+
     def state(k):
-        return BodyState(*(float(signals[n][k]) if n in signals else 0.0 for n in INPUT_NAMES))
+        return BodyState(*(float(signals[n][k]) if n in signals else 0.0 for n in body_names))
 
     solver = AeroSolver(config)
     solver.reset(state(0))
     out = []
     for k in range(len(times) - 1):
-        loads = solver.step(state(k + 1), times[k + 1] - times[k])
+        if "gust_velocity" in signals:
+            loads = solver.step(state(k + 1), times[k + 1] - times[k], float(signals["gust_velocity"][k + 1]))
+        else:
+            loads = solver.step(state(k + 1), times[k + 1] - times[k])
         out.append(tuple(getattr(loads, f) for f in fields))
     return out

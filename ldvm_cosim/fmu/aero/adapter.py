@@ -14,7 +14,8 @@ Life cycle (FMI 2.0 co-simulation):
   and a recorder is opened if ``record_path`` is set. A bad parameter is logged there and makes
   every ``do_step`` fail with the same message (FMI 2.0 gives ``exitInitializationMode`` no way to
   fail from Python without destroying the instance, see ``interface/README.md``);
-* ``do_step(t, h)`` — the inputs are the body state at t + h (the END of the step); the solver
+* ``do_step(t, h)`` — the inputs are the body state and the gust velocity (``gust_velocity``, the
+  vertical gust reaching the leading edge, ``AeroSolver.step``'s ``gust``) at t + h (the END of the step); the solver
   sub-steps if h > dt; the outputs become the loads at t + h. Outputs are zero until the first step
   (documented choice: no load has been computed yet; the solver starts from rest with no wake).
   A step the solver refuses (bad input, dt ≤ 0) or fails (any exception) leaves the solver exactly
@@ -44,6 +45,7 @@ assert [i for i, _ in _OUTPUTS] == list(range(_OUT_FIRST, _OUT_LAST + 1)), "load
 _OUT_SLICE = slice(_OUT_FIRST, _OUT_LAST + 1)
 _READ_LOADS = operator.attrgetter(*(s for _, s in _OUTPUTS))
 _LAST_ERROR = _NAME_OF.index("last_error")
+_GUST = _NAME_OF.index("gust_velocity")
 assert _NAME_OF[:6] == ("alpha", "alpha_dot", "h", "h_dot", "beta", "beta_dot")
 
 
@@ -135,7 +137,8 @@ class AeroAdapter(AdapterBase):
         solver = self.solver
         count = solver.step_count
         try:
-            loads = step(BodyState(values[0], values[1], values[2], values[3], values[4], values[5]), step_size)
+            loads = step(BodyState(values[0], values[1], values[2], values[3], values[4], values[5]), step_size,
+                         values[_GUST])
         except Exception as exc:
             return self._step_failed(exc, current_time, step_size, count)
         values[_OUT_SLICE] = _READ_LOADS(loads)
@@ -150,6 +153,7 @@ class AeroAdapter(AdapterBase):
     def _step_failed(self, exc, current_time, step_size, count_before) -> bool:
         state = self.body_state()
         inputs = ", ".join(f"{n}={getattr(state, n)!r}" for n in _NAME_OF[:6])
+        inputs += f", gust_velocity={self.values[_GUST]!r}"
         where = f"doStep(t={current_time!r}, h={step_size!r}) failed"
         if self.solver.step_count != count_before:
             # the solver advanced but the step did not complete (the recorder failed after it)

@@ -169,6 +169,10 @@ VARIABLES: tuple[FmuVariable, ...] = (
     _par("record_path", "String", "", "MCAP file to record every step and wake snapshots to; '' = no recording"),
     _par("snapshot_every", "Integer", 10, "Wake snapshot every this many solver steps in the recording; 0 = only "
          "at the end"),
+    # -- inputs added later (appended: the value references above are kept) ----------------------
+    _in("gust_velocity", "m/s", "Velocity",
+        "Vertical gust velocity reaching the leading edge at the end of the communication step, positive up, in "
+        "the unit of u_ref (a frozen gust convected with the freestream; 0 = still air; magnitude at most 1000 u_ref)"),
 )
 
 _VR = {v.name: i for i, v in enumerate(VARIABLES)}
