@@ -246,3 +246,21 @@ n_steps = 20
     assert case.gust == OneMinusCosine(0.1, 2.0)
     with pytest.raises(ValueError, match="length"):
         parse_case(text.replace("length = 2.0", "length = 0.0"))
+
+
+def test_the_recording_carries_the_gust_and_old_recordings_still_read(tmp_path):
+    from pathlib import Path
+
+    from ldvm_cosim.recording import Recorder, read_recording
+
+    cfg = SolverConfig(dt=0.015)
+    gust = OneMinusCosine(0.1, length=0.5)
+    with Recorder(AeroSolver(cfg), tmp_path / "g.mcap") as rec:
+        hist = simulate(None, lambda t: BodyState(alpha=0.05), n_steps=40, solver=rec.solver, stepper=rec, gust=gust)
+    steps = read_recording(tmp_path / "g.mcap").steps
+    np.testing.assert_array_equal(steps["gust"], hist["gust"])
+    np.testing.assert_array_equal(steps["cl"], hist["cl"])
+    # tests/data/pre_gust_recording.mcap: 20 steps recorded by the code before gusts existed
+    old = read_recording(Path(__file__).resolve().parent / "data" / "pre_gust_recording.mcap")
+    assert old.complete and old.steps.n_rows == 20 and len(old.snapshots) == 2
+    assert "gust" not in list(old.steps) and "cl" in list(old.steps)  # read with its own schema

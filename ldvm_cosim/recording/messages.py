@@ -15,7 +15,7 @@ __all__ = ["StepFiller", "snapshot_message", "flap_line", "INPUT_FIELDS", "LOAD_
 
 INPUT_FIELDS = ("alpha", "alpha_dot", "h", "h_dot", "beta", "beta_dot")
 # Step fields that come from Loads under the same name (everything but the bookkeeping ones).
-_NOT_FROM_LOADS = {"step", "t", "dt", "u", "u_is_reference", *INPUT_FIELDS}
+_NOT_FROM_LOADS = {"step", "t", "dt", "u", "u_is_reference", "gust", *INPUT_FIELDS}
 LOAD_FIELDS = tuple(name for name, *_ in STEP_FIELDS if name not in _NOT_FROM_LOADS)
 _FIELD_TYPE = {name: ftype for name, _, ftype, _, _ in STEP_FIELDS}
 
@@ -33,10 +33,12 @@ class StepFiller:
         conv = {"double": float, "uint32": int, "uint64": int, "bool": bool}
         self._loads = tuple((name, conv[_FIELD_TYPE[name]]) for name in LOAD_FIELDS)
 
-    def fill(self, state, dt: float, loads):
-        """Set every field from the body ``state`` (end of step), ``dt`` and the solver's ``loads``."""
+    def fill(self, state, dt: float, loads, gust: float = 0.0):
+        """Set every field from the body ``state`` (end of step), ``dt``, the solver's ``loads`` and
+        the step's ``gust``."""
         m = self.message
         m.step = int(loads.step)
+        m.gust = float(gust)
         m.t = float(loads.time)
         m.dt = float(dt)
         m.alpha = float(state.alpha)

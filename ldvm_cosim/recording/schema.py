@@ -78,6 +78,8 @@ STEP_FIELDS: tuple[tuple[str, int, str, bool, str], ...] = (
     ("gamma_tev", 26, "double", False, "strength of the TEV shed in this step [length^2/time]"),
     ("gamma_lev", 27, "double", False, "strength of the LEV shed in this step (0 if none)"),
     ("lev_shed", 28, "bool", False, "true if an LEV was shed in this step"),
+    ("gust", 29, "double", False, "vertical gust velocity reaching the leading edge at the end of the step "
+     "[length/time], positive up (the step's gust; 0 in still air; absent from recordings made before gusts)"),
 )
 
 WAKE_FIELDS: tuple[tuple[str, int, str, bool, str], ...] = (

@@ -217,7 +217,7 @@ class Recorder:
         """
         self._check_open()
         loads = self.solver.step(state, dt, gust)
-        msg = self._filler.fill(state, dt, loads)
+        msg = self._filler.fill(state, dt, loads, gust)
         log_time = md.time_to_ns(msg.t)
         self._writer.add_message(self._step_channel, log_time, msg.SerializeToString(), log_time,
                                  sequence=msg.step & 0xFFFFFFFF)
