@@ -16,6 +16,7 @@ COMMAND_MODULES = (
     "ldvm_cosim.commands.sweep",
     "ldvm_cosim.commands.study",
     "ldvm_cosim.commands.flutter",
+    "ldvm_cosim.commands.gust",
     "ldvm_cosim.commands.cache",
 )
 

@@ -264,3 +264,26 @@ def test_the_recording_carries_the_gust_and_old_recordings_still_read(tmp_path):
     old = read_recording(Path(__file__).resolve().parent / "data" / "pre_gust_recording.mcap")
     assert old.complete and old.steps.n_rows == 20 and len(old.snapshots) == 2
     assert "gust" not in list(old.steps) and "cl" in list(old.steps)  # read with its own schema
+
+
+def test_the_gust_command_gives_a_section_response(tmp_path, capsys):
+    import json
+
+    from ldvm_cosim.cli import main
+    from ldvm_cosim.commands.gust import parse_gust_case
+
+    from pathlib import Path
+
+    example = Path(__file__).resolve().parents[1] / "examples" / "gusts" / "section_one_minus_cosine.toml"
+    text = example.read_text()
+    case = tmp_path / "g.toml"
+    case.write_text(text.replace("duration = 20.0", "duration = 3.0").replace("length = 5.0", "length = 1.0"))
+    assert main(["gust", str(case), "--json", "--out", str(tmp_path / "h.csv")]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["n_steps"] == 200 and out["gust_peak"]["value"] == pytest.approx(0.05, abs=1e-3)
+    assert 0 < out["h_over_b_peak"]["t"] <= 3.0 + 1e-9 and out["cl_peak"]["value"] > 0.05
+    assert (tmp_path / "h.csv").is_file()
+    with pytest.raises(ValueError, match="speed_index"):
+        parse_gust_case(text.replace("speed_index = 2.0", "speed_index = -1"))
+    with pytest.raises(ValueError, match="wind"):
+        parse_gust_case(text + "\n[wind]\nx = 1\n")
