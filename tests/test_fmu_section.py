@@ -69,7 +69,7 @@ def test_section_fmu_validates_and_is_name_compatible_with_the_aerofoil(fmu):
     by_name = {v.name: v for v in md.modelVariables}
     # the section's outputs are the aerofoil's inputs, its inputs the aerofoil's load outputs: same
     # names, units and Real type, opposite causality
-    for name in av.INPUT_NAMES:
+    for name in av.BODY_INPUT_NAMES:  # (the aerofoil's gust_velocity comes from the atmosphere)
         assert (by_name[name].causality, by_name[name].unit) == ("output", av.BY_NAME[name].unit), name
     for name in ("lift", "moment", "hinge_moment"):
         assert (by_name[name].causality, by_name[name].unit) == ("input", av.BY_NAME[name].unit), name

@@ -11,7 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..aero.state import BodyState
-from .aero.variables import INPUT_NAMES
+from .aero.variables import BODY_INPUT_NAMES
 
 __all__ = ["built_fmu", "reference_run", "harmonic_motion"]
 
@@ -53,7 +53,7 @@ def reference_run(config, times, signals, fields=("cl", "cd", "cm", "ch", "lesp"
     list of tuples of ``fields``, one per step."""
     from ..aero.solver import AeroSolver
 
-    body_names = [n for n in INPUT_NAMES if n != "gust_velocity"]
+    body_names = BODY_INPUT_NAMES
 
     def state(k):
         return BodyState(*(float(signals[n][k]) if n in signals else 0.0 for n in body_names))

@@ -26,6 +26,7 @@ __all__ = [
     "VARIABLES",
     "BY_NAME",
     "INPUT_NAMES",
+    "BODY_INPUT_NAMES",
     "OUTPUT_NAMES",
     "PARAMETER_NAMES",
     "UNITS",
@@ -178,6 +179,8 @@ VARIABLES: tuple[FmuVariable, ...] = (
 _VR = {v.name: i for i, v in enumerate(VARIABLES)}
 BY_NAME: dict[str, FmuVariable] = {v.name: v for v in VARIABLES}
 INPUT_NAMES = tuple(v.name for v in VARIABLES if v.causality == "input")
+#: The inputs that are the body state (a structure's outputs); the others come from the atmosphere.
+BODY_INPUT_NAMES = tuple(n for n in INPUT_NAMES if n != "gust_velocity")
 OUTPUT_NAMES = tuple(v.name for v in VARIABLES if v.causality == "output")
 PARAMETER_NAMES = tuple(v.name for v in VARIABLES if v.causality == "parameter")
 
