@@ -35,7 +35,9 @@ the loads. The contract of ``step`` (numbered, as the rest of the package relies
    inertial frame it does not move, and the fluid at X carries the input given when the leading
    edge first reached X (:mod:`ldvm_cosim.aero.gust`). Each chord point and each free vortex sees
    the gust at its X. Between the step's two ends the input varies linearly in time (like the
-   forward speed; a gust has no rate to build a cubic from); before the first step it is 0. A
+   forward speed; a gust has no rate to build a cubic from), from the input of the last
+   integrated step (so a step merged with short ones before it, item 6, starts from there and the
+   short steps' own inputs are superseded); before the first step it is 0. A
    gust that is not a real number, not finite, or beyond ``SPEED_LIMIT`` × ``u_ref`` raises
    ``ValueError`` naming ``gust``. With the gust identically 0 every result is bit for bit the
    result without the argument.
