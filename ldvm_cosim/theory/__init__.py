@@ -5,11 +5,14 @@
   steady thin-aerofoil theory with a flap.
 * :mod:`.wagner` — Wagner's and Küssner's indicial functions, exact and approximate.
 * :mod:`.garrick` — Garrick's thrust, power and efficiency of oscillating plates.
+* :mod:`.sears` — Sears' function, the lift in a sinusoidal gust, referred to the mid-chord or
+  the leading edge.
 
 Conventions are the project's (docs/formulation.md §1) unless a name says otherwise; see each module's docstring.
 """
 
 from .garrick import GarrickPlunge, garrick_plunge, harmonic_lesp, mean_input_power, mean_thrust
+from .sears import gust_lift_coefficient, sears_le
 from .theodorsen import (
     AeroOperators,
     HarmonicLoads,
@@ -44,12 +47,14 @@ __all__ = [
     "exponential_indicial",
     "exponential_lift_deficiency",
     "garrick_plunge",
+    "gust_lift_coefficient",
     "harmonic_lesp",
     "harmonic_loads",
     "kussner",
     "mean_input_power",
     "mean_thrust",
     "sears_function",
+    "sears_le",
     "steady_thin_aerofoil",
     "t_functions",
     "theodorsen_function",

@@ -12,6 +12,9 @@ J1 Bessel functions of the first kind (``scipy.special``); time dependence e^{i�
 C_l = 2π (w0/U) S(k). The solver's gust input is the value at the **leading edge**, which the
 mid-chord sees b/U later: referred to the leading edge the response is S(k) e^{−ik}
 (:func:`sears_le`). S(0) = 1; |S| falls like 1/√(2πk) at large k.
+
+:func:`ldvm_cosim.theory.wagner.sears_function` is the same S(k) (Küssner's inversion uses it);
+this module adds the leading-edge reference and the lift coefficient used by the gust validation.
 """
 
 from __future__ import annotations
