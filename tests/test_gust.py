@@ -287,3 +287,38 @@ def test_the_gust_command_gives_a_section_response(tmp_path, capsys):
         parse_gust_case(text.replace("speed_index = 2.0", "speed_index = -1"))
     with pytest.raises(ValueError, match="wind"):
         parse_gust_case(text + "\n[wind]\nx = 1\n")
+
+
+def test_the_fmu_adapter_passes_the_gust_and_refuses_a_bad_one():
+    """The adapter behind the FMU: ``gust_velocity`` is the step's gust (the loads of the API);
+    a NaN fails the step (discard) with the instance unchanged."""
+    from ldvm_cosim.fmu.aero.adapter import AeroAdapter
+    from ldvm_cosim.fmu.aero.variables import vr_of
+
+    a = AeroAdapter()
+    a.setup_experiment(0.0)
+    a.enter_initialisation()
+    a.exit_initialisation()
+    s = AeroSolver(SolverConfig())
+    s.reset(BodyState())
+    for k in range(1, 6):
+        a.set("Real", [vr_of("gust_velocity")], [0.02 * k])
+        assert a.do_step(a.time, 0.015)
+        want = s.step(BodyState(), 0.015, gust=0.02 * k)
+        assert a.get("Real", [vr_of("Cl")]) == [want.cl]
+    before = a.solver.get_state()
+    a.set("Real", [vr_of("gust_velocity")], [math.nan])
+    assert not a.do_step(a.time, 0.015)
+    assert "gust" in a.get("String", [vr_of("last_error")])[0]
+    assert a.solver.get_state() == before
+
+
+def test_sears_function_limits():
+    from ldvm_cosim.theory.sears import gust_lift_coefficient, sears, sears_le
+
+    assert sears(0.0) == pytest.approx(1.0) and sears_le(0.0) == pytest.approx(1.0)
+    k = np.array([5.0, 20.0, 80.0])
+    np.testing.assert_allclose(np.abs(sears(k)) * np.sqrt(2 * np.pi * k), 1.0, atol=0.02)
+    assert gust_lift_coefficient(0.5, 0.1, "mid") == pytest.approx(2 * np.pi * 0.1 * sears(0.5))
+    with pytest.raises(ValueError, match="reference"):
+        gust_lift_coefficient(0.5, reference="te")
