@@ -142,7 +142,7 @@ def test_sears_first_harmonic(k):
 
 @pytest.mark.validation
 def test_sears_first_harmonic_k01():
-    """k = 0.1 over 3 cycles at dt = 0.05 (a minute; measured 0.20 %)."""
+    """k = 0.1 over 3 cycles at dt = 0.05 (14–60 s; measured 0.20 %)."""
     from ldvm_cosim.validation.gusts import sears_error
 
     err, amp, phase = sears_error(0.1, cycles=3, dt=0.05)
