@@ -26,6 +26,7 @@ __all__ = [
     "VARIABLES",
     "BY_NAME",
     "INPUT_NAMES",
+    "BODY_INPUT_NAMES",
     "OUTPUT_NAMES",
     "PARAMETER_NAMES",
     "UNITS",
@@ -169,11 +170,17 @@ VARIABLES: tuple[FmuVariable, ...] = (
     _par("record_path", "String", "", "MCAP file to record every step and wake snapshots to; '' = no recording"),
     _par("snapshot_every", "Integer", 10, "Wake snapshot every this many solver steps in the recording; 0 = only "
          "at the end"),
+    # -- inputs added later (appended: the value references above are kept) ----------------------
+    _in("gust_velocity", "m/s", "Velocity",
+        "Vertical gust velocity reaching the leading edge at the end of the communication step, positive up, in "
+        "the unit of u_ref (a frozen gust convected with the freestream; 0 = still air; magnitude at most 1000 u_ref)"),
 )
 
 _VR = {v.name: i for i, v in enumerate(VARIABLES)}
 BY_NAME: dict[str, FmuVariable] = {v.name: v for v in VARIABLES}
 INPUT_NAMES = tuple(v.name for v in VARIABLES if v.causality == "input")
+#: The inputs that are the body state (a structure's outputs); the others come from the atmosphere.
+BODY_INPUT_NAMES = tuple(n for n in INPUT_NAMES if n != "gust_velocity")
 OUTPUT_NAMES = tuple(v.name for v in VARIABLES if v.causality == "output")
 PARAMETER_NAMES = tuple(v.name for v in VARIABLES if v.causality == "parameter")
 
