@@ -41,6 +41,24 @@ __all__ = [
 
 
 def __getattr__(name):
+    """The time-domain and workflow names, imported on first use (module ``__getattr__``).
+
+    Parameters
+    ----------
+    name : str
+        The attribute asked for.
+
+    Returns
+    -------
+    object
+        The attribute of :mod:`.time_domain`, or of the workflow module (:mod:`.study`, :mod:`.cases`,
+        :mod:`.workflow`) that defines it.
+
+    Raises
+    ------
+    AttributeError
+        If ``name`` is none of them.
+    """
     if name in _TIME_DOMAIN:
         from . import time_domain
 

@@ -48,7 +48,26 @@ _SECTION_KEYS = {f.name for f in fields(SectionParameters)} | {"kappa"}
 
 
 def section_from_dict(d: dict) -> SectionParameters:
-    """SectionParameters from a dict (case file ``[section]`` or options); ``kappa`` may replace ``mu``."""
+    """SectionParameters from a dict (case file ``[section]`` or options).
+
+    Parameters
+    ----------
+    d : dict
+        The section parameters (:class:`~ldvm_cosim.structure.parameters.SectionParameters` fields);
+        ``kappa`` (= 1/μ, > 0) may replace ``mu``. None values are ignored.
+
+    Returns
+    -------
+    SectionParameters
+        The section, every value converted to float.
+
+    Raises
+    ------
+    ValueError
+        On an unknown key, both ``mu`` and ``kappa``, a ``kappa`` that is not > 0, a missing required
+        parameter (mu, a, x_alpha, r_alpha2, omega_h; the message names the options), flap parameters
+        without the hinge position ``c``, or a value that is not a number.
+    """
     d = {k: v for k, v in d.items() if v is not None}
     unknown = sorted(set(d) - _SECTION_KEYS)
     if unknown:
@@ -90,6 +109,12 @@ def springs_from_dict(d: dict | None, ndof: int) -> dict | None:
     -------
     dict or None
         ``{dof: Spring}``; None when no springs are given.
+
+    Raises
+    ------
+    ValueError
+        On a degree of freedom the section does not have, a value that is not a table, or a key other
+        than ``cubic`` and ``freeplay``.
     """
     if not d:
         return None
@@ -107,7 +132,27 @@ def springs_from_dict(d: dict | None, ndof: int) -> dict | None:
 
 
 def load_study(path: str | Path, **overrides) -> FlutterStudy:
-    """A :class:`FlutterStudy` from a TOML case file (see the module docstring), with overrides."""
+    """A :class:`FlutterStudy` from a TOML case file (see the module docstring), with overrides.
+
+    Parameters
+    ----------
+    path : str or Path
+        The case file; relative ``record`` and ``plot_dir`` paths in it are taken from its directory.
+    **overrides
+        As for :func:`study_from_dict`.
+
+    Returns
+    -------
+    FlutterStudy
+        The study, validated.
+
+    Raises
+    ------
+    FileNotFoundError
+        If ``path`` is not a file.
+    ValueError
+        If the file is not valid TOML, or as for :func:`study_from_dict`.
+    """
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"case file {str(path)!r}: no such file")
@@ -121,6 +166,9 @@ def load_study(path: str | Path, **overrides) -> FlutterStudy:
 def study_from_dict(raw: dict, base: Path | None = None, section_overrides: dict | None = None,
                     spring_overrides: dict | None = None, **overrides) -> FlutterStudy:
     """A checked :class:`~.study.FlutterStudy` from a parsed case file and overrides.
+
+    Angles in ``[flutter]`` are given as ``*_deg`` keys (``alpha0_deg``, ``lco_alpha0_deg``, degrees)
+    and converted to radians.
 
     Parameters
     ----------
@@ -139,6 +187,13 @@ def study_from_dict(raw: dict, base: Path | None = None, section_overrides: dict
     -------
     FlutterStudy
         The study, validated.
+
+    Raises
+    ------
+    ValueError
+        On an unknown table or key, a spring for a degree of freedom the section does not have,
+        ``pivot`` or ``hinge`` in ``[solver]`` (they come from the section's a and c), or a study that
+        fails :meth:`~.study.FlutterStudy.validate`.
     """
     unknown = sorted(set(raw) - {"section", "springs", "flutter", "solver"})
     if unknown:

@@ -59,8 +59,16 @@ __all__ = [
 class VgCurves:
     """k-method (V–g, V–ω) data: one column per branch, branches tracked by continuity in k.
 
-    ``k`` (n,) reduced frequencies ωb/U, decreasing; ``speed`` (n, m) U* = U/(bω_α);
-    ``damping`` (n, m) the structural damping g needed for harmonic motion; ``frequency`` (n, m) ω/ω_α.
+    Attributes
+    ----------
+    k : ndarray, shape (n,)
+        Reduced frequencies ωb/U, decreasing.
+    speed : ndarray, shape (n, m)
+        U* = U/(bω_α).
+    damping : ndarray, shape (n, m)
+        The structural damping g needed for harmonic motion.
+    frequency : ndarray, shape (n, m)
+        ω/ω_α.
     """
 
     k: np.ndarray
@@ -71,11 +79,17 @@ class VgCurves:
 
 @dataclass(frozen=True)
 class RootLocus:
-    """Eigenvalues of the Jones state-space model against U*: ``speed`` (n,), ``eigenvalues`` (n, m).
+    """Eigenvalues of the Jones state-space model against U*.
 
     Only the structural (oscillatory) branches are kept, tracked by continuity; an eigenvalue
-    λ = σ + iΩ is in units of ω_α (time τ = ω_α t): ``frequency`` = |Ω| = ω/ω_α, ``damping_ratio``
-    = −σ/|λ|.
+    λ = σ + iΩ is in units of ω_α (time τ = ω_α t).
+
+    Attributes
+    ----------
+    speed : ndarray, shape (n,)
+        U* = U/(bω_α).
+    eigenvalues : ndarray of complex, shape (n, m)
+        λ per speed and branch.
     """
 
     speed: np.ndarray
@@ -83,10 +97,12 @@ class RootLocus:
 
     @property
     def frequency(self) -> np.ndarray:
+        """|Ω| = ω/ω_α of each eigenvalue."""
         return np.abs(self.eigenvalues.imag)
 
     @property
     def damping_ratio(self) -> np.ndarray:
+        """The damping ratio −σ/|λ| of each eigenvalue."""
         return -self.eigenvalues.real / np.abs(self.eigenvalues)
 
 
@@ -94,11 +110,22 @@ class RootLocus:
 class FlutterResult:
     """A flutter point.
 
-    ``flutter_speed`` U*_F = U/(bω_α); ``reduced_frequency`` k = ωb/U; ``frequency_ratio`` ω/ω_α;
-    ``mode`` the complex flutter mode q̂ = [h/b (down), α(, β)], normalised to α̂ = 1; ``method``
-    "theodorsen" or "jones"; ``curves`` the V–g data (:class:`VgCurves`) or the root locus
-    (:class:`RootLocus`) when requested, else None; ``divergence_speed`` the static divergence
-    speed U*_D (:func:`divergence_speed`; None if the section does not diverge).
+    Attributes
+    ----------
+    flutter_speed : float
+        U*_F = U/(bω_α).
+    reduced_frequency : float
+        k = ωb/U.
+    frequency_ratio : float
+        ω/ω_α.
+    mode : ndarray of complex
+        The complex flutter mode q̂ = [h/b (down), α(, β)], normalised to α̂ = 1.
+    method : str
+        "theodorsen" or "jones".
+    curves : VgCurves or RootLocus or None
+        The V–g data (:class:`VgCurves`) or the root locus (:class:`RootLocus`) when requested, else None.
+    divergence_speed : float or None
+        The static divergence speed U*_D (:func:`divergence_speed`; None if the section does not diverge).
     """
 
     flutter_speed: float
@@ -111,7 +138,19 @@ class FlutterResult:
 
 
 def aero_operators(params: SectionParameters) -> AeroOperators:
-    """Theodorsen's operators for the section's pivot a and hinge c (None without a flap)."""
+    """Theodorsen's operators for the section's pivot a and hinge c (None without a flap).
+
+    Parameters
+    ----------
+    params : SectionParameters
+        The section.
+
+    Returns
+    -------
+    AeroOperators
+        :func:`ldvm_cosim.theory.theodorsen.theodorsen_operators` for ``params.a``, ``params.c``
+        (Theodorsen's signs: h down, P down).
+    """
     return theodorsen_operators(params.a, params.c)
 
 
@@ -121,6 +160,7 @@ def aero_operators(params: SectionParameters) -> AeroOperators:
 
 
 def _aero(k: float, ops: AeroOperators, lift_deficiency):
+    """The aerodynamic matrix A(k), with ``lift_deficiency(k)`` for C(k) when given."""
     ck = None if lift_deficiency is None else lift_deficiency(k)
     return aero_matrix(k, ops, ck)[0]
 
@@ -134,6 +174,10 @@ def _k_method_eigs(k: float, params: SectionParameters, ops: AeroOperators, lift
 
 
 def _lam_to_vgw(lam: np.ndarray, k: float):
+    """Speed U* = Ω/k, damping g = Im λ/Re λ and frequency Ω = 1/√Re λ of the eigenvalues λ at k.
+
+    NaN where Re λ ≤ 0 (no real frequency there).
+    """
     re = lam.real
     with np.errstate(invalid="ignore", divide="ignore"):
         omega = np.where(re > 0, 1.0 / np.sqrt(np.abs(re)), np.nan)
@@ -153,10 +197,28 @@ def _track(previous: np.ndarray, current: np.ndarray, vec: np.ndarray):
 def vg_curves(params: SectionParameters, k=None, lift_deficiency=None) -> VgCurves:
     """V–g and V–ω data of the k-method (undamped structure, ζ ignored; g is the damping needed).
 
-    ``k``: reduced frequencies ωb/U to evaluate, sorted internally in decreasing order (increasing
-    speed); default 600 points log-spaced from 10 to 0.002. Branches are tracked by continuity.
-    ``lift_deficiency``: a function k ↦ C(k) replacing Theodorsen's (for example
-    :func:`ldvm_cosim.theory.wagner.exponential_lift_deficiency`, Jones' approximation).
+    Branches are tracked by continuity.
+
+    Parameters
+    ----------
+    params : SectionParameters
+        The section.
+    k : array_like of float, optional
+        Reduced frequencies ωb/U (> 0) to evaluate, sorted internally in decreasing order (increasing
+        speed); default 600 points log-spaced from 10 to 0.002.
+    lift_deficiency : callable, optional
+        A function k ↦ C(k) replacing Theodorsen's (for example
+        :func:`ldvm_cosim.theory.wagner.exponential_lift_deficiency`, Jones' approximation).
+
+    Returns
+    -------
+    VgCurves
+        The curves, one column per branch.
+
+    Raises
+    ------
+    ValueError
+        If a reduced frequency is not > 0.
     """
     if k is None:
         k = np.geomspace(10.0, 0.002, 600)
@@ -182,13 +244,14 @@ def vg_curves(params: SectionParameters, k=None, lift_deficiency=None) -> VgCurv
 
 
 def _branch_g(k, params, ops, target, lift_deficiency=None):
-    """g and λ of the branch nearest to ``target`` at reduced frequency k."""
+    """g and λ of the branch nearest to ``target`` at reduced frequency k (and its eigenvector)."""
     lam, vec = _k_method_eigs(k, params, ops, lift_deficiency)
     j = int(np.argmin(np.abs(lam - target) / abs(target)))
     return lam[j].imag / lam[j].real, lam[j], vec[:, j]
 
 
 def _flutter_matrix(speed, k, params, ops, lift_deficiency=None):
+    """The flutter matrix D = −Ω²M + iΩC + K − (U*²/(πμ))A(k), Ω = kU*."""
     omega = k * speed
     total = _aero(k, ops, lift_deficiency)
     return (
@@ -205,8 +268,22 @@ def divergence_speed(params: SectionParameters) -> float | None:
     At zero frequency the lag is complete (C(0) = 1) and the flutter matrix reduces to
     K − (U*²/(πμ)) A(0), with A(0) the real steady aerodynamic stiffness; divergence is the lowest
     U* at which it is singular: U*² = πμ/λ for the largest real positive eigenvalue λ of K⁻¹A(0).
+    Structural damping plays no part.
+
+    Parameters
+    ----------
+    params : SectionParameters
+        The section.
+
+    Returns
+    -------
+    float or None
+        U*_D, or None when K⁻¹A(0) has no real positive eigenvalue.
+
+    Notes
+    -----
     For the two-degree-of-freedom section this is U*_D² = μ r_α²/(1 + 2a) (a > −½), the classical
-    result. Structural damping plays no part.
+    result.
     """
     ops = aero_operators(params)
     a0 = aero_matrix(0.0, ops, 1.0)[0].real
@@ -218,6 +295,7 @@ def divergence_speed(params: SectionParameters) -> float | None:
 
 
 def _has_viscous_damping(params: SectionParameters) -> bool:
+    """Whether the section's viscous damping matrix C is nonzero (some ζ ≠ 0)."""
     return bool(np.any(params.damping_matrix() != 0.0))
 
 
@@ -232,9 +310,29 @@ def flutter_exact(
     crossings are followed, by continuation in the damping, to roots of the complex flutter
     determinant in (U*, k), and the lowest is kept (a branch that is stable without damping is
     assumed to stay stable with it).
-    ``lift_deficiency`` replaces C(k) as in :func:`vg_curves` (a check of the Jones state space: with
-    Jones' C(k) this method must give :func:`flutter_jones`'s answer). Raises ``RuntimeError`` if no
-    branch becomes unstable in the swept range.
+
+    Parameters
+    ----------
+    params : SectionParameters
+        The section.
+    k : array_like of float, optional
+        The k-method grid, as for :func:`vg_curves`.
+    return_curves : bool, optional
+        Keep the V–g data in the result's ``curves``.
+    lift_deficiency : callable, optional
+        Replaces C(k) as in :func:`vg_curves` (a check of the Jones state space: with Jones' C(k) this
+        method must give :func:`flutter_jones`'s answer).
+
+    Returns
+    -------
+    FlutterResult
+        The flutter point (``method`` "theodorsen"), with the divergence speed.
+
+    Raises
+    ------
+    RuntimeError
+        If no branch becomes unstable in the swept range (the message gives the divergence speed when
+        the section diverges statically), or if no crossing survives the structural damping.
     """
     curves = vg_curves(params, k, lift_deficiency)
     ops = aero_operators(params)
@@ -299,6 +397,16 @@ def _damped_crossing(params, ops, speed0, k0, lift_deficiency=None):
     The damping ratios are scaled by t from 0 to 1 (continuation), solving the flutter determinant at
     each step from the previous point, halving the step when the solve fails; flutter speeds can
     move far with a little damping (a mild flap flutter does), out of reach of a single solve.
+
+    Returns
+    -------
+    tuple
+        (U*, k, null vector) of the damped section.
+
+    Raises
+    ------
+    RuntimeError
+        If the step falls below 1e-4 (the crossing disappears with the damping).
     """
     t, step = 0.0, 0.125
     speed, k_f, vec = speed0, k0, None
@@ -323,7 +431,10 @@ def _damped_crossing(params, ops, speed0, k0, lift_deficiency=None):
 
 
 def _solve_determinant(params, ops, speed0, k0, lift_deficiency=None):
-    """Solve det D(U*, k) = 0 (two real unknowns) from (speed0, k0); returns (U*, k, null vector)."""
+    """Solve det D(U*, k) = 0 (two real unknowns) from (speed0, k0); returns (U*, k, null vector).
+
+    Raises ``RuntimeError`` unless U* > 0, k > 0 and |det D| ≤ 1e-9 times Hadamard's bound.
+    """
     scale = abs(np.linalg.det(params.stiffness_matrix()))
 
     def eqs(x):
@@ -349,8 +460,26 @@ def _solve_determinant(params, ops, speed0, k0, lift_deficiency=None):
 def jones_state_matrix(params: SectionParameters, speed: float, terms=WAGNER_JONES) -> np.ndarray:
     """State matrix A of ż = A z, z = [q, q_τ, x1, x2], τ = ω_α t, at U* = ``speed`` > 0.
 
-    ``terms`` = ((A1, b1), (A2, b2)): the exponentials of Wagner's approximation (Jones by default).
     Structural and aerodynamic matrices as in the module docstring.
+
+    Parameters
+    ----------
+    params : SectionParameters
+        The section.
+    speed : float
+        U* = U/(bω_α), > 0.
+    terms : sequence of (float, float), optional
+        ((A1, b1), (A2, b2)): the exponentials of Wagner's approximation (Jones by default).
+
+    Returns
+    -------
+    ndarray, shape (2n + len(terms), 2n + len(terms))
+        A, with n the section's number of degrees of freedom.
+
+    Raises
+    ------
+    ValueError
+        If ``speed`` is not > 0.
     """
     if not speed > 0:
         raise ValueError(f"speed U* = {speed!r}: must be > 0")
@@ -395,7 +524,22 @@ def _oscillatory(eig: np.ndarray, n: int) -> np.ndarray:
 
 
 def jones_root_locus(params: SectionParameters, speeds, terms=WAGNER_JONES) -> RootLocus:
-    """Eigenvalues of the structural branches of the Jones model at each U* in ``speeds`` (> 0)."""
+    """Eigenvalues of the structural branches of the Jones model at each U* in ``speeds`` (> 0).
+
+    Parameters
+    ----------
+    params : SectionParameters
+        The section.
+    speeds : array_like of float
+        U* values, > 0.
+    terms : sequence of (float, float), optional
+        As for :func:`jones_state_matrix`.
+
+    Returns
+    -------
+    RootLocus
+        Branches tracked by continuity; NaN where a branch became real (divergence-like).
+    """
     speeds = np.asarray(speeds, dtype=float)
     n = params.ndof
     out = np.full((speeds.size, n), np.nan + 0j)
@@ -413,6 +557,7 @@ def jones_root_locus(params: SectionParameters, speeds, terms=WAGNER_JONES) -> R
 
 
 def _max_real(params, speed, terms):
+    """The largest real part of the eigenvalues of the Jones state matrix at U* = ``speed``."""
     return float(np.max(np.linalg.eigvals(jones_state_matrix(params, speed, terms)).real))
 
 
@@ -429,8 +574,30 @@ def flutter_jones(
     part of the eigenvalues of :func:`jones_state_matrix` becomes positive, then refines it by
     Brent's method. The frequency is the imaginary part of that eigenvalue (ω/ω_α), and
     k = (ω/ω_α)/U*; a zero frequency means a real eigenvalue crossed (static divergence), which this
-    function reports like a flutter point. Raises ``RuntimeError`` if the section is stable up to
-    ``u_max``.
+    function reports like a flutter point.
+
+    Parameters
+    ----------
+    params : SectionParameters
+        The section.
+    u_max : float, optional
+        The highest U* scanned.
+    n_scan : int, optional
+        The number of scan speeds.
+    terms : sequence of (float, float), optional
+        As for :func:`jones_state_matrix`.
+    return_curves : bool, optional
+        Keep the root locus on the scan grid in the result's ``curves``.
+
+    Returns
+    -------
+    FlutterResult
+        The flutter point (``method`` "jones"), with the divergence speed.
+
+    Raises
+    ------
+    RuntimeError
+        If the section is stable up to ``u_max``, or already unstable at the first scan speed.
     """
     speeds = np.linspace(u_max / n_scan, u_max, n_scan)
     growth = np.array([_max_real(params, u, terms) for u in speeds])

@@ -17,8 +17,24 @@ __all__ = ["plot_growth_rates", "plot_responses", "plot_limit_cycle"]
 
 
 def plot_growth_rates(td, path: Path) -> Path:
-    """σ/ω_α of every time-domain run against U*, next to the Jones state space's least stable
-    eigenvalue (linear theory), with the exact and the time-domain flutter speeds."""
+    """The growth rates of the time-domain search against linear theory.
+
+    σ/ω_α of every time-domain run against U*, next to the Jones state space's least stable
+    eigenvalue (linear theory), with the exact and the time-domain flutter speeds. A log decrement far
+    outside the axes (beating of two close modes) is drawn at the edge.
+
+    Parameters
+    ----------
+    td : TimeDomainFlutter
+        The result of the time-domain search.
+    path : Path
+        The PNG to write.
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     from .linear import jones_state_matrix
 
     plt = pyplot(style=None)
@@ -30,6 +46,7 @@ def plot_growth_rates(td, path: Path) -> Path:
     lo, hi = min(u.min(), lin.flutter_speed) * 0.97, max(u.max(), lin.flutter_speed) * 1.03
     grid = np.linspace(lo, hi, 120)
     def least_stable(s):
+        """The largest real part of the Jones model's oscillatory eigenvalues at U* = ``s`` (NaN if none)."""
         lam = np.linalg.eigvals(jones_state_matrix(td.params, s))
         lam = lam[np.abs(lam.imag) > 1e-6]
         return float(np.max(lam.real)) if lam.size else np.nan
@@ -66,9 +83,25 @@ def plot_growth_rates(td, path: Path) -> Path:
 
 
 def plot_responses(td, path: Path, runs=None) -> Path:
-    """Pitch, heave (and flap) responses below and above the flutter speed: ``runs`` (evaluations
-    with histories), or by default the lowest stable and the highest unstable runs of the search;
-    dashed, the envelope e^{σt} of the fitted growth rate."""
+    """Pitch, heave (and flap) responses below and above the flutter speed.
+
+    Dashed, the envelope e^{σt} of the fitted growth rate (from a quarter of the run).
+
+    Parameters
+    ----------
+    td : TimeDomainFlutter
+        The result of the time-domain search.
+    path : Path
+        The PNG to write.
+    runs : sequence of SpeedEvaluation, optional
+        Evaluations with histories; by default the lowest stable and the highest unstable runs of the
+        search.
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     plt = pyplot(style=None)
     if runs is None:
         stable = [e for e in td.evaluations if e.growth.sigma < 0 and e.history is not None]
@@ -116,8 +149,29 @@ def plot_responses(td, path: Path, runs=None) -> Path:
 
 
 def plot_limit_cycle(hist, lc, path: Path, flutter_speed: float | None = None, lesp_crit: float | None = None) -> Path:
-    """The run to the limit cycle: pitch and heave histories, the pitch amplitude per cycle, the
-    phase portrait and the LESP over the last cycles."""
+    """The run to the limit cycle.
+
+    Pitch and heave histories, the pitch amplitude per cycle, the phase portrait and the LESP over the
+    last cycles.
+
+    Parameters
+    ----------
+    hist : CouplingHistory
+        The coupled run's history.
+    lc : LimitCycle
+        Its limit-cycle analysis.
+    path : Path
+        The PNG to write.
+    flutter_speed : float, optional
+        U*_F, to state the speed as a ratio of it.
+    lesp_crit : float, optional
+        The critical LESP drawn as ±lines; default ``hist.meta["lesp_crit"]`` when there.
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     plt = pyplot(style=None)
     t = hist["t"]
     a = np.degrees(hist["alpha"])

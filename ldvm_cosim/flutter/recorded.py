@@ -1,5 +1,7 @@
-"""A recorded limit-cycle run read back as a coupled history, so that its figure can be drawn again
-without re-running it."""
+"""A recorded limit-cycle run read back as a coupled history.
+
+So that its figure can be drawn again without re-running it.
+"""
 
 from __future__ import annotations
 
@@ -13,11 +15,21 @@ __all__ = ["history_from_recording"]
 
 
 def history_from_recording(path):
-    """The coupled history (:class:`~ldvm_cosim.coupling.CouplingHistory`) of a run recorded by
-    :func:`~.workflow.run_limit_cycle` (MCAP), to re-plot it.
+    """The coupled history of a run recorded by :func:`~.workflow.run_limit_cycle` (MCAP), to re-plot it.
 
     The recording has every accepted step (motion and loads); the initial pitch comes from its
     ``run`` metadata (``alpha0_deg``), and the speed index is put in ``meta``.
+
+    Parameters
+    ----------
+    path : str or Path
+        The MCAP recording.
+
+    Returns
+    -------
+    CouplingHistory
+        The :class:`~ldvm_cosim.coupling.CouplingHistory`; information columns are NaN, and ``meta``
+        holds ``lesp_crit`` and ``speed_index`` when recorded.
     """
     from ..coupling.history import INFO_FIELDS, LOAD_FIELDS, MOTION_FIELDS, CouplingHistory
     from ..recording import read_recording

@@ -6,7 +6,18 @@ __all__ = ["format_report"]
 
 
 def format_report(result: dict) -> str:
-    """A short human-readable summary of :func:`~.workflow.run_study`'s result."""
+    """A short human-readable summary of :func:`~.workflow.run_study`'s result.
+
+    Parameters
+    ----------
+    result : dict
+        :func:`~.workflow.run_study`'s result.
+
+    Returns
+    -------
+    str
+        The report, lines joined by newlines.
+    """
     lines = []
     s = result["section"]
     flap = "" if s.get("c") is None else (f", flap c = {s['c']:g}, x_beta = {s['x_beta']:g}, r_beta^2 = "
@@ -16,6 +27,7 @@ def format_report(result: dict) -> str:
     lines.append(f"{'method':<28}{'U*_F = U/(b w_a)':>18}{'k = wb/U':>12}{'w/w_a':>10}")
 
     def row(name, d, extra=""):
+        """Append one table row: a method's flutter speed, reduced frequency and frequency ratio."""
         if d["flutter_speed"] is None:
             lines.append(f"{name:<28}{'no flutter':>18}")
             return

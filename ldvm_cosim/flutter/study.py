@@ -26,18 +26,64 @@ DOFS = ("h", "alpha", "beta")
 class FlutterStudy:
     """What to compute; every field has a command-line option of the same name.
 
-    Time-domain search: ``master`` ("implicit"/"explicit"), ``dt`` (aerofoil step, c/U; default from
-    ``k_dt`` = k·dt at the linear flutter point), ``periods`` (run length in linear flutter periods),
-    ``bracket`` (U* pair), ``rtol`` (bracket width), ``max_runs``, ``alpha0`` (initial pitch
-    perturbation, rad), wake management (``merge_beyond``, ``remove_beyond`` [chords],
-    ``merge_tolerance``). Limit cycles (with ``lesp_crit``): ``lco_speeds`` (U*; default
-    ``lco_factor`` × the flutter speed found), ``lco_alpha0`` (rad), ``lco_duration`` (c/U; default
-    ``lco_periods`` pitch periods 2π/ω_α), ``lco_dt`` (c/U), ``lco_master``, far-wake management of
-    those runs (``lco_merge_beyond``, ``lco_remove_beyond`` [chords]), ``record`` (an .mcap path; one
-    file per speed, suffixed when there are several) with a wake snapshot every ``snapshot_every``
-    steps. ``plot_dir``: write the figures there; the response figure shows two extra runs at
-    ``response_factors`` × the flutter speed found, ``response_periods`` linear flutter periods long
-    (default twice ``periods``).
+    Attributes
+    ----------
+    params : SectionParameters
+        The section.
+    springs : dict, optional
+        ``{dof: Spring}``, nonlinear springs per degree of freedom.
+    method : str
+        One of :data:`METHODS`.
+    master : str
+        Time-domain search: "implicit" or "explicit".
+    dt : float, optional
+        The aerofoil step [c/U]; default from ``k_dt`` = k·dt at the linear flutter point.
+    k_dt : float
+        k·dt at the linear flutter point.
+    periods : float
+        Run length in linear flutter periods.
+    bracket : tuple of float, optional
+        The U* pair to search in.
+    rtol : float
+        The bracket width to converge to.
+    max_runs : int
+        The largest number of runs.
+    alpha0 : float
+        Initial pitch perturbation [rad].
+    merge_beyond, remove_beyond : float, optional
+        Wake management [chords].
+    merge_tolerance : float
+        Wake management.
+    lesp_crit : float, optional
+        Limit cycles are run with it.
+    lco_speeds : list of float, optional
+        U* of the limit cycles; default ``lco_factor`` × the flutter speed found.
+    lco_factor : float
+        See ``lco_speeds``.
+    lco_alpha0 : float
+        Initial pitch of the limit cycles [rad].
+    lco_duration : float, optional
+        [c/U]; default ``lco_periods`` pitch periods 2π/ω_α.
+    lco_periods : float
+        See ``lco_duration``.
+    lco_dt : float
+        [c/U].
+    lco_master : str
+        "implicit" or "explicit".
+    lco_merge_beyond, lco_remove_beyond : float, optional
+        Far-wake management of those runs [chords].
+    record : Path, optional
+        An .mcap path; one file per speed, suffixed when there are several.
+    snapshot_every : int
+        A wake snapshot every that many steps in the recording.
+    plot_dir : Path, optional
+        Write the figures there.
+    response_factors : tuple of float
+        The response figure shows two extra runs at these × the flutter speed found.
+    response_periods : float, optional
+        Their length in linear flutter periods (default twice ``periods``).
+    solver_options : dict
+        SolverConfig options of the aerofoil.
     """
 
     params: SectionParameters
@@ -119,8 +165,10 @@ class FlutterStudy:
 
     @property
     def springs_tuple(self):
-        """The nonlinear springs per degree of freedom of the section (a linear one where none is
-        given), in the order the coupled run takes them; None for a linear section."""
+        """The nonlinear springs per degree of freedom of the section, in the order the coupled run takes them.
+
+        A linear one where none is given; None for a linear section.
+        """
         if not self.springs:
             return None
         return tuple(self.springs.get(d, Spring()) for d in DOFS[: self.params.ndof])

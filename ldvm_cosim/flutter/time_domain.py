@@ -68,7 +68,31 @@ DEFAULT_PERTURBATION = BodyState(alpha=0.01)
 
 def aero_config_for(params: SectionParameters, dt: float, lesp_crit: float | None = None,
                     wake: WakeManagement | None = None, **options) -> SolverConfig:
-    """The aerofoil configuration of the section: flat plate, pivot (1 + a)/2, hinge (1 + c)/2."""
+    """The aerofoil configuration of the section: flat plate, pivot (1 + a)/2, hinge (1 + c)/2.
+
+    Parameters
+    ----------
+    params : SectionParameters
+        The section.
+    dt : float
+        The aerofoil time step [time unit].
+    lesp_crit : float, optional
+        The critical LESP; None: no LEV shedding.
+    wake : WakeManagement, optional
+        Far-wake management; default none.
+    **options
+        Further :class:`SolverConfig` options (not ``pivot`` or ``hinge``).
+
+    Returns
+    -------
+    SolverConfig
+        The configuration.
+
+    Raises
+    ------
+    ValueError
+        If ``pivot`` or ``hinge`` is given: they come from the section's a and c.
+    """
     if "pivot" in options or "hinge" in options:
         raise ValueError("aero_config_for: the pivot and hinge come from the section's a and c")
     return SolverConfig(pivot=params.pivot_fraction, hinge=params.hinge_fraction, lesp_crit=lesp_crit, dt=dt,
@@ -82,6 +106,33 @@ def suggested_time_step(params: SectionParameters, speed_index: float, reduced_f
 
     dt = min(k_dt·(c/2)/(k U), T_min/steps_per_period, dt_max·c/U), T_min = π U* c/(Ω_max U) the
     period of the highest in-vacuo mode (Ω_max = ω_max/ω_α).
+
+    Parameters
+    ----------
+    params : SectionParameters
+        The section.
+    speed_index : float
+        U* = U/(bω_α).
+    reduced_frequency : float
+        k = ωb/U (> 0), usually the linear flutter point's.
+    k_dt : float, optional
+        The reduced step k·dt (> 0).
+    steps_per_period : int, optional
+        Steps per period of the highest in-vacuo mode.
+    dt_max : float, optional
+        The longest step [c/U].
+    chord, u_ref : float, optional
+        c [length] and U [length/time].
+
+    Returns
+    -------
+    float
+        dt [time unit].
+
+    Raises
+    ------
+    ValueError
+        If ``reduced_frequency`` or ``k_dt`` is not finite and > 0.
     """
     if not (reduced_frequency > 0 and math.isfinite(reduced_frequency)):
         raise ValueError(f"reduced_frequency = {reduced_frequency!r}: must be > 0")
@@ -101,15 +152,56 @@ def coupled_run(params: SectionParameters, speed_index: float, *, dt: float, dur
                 ) -> tuple[CouplingHistory, TypicalSection]:
     """Run the LDVM aerofoil coupled with the section at U* for ``duration`` (aerofoil time units).
 
-    ``master``: "implicit" (:class:`~ldvm_cosim.coupling.ImplicitIterative`) or "explicit"
-    (:class:`~ldvm_cosim.coupling.ExplicitStaggered`), with ``master_options``; ``solver_options``
-    go to :class:`SolverConfig` (n_nodes, scheme, chord, u_ref, rho, ...). ``aero_wrapper(solver)``
-    may wrap the reset solver (e.g. a ``Recorder``): the explicit master steps through it, the
-    implicit one steps each accepted iterate through it once more (``commit_through``), so that it
-    sees accepted steps only; the caller closes it. ``stop_amplitude`` [rad]: end the run early once
-    |α| exceeds it (an unstable response leaves the small-perturbation range). Returns the history
-    (``meta``: speed_index, omega_alpha, dt, master, lesp_crit) and the section (for ω_α and the
-    scaling). Raises :class:`~ldvm_cosim.coupling.CouplingDiverged` if the run blows up.
+    Parameters
+    ----------
+    params : SectionParameters
+        The section.
+    speed_index : float
+        U* = U/(bω_α).
+    dt : float
+        The aerofoil (and coupling) step [time unit].
+    duration : float
+        The run length [time unit], finite and > 0.
+    initial : BodyState, optional
+        The initial perturbation (α = 0.01 rad by default).
+    master : str, optional
+        "implicit" (:class:`~ldvm_cosim.coupling.ImplicitIterative`) or "explicit"
+        (:class:`~ldvm_cosim.coupling.ExplicitStaggered`).
+    lesp_crit : float, optional
+        The critical LESP; None: LESP off.
+    wake : WakeManagement, optional
+        Far-wake management.
+    springs : tuple of Spring, optional
+        Nonlinear springs per degree of freedom.
+    solver_options : dict, optional
+        Go to :class:`SolverConfig` (n_nodes, scheme, chord, u_ref, rho, ...).
+    master_options : dict, optional
+        Options of the master.
+    aero_wrapper : callable, optional
+        ``aero_wrapper(solver)`` may wrap the reset solver (e.g. a ``Recorder``): the explicit master
+        steps through it, the implicit one steps each accepted iterate through it once more
+        (``commit_through``), so that it sees accepted steps only; the caller closes it.
+    progress : bool, optional
+        Show a progress bar.
+    description : str, optional
+        The progress bar's label.
+    stop_amplitude : float, optional
+        [rad]: end the run early once |α| exceeds it (an unstable response leaves the
+        small-perturbation range).
+
+    Returns
+    -------
+    hist : CouplingHistory
+        The history (``meta``: speed_index, omega_alpha, dt, master, lesp_crit).
+    section : TypicalSection
+        The section (for ω_α and the scaling).
+
+    Raises
+    ------
+    ValueError
+        On an unknown ``master`` or a ``duration`` that is not finite and > 0.
+    CouplingDiverged
+        :class:`~ldvm_cosim.coupling.CouplingDiverged` if the run blows up.
     """
     from ..aero.solver import AeroSolver
 
@@ -136,6 +228,7 @@ def coupled_run(params: SectionParameters, speed_index: float, *, dt: float, dur
     stop = None
     if stop_amplitude is not None:
         def stop(k, body, loads):
+            """Whether |α| exceeds ``stop_amplitude`` (ends the run)."""
             return abs(body.alpha) > stop_amplitude
     hist = m.run(n_steps, dt, progress=progress, description=description, stop=stop)
     hist.meta.update(speed_index=float(speed_index), omega_alpha=section.omega_alpha, dt=float(dt),
@@ -152,9 +245,17 @@ def coupled_run(params: SectionParameters, speed_index: float, *, dt: float, dur
 class ModalFit:
     """Damped exponentials fitted to a free response: y_j(t) ≈ Re Σ_m c_jm e^{λ_m (t − t0)}.
 
-    ``eigenvalues`` λ_m in units of ω_α (Re λ: growth rate σ/ω_α, Im λ: frequency ω/ω_α), sorted by
-    decreasing energy; ``energy`` each mode's share of the fitted signal over the window;
-    ``fit_error`` the relative RMS misfit of the whole model; ``window`` (t0, t1) in time units.
+    Attributes
+    ----------
+    eigenvalues : ndarray of complex
+        λ_m in units of ω_α (Re λ: growth rate σ/ω_α, Im λ: frequency ω/ω_α), sorted by decreasing
+        energy.
+    energy : ndarray
+        Each mode's share of the fitted signal over the window.
+    fit_error : float
+        The relative RMS misfit of the whole model.
+    window : tuple of float
+        (t0, t1) in time units.
     """
 
     eigenvalues: np.ndarray
@@ -164,6 +265,7 @@ class ModalFit:
 
 
 def _signal_matrix(hist: CouplingHistory, semichord: float, t_from: float, t_to: float | None = None):
+    """The motion channels h/b, α (and β if nonzero) of ``hist`` between ``t_from`` and ``t_to`` (times, channels × samples)."""
     t = hist["t"]
     chans = [hist["h"] / semichord, hist["alpha"]]
     if np.any(hist["beta"] != 0.0):
@@ -179,7 +281,36 @@ def modal_fit(t: np.ndarray, signals: np.ndarray, omega_alpha: float, order: int
 
     Each channel is scaled by its RMS; the block-Hankel matrix of all channels is truncated to
     ``order`` singular vectors; the shift-invariance of its row space gives z_m = e^{λ_m Δt}. The
-    signals are decimated to at most ``max_samples`` samples.
+    signals are decimated to at most ``max_samples`` samples. The amplitudes follow by least squares
+    on the (complex) Vandermonde basis.
+
+    Parameters
+    ----------
+    t : ndarray
+        Sample times [time unit], uniform.
+    signals : ndarray, shape (channels, samples)
+        The signals.
+    omega_alpha : float
+        ω_α [rad/time unit], the unit of the eigenvalues returned.
+    order : int, optional
+        The number of singular vectors kept (at most; fewer if the rank is lower).
+    max_samples : int, optional
+        Decimate to at most this many samples.
+
+    Returns
+    -------
+    ModalFit
+        The fitted modes.
+
+    Raises
+    ------
+    ValueError
+        With fewer than 4 ``order`` samples (or a shape mismatch).
+
+    References
+    ----------
+    Y. Hua and T. K. Sarkar, "Matrix pencil method for estimating parameters of exponentially
+    damped/undamped sinusoids in noise", IEEE Trans. Acoust., Speech, Signal Process. 38 (1990).
     """
     t = np.asarray(t, dtype=float)
     y = np.atleast_2d(np.asarray(signals, dtype=float))
@@ -214,9 +345,27 @@ def modal_fit(t: np.ndarray, signals: np.ndarray, omega_alpha: float, order: int
 
 
 def log_decrement(t: np.ndarray, y: np.ndarray, about: float = 0.0) -> tuple[float, float]:
-    """Growth rate σ [1/time] and angular frequency ω [rad/time] from the peaks of y(t) − ``about``
-    (the equilibrium): a straight-line fit of ln|peak| against the peak times (maxima and minima,
-    refined by parabolas), and the mean spacing of the maxima. (nan, nan) with fewer than 3 maxima."""
+    """Growth rate and angular frequency from the peaks of y(t) − ``about`` (the equilibrium).
+
+    A straight-line fit of ln|peak| against the peak times (maxima and minima, refined by parabolas),
+    and the mean spacing of the maxima.
+
+    Parameters
+    ----------
+    t : ndarray
+        Times [time].
+    y : ndarray
+        The signal.
+    about : float, optional
+        The equilibrium.
+
+    Returns
+    -------
+    sigma : float
+        Growth rate σ [1/time]; nan with fewer than 3 maxima.
+    omega : float
+        Angular frequency ω [rad/time]; nan with fewer than 3 maxima.
+    """
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float) - about
     inner = y[1:-1]
@@ -244,9 +393,18 @@ def _peak(t, y, i):
 class GrowthRate:
     """Stability of a free response, in units of ω_α.
 
-    ``sigma`` growth rate σ/ω_α of the dominant oscillatory mode (> 0: unstable); ``frequency``
-    its ω/ω_α; ``damping_ratio`` −σ/|λ|; ``log_decrement_sigma`` / ``log_decrement_frequency`` the
-    pitch-peak cross-check; ``fit`` the :class:`ModalFit`.
+    Attributes
+    ----------
+    sigma : float
+        Growth rate σ/ω_α of the dominant oscillatory mode (> 0: unstable).
+    frequency : float
+        Its ω/ω_α.
+    damping_ratio : float
+        −σ/|λ|.
+    log_decrement_sigma, log_decrement_frequency : float
+        The pitch-peak cross-check (σ/ω_α, ω/ω_α).
+    fit : ModalFit
+        The :class:`ModalFit`.
     """
 
     sigma: float
@@ -263,6 +421,33 @@ def growth_rate(hist: CouplingHistory, omega_alpha: float, semichord: float = 0.
 
     Among the fitted modes with frequency above 0.05 ω_α and at least ``min_energy`` of the signal,
     the one with the largest growth rate is the dominant (least stable) mode.
+
+    Parameters
+    ----------
+    hist : CouplingHistory
+        The free response.
+    omega_alpha : float
+        ω_α [rad/time unit].
+    semichord : float, optional
+        b [length], to scale h.
+    skip : float, optional
+        The fraction of the run skipped (transient), in [0, 1).
+    order : int, optional
+        As for :func:`modal_fit`.
+    min_energy : float, optional
+        The least share of the signal, relative to the most energetic oscillatory mode.
+
+    Returns
+    -------
+    GrowthRate
+        The dominant mode's growth rate, with the log-decrement cross-check.
+
+    Raises
+    ------
+    ValueError
+        If ``skip`` is outside [0, 1).
+    RuntimeError
+        If no oscillatory mode is found in the response.
     """
     t = hist["t"]
     if not 0 <= skip < 1:
@@ -289,8 +474,24 @@ def growth_rate(hist: CouplingHistory, omega_alpha: float, semichord: float = 0.
 
 
 def linear_reference(params: SectionParameters):
-    """The exact (Theodorsen) flutter point, or Jones' if the exact solver fails; refuses a section
-    whose first instability is static divergence (zero frequency)."""
+    """The exact (Theodorsen) flutter point, or Jones' if the exact solver fails.
+
+    Parameters
+    ----------
+    params : SectionParameters
+        The section.
+
+    Returns
+    -------
+    FlutterResult
+        The linear flutter point.
+
+    Raises
+    ------
+    RuntimeError
+        If neither solver finds one, or the section's first instability is static divergence (zero
+        frequency): the time-domain search needs an oscillatory instability.
+    """
     from .linear import flutter_exact, flutter_jones
 
     try:
@@ -308,7 +509,23 @@ def linear_reference(params: SectionParameters):
 
 @dataclass
 class SpeedEvaluation:
-    """One coupled run: U*, its growth rate, and what it cost."""
+    """One coupled run: U*, its growth rate, and what it cost.
+
+    Attributes
+    ----------
+    speed_index : float
+        U* = U/(bω_α).
+    growth : GrowthRate
+        Its growth rate.
+    steps : int
+        The coupled steps run.
+    wall_time : float
+        [s].
+    mean_iterations : float
+        Mean coupling iterations per step.
+    history : CouplingHistory, optional
+        The run's history, when kept.
+    """
 
     speed_index: float
     growth: GrowthRate
@@ -318,6 +535,7 @@ class SpeedEvaluation:
     history: CouplingHistory | None = field(default=None, repr=False)
 
     def as_dict(self) -> dict:
+        """The run as a JSON-ready dict (without the history)."""
         g = self.growth
         return {"speed_index": self.speed_index, "sigma": g.sigma, "frequency_ratio": g.frequency,
                 "damping_ratio": g.damping_ratio, "log_decrement_sigma": g.log_decrement_sigma,
@@ -329,10 +547,26 @@ class SpeedEvaluation:
 class TimeDomainFlutter:
     """The flutter point found by coupled simulation.
 
-    ``flutter_speed`` U*_F = U/(bω_α); ``frequency_ratio`` ω/ω_α and ``reduced_frequency``
-    k = ωb/U = (ω/ω_α)/U* at the flutter point (interpolated between the bracketing runs);
-    ``evaluations`` every run (in order); ``linear`` the exact-Theodorsen prediction
-    (:class:`~ldvm_cosim.flutter.linear.FlutterResult`); ``dt`` and ``duration`` of the runs.
+    Attributes
+    ----------
+    flutter_speed : float
+        U*_F = U/(bω_α).
+    reduced_frequency : float
+        k = ωb/U = (ω/ω_α)/U* at the flutter point (interpolated between the bracketing runs).
+    frequency_ratio : float
+        ω/ω_α at the flutter point (interpolated likewise).
+    evaluations : list of SpeedEvaluation
+        Every run (in order).
+    linear : FlutterResult
+        The exact-Theodorsen prediction (:class:`~ldvm_cosim.flutter.linear.FlutterResult`).
+    dt, duration : float
+        Step and length of the runs [time unit].
+    master : str
+        "implicit" or "explicit".
+    converged : bool
+        Whether the bracket is narrower than the tolerance.
+    params : SectionParameters, optional
+        The section.
     """
 
     flutter_speed: float
@@ -347,6 +581,7 @@ class TimeDomainFlutter:
     params: SectionParameters | None = None
 
     def as_dict(self) -> dict:
+        """The result as a JSON-ready dict, with the linear point and the relative difference to it."""
         lin = self.linear
         return {"flutter_speed": self.flutter_speed, "reduced_frequency": self.reduced_frequency,
                 "frequency_ratio": self.frequency_ratio, "method": "time-domain", "master": self.master,
@@ -357,7 +592,13 @@ class TimeDomainFlutter:
                 "evaluations": [e.as_dict() for e in self.evaluations]}
 
     def bracket(self) -> tuple[SpeedEvaluation, SpeedEvaluation] | None:
-        """The closest stable and unstable runs."""
+        """The closest stable and unstable runs.
+
+        Returns
+        -------
+        tuple of SpeedEvaluation or None
+            (highest stable, lowest unstable); None unless there are both.
+        """
         stable = [e for e in self.evaluations if e.growth.sigma < 0]
         unstable = [e for e in self.evaluations if e.growth.sigma >= 0]
         if not stable or not unstable:
@@ -382,6 +623,49 @@ def find_flutter_speed(params: SectionParameters, *, dt: float | None = None, k_
     the flutter point is interpolated linearly in σ between the bracketing runs. An unstable run
     ends early when |α| exceeds ``stop_factor`` times the initial perturbation (the fit stays in the
     small-perturbation range).
+
+    Parameters
+    ----------
+    params : SectionParameters
+        The section.
+    dt : float, optional
+        The aerofoil step [time unit]; default as above.
+    k_dt : float, optional
+        See ``dt``.
+    periods : float, optional
+        Run length in linear flutter periods.
+    bracket : tuple of float, optional
+        The first (low, high) U* pair, 0 < low < high.
+    rtol : float, optional
+        The relative bracket width to reach.
+    max_runs : int, optional
+        The most runs.
+    initial : BodyState, optional
+        The initial perturbation.
+    master, wake, springs, solver_options, master_options
+        As for :func:`coupled_run`.
+    skip : float, optional
+        As for :func:`growth_rate`.
+    stop_factor : float, optional
+        See above; None: never stop early.
+    keep_histories : bool, optional
+        Keep each run's history in its :class:`SpeedEvaluation`.
+    progress : bool, optional
+        Progress bars.
+    log : callable, optional
+        Called with a line of text per run.
+
+    Returns
+    -------
+    TimeDomainFlutter
+        The flutter point and every run.
+
+    Raises
+    ------
+    ValueError
+        On a bad ``bracket``.
+    RuntimeError
+        If a coupled run fails, or σ does not change sign within ``max_runs`` runs or six widenings.
     """
     lin = linear_reference(params)
     u_lin, k_lin = lin.flutter_speed, lin.reduced_frequency
@@ -395,6 +679,7 @@ def find_flutter_speed(params: SectionParameters, *, dt: float | None = None, k_
     say = log or (lambda msg: None)
 
     def evaluate(u: float) -> SpeedEvaluation:
+        """One coupled run at U* = ``u`` and its growth rate (appended to the evaluations and logged)."""
         t0 = _time.perf_counter()
         try:
             hist, section = coupled_run(params, u, dt=dt, duration=duration, initial=initial, master=master,
@@ -471,11 +756,33 @@ def find_flutter_speed(params: SectionParameters, *, dt: float | None = None, k_
 class LimitCycle:
     """The oscillation at the end of a run, over its last ``cycles`` pitch cycles.
 
-    Amplitudes are half the peak-to-peak: ``alpha_amplitude`` [rad], ``h_amplitude`` [length],
-    ``beta_amplitude`` [rad]; ``alpha_mean`` [rad]; ``period`` [time unit]; ``frequency_ratio``
-    ω/ω_α; ``reduced_frequency`` k = ωb/U; ``amplitude_change`` the relative change of the pitch
-    amplitude between the two halves of the window (small on a settled limit cycle);
-    ``settled`` when it is below the tolerance given to :func:`limit_cycle`.
+    Amplitudes are half the peak-to-peak.
+
+    Attributes
+    ----------
+    speed_index : float
+        U*.
+    alpha_amplitude : float
+        [rad].
+    h_amplitude : float
+        [length].
+    beta_amplitude : float
+        [rad].
+    alpha_mean : float
+        [rad].
+    period : float
+        [time unit].
+    frequency_ratio : float
+        ω/ω_α.
+    reduced_frequency : float
+        k = ωb/U.
+    amplitude_change : float
+        The relative change of the pitch amplitude between the two halves of the window (small on a
+        settled limit cycle).
+    cycles : int
+        The number of pitch cycles analysed.
+    settled : bool
+        When ``amplitude_change`` is below the tolerance given to :func:`limit_cycle`.
     """
 
     speed_index: float
@@ -491,6 +798,7 @@ class LimitCycle:
     settled: bool
 
     def as_dict(self) -> dict:
+        """The limit cycle as a JSON-ready dict, angles in degrees (``*_deg``)."""
         return {"speed_index": self.speed_index, "alpha_amplitude_deg": math.degrees(self.alpha_amplitude),
                 "h_amplitude": self.h_amplitude, "beta_amplitude_deg": math.degrees(self.beta_amplitude),
                 "alpha_mean_deg": math.degrees(self.alpha_mean), "period": self.period,
@@ -504,6 +812,29 @@ def limit_cycle(hist: CouplingHistory, speed_index: float, chord: float = 1.0, u
 
     The cycles are delimited by the upward crossings of the pitch through its mean (linear
     interpolation between samples); the mean is taken over those whole cycles.
+
+    Parameters
+    ----------
+    hist : CouplingHistory
+        The run.
+    speed_index : float
+        U* of the run.
+    chord, u_ref : float, optional
+        c [length] and U [length/time].
+    cycles : int, optional
+        The number of pitch cycles analysed.
+    tolerance : float, optional
+        ``settled`` when |amplitude_change| is below it.
+
+    Returns
+    -------
+    LimitCycle
+        The oscillation.
+
+    Raises
+    ------
+    RuntimeError
+        If the run has fewer than ``cycles`` whole pitch cycles.
     """
     t, a = hist["t"], hist["alpha"]
     window = t >= t[0] + 0.5 * (t[-1] - t[0])
@@ -521,6 +852,7 @@ def limit_cycle(hist: CouplingHistory, speed_index: float, chord: float = 1.0, u
     period = float(np.mean(np.diff(tc)))
 
     def amp(y):
+        """Half the peak-to-peak of ``y`` over the window."""
         return 0.5 * float(np.max(y[w]) - np.min(y[w]))
 
     per_cycle = [0.5 * (np.max(a[(t >= t0) & (t <= t1)]) - np.min(a[(t >= t0) & (t <= t1)]))

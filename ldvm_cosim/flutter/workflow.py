@@ -31,8 +31,12 @@ __all__ = ["run_study", "run_limit_cycle"]
 
 
 def _linear(params, method):
-    """Flutter by the linear ``method`` ("exact" or "jones"), with the static divergence speed and
-    which of the two instabilities comes first (``instability``)."""
+    """Flutter by the linear ``method`` ("exact" or "jones"), with the static divergence speed.
+
+    The result dict also says which of the two instabilities comes first (``instability``:
+    "flutter" or "divergence"); with no dynamic instability in range but a divergence speed, the
+    flutter entries are None.
+    """
     from .linear import divergence_speed, flutter_exact, flutter_jones
 
     try:
@@ -64,7 +68,31 @@ def _wake(merge_beyond, remove_beyond, tol):
 
 
 def run_study(study: FlutterStudy, progress: bool = True, log=None) -> dict:
-    """Run ``study``; returns the JSON-able result (see the module docstring)."""
+    """Run ``study``; returns the JSON-able result (see the module docstring).
+
+    Parameters
+    ----------
+    study : FlutterStudy
+        The study (validated here).
+    progress : bool, optional
+        Progress bars for the coupled runs.
+    log : callable, optional
+        Called with a line of text per step of the work.
+
+    Returns
+    -------
+    dict
+        The result: the section, the method, ``flutter_speed`` (U* = U/(bω_α)), ``reduced_frequency``
+        (k = ωb/U), ``frequency_ratio`` (ω/ω_α), ``divergence_speed``; for the time domain also the
+        runs, the exact and Jones points and the responses; ``limit_cycles`` with ``lesp_crit``;
+        ``figures`` when drawn.
+
+    Raises
+    ------
+    ValueError
+        If the study is invalid, or the time-domain method is asked of a section with no flutter point
+        (it diverges statically).
+    """
     study.validate()
     say = log or (lambda msg: None)
     params = study.params
@@ -134,8 +162,10 @@ def _response_runs(study, td, progress, say):
 
 
 def _limit_cycles(study, flutter_speed, progress, say, figures) -> list[dict]:
-    """The limit-cycle runs of ``study`` (LEV shedding on, above ``flutter_speed``), one result dict
-    each; their figures' paths are appended to ``figures`` when the study has a plot directory."""
+    """The limit-cycle runs of ``study`` (LEV shedding on, above ``flutter_speed``), one result dict each.
+
+    Their figures' paths are appended to ``figures`` when the study has a plot directory.
+    """
     from ..structure.section import speed_index_to_omega_alpha
 
     speeds = study.lco_speeds or [study.lco_factor * flutter_speed]
@@ -176,10 +206,46 @@ def run_limit_cycle(params: SectionParameters, speed_index: float, *, lesp_crit:
                     solver_options: dict | None = None, merge_beyond: float | None = 6.0,
                     remove_beyond: float | None = 40.0, merge_tolerance: float = 1e-4, record: Path | None = None,
                     snapshot_every: int = 20, progress: bool = True, cycles: int = 6):
-    """One coupled run with LEV shedding from α(0) = ``alpha0``; returns (history, LimitCycle, path).
+    """One coupled run with LEV shedding from α(0) = ``alpha0``, and its limit cycle.
 
     With ``record``, the accepted steps are recorded to that MCAP file with the
     :class:`~ldvm_cosim.recording.Recorder` (metadata: the section and the speed).
+
+    Parameters
+    ----------
+    params : SectionParameters
+        The section.
+    speed_index : float
+        U* = U/(bω_α).
+    lesp_crit : float
+        The critical LESP.
+    alpha0 : float
+        The initial pitch [rad].
+    duration, dt : float
+        Run length and step [time unit].
+    master : str, optional
+        "implicit" or "explicit".
+    springs : tuple of Spring, optional
+        Nonlinear springs per degree of freedom.
+    solver_options : dict, optional
+        :class:`~ldvm_cosim.aero.config.SolverConfig` options.
+    merge_beyond, remove_beyond : float, optional
+        Far-wake management [chords]; both None: every vortex kept.
+    merge_tolerance : float, optional
+        Far-wake management.
+    record : Path, optional
+        The MCAP file to record to.
+    snapshot_every : int, optional
+        A wake snapshot every that many steps.
+    progress : bool, optional
+        A progress bar.
+    cycles : int, optional
+        The pitch cycles analysed (:func:`~.time_domain.limit_cycle`).
+
+    Returns
+    -------
+    tuple
+        (history, :class:`~.time_domain.LimitCycle`, ``record``).
     """
     from .time_domain import coupled_run, limit_cycle
 
@@ -187,6 +253,7 @@ def run_limit_cycle(params: SectionParameters, speed_index: float, *, lesp_crit:
     recorders = []
 
     def wrap(solver):
+        """A :class:`~ldvm_cosim.recording.Recorder` around ``solver`` writing to ``record`` (closed by the caller)."""
         from ..recording import Recorder
 
         record.parent.mkdir(parents=True, exist_ok=True)
