@@ -31,15 +31,31 @@ DEG = math.radians(1.0)
 
 
 def _fmt(z: complex) -> str:
+    """A complex number as ``+re +imi`` with four decimals."""
     return f"{z.real:+.4f} {z.imag:+.4f}i"
 
 
 def _pct(x: float) -> str:
+    """A fraction as a percentage with two decimals."""
     return f"{100 * x:.2f} %"
 
 
 # ------------------------------------------------------------------------------------------ sections
 def merchant_section(out: Path, log) -> str:
+    """The five Theodorsen cases of the 2016 flap study: time histories against theory, and their errors.
+
+    Parameters
+    ----------
+    out : Path
+        The report directory (the figure is written there).
+    log : callable
+        Called with a line of text per case.
+
+    Returns
+    -------
+    str
+        The section's markdown.
+    """
     plt = pyplot(style=None)
     fig, axes = plt.subplots(5, 3, figsize=(12, 13), sharex=True)
     rows = []
@@ -94,6 +110,22 @@ SMALL_CASES = {
 
 
 def convergence_section(out: Path, log, include_k01: bool) -> str:
+    """The small-amplitude first-harmonic errors at two time steps and two node counts.
+
+    Parameters
+    ----------
+    out : Path
+        The report directory.
+    log : callable
+        Called with a line of text per run.
+    include_k01 : bool
+        Add the pitch case at k = 0.1.
+
+    Returns
+    -------
+    str
+        The section's markdown.
+    """
     cases = dict(SMALL_CASES)
     if include_k01:
         cases = {"pitch c/4, k = 0.1": dict(k=0.1, alpha0=DEG, pivot=0.25), **cases}
@@ -124,6 +156,20 @@ def convergence_section(out: Path, log, include_k01: bool) -> str:
 
 
 def ablation_section(out: Path, log) -> str:
+    """The effect of each change from the classic formulation to the convergent default, one at a time.
+
+    Parameters
+    ----------
+    out : Path
+        The report directory.
+    log : callable
+        Called with a line of text per scheme.
+
+    Returns
+    -------
+    str
+        The section's markdown.
+    """
     steps = [
         ("classic (published codes)", CLASSIC),
         ("+ point TEVs on the plate", replace(CLASSIC, plate_core_tev=0.0)),
@@ -161,6 +207,20 @@ def ablation_section(out: Path, log) -> str:
 
 
 def wagner_section(out: Path, log) -> str:
+    """The Wagner curve: impulsive start at α = 1°, converged and classic schemes against the exact φ(s).
+
+    Parameters
+    ----------
+    out : Path
+        The report directory (the figure is written there).
+    log : callable
+        Called with a line of text.
+
+    Returns
+    -------
+    str
+        The section's markdown.
+    """
     plt = pyplot(style=None)
     log("Wagner")
     s, ratio, exact = wagner_case(alpha=DEG, s_max=20.0, dt=0.015)
@@ -194,6 +254,20 @@ def wagner_section(out: Path, log) -> str:
 
 
 def garrick_section(out: Path, log) -> str:
+    """Garrick's η(k): pure plunge h0/c = 0.01, thrust and power against Garrick (1936).
+
+    Parameters
+    ----------
+    out : Path
+        The report directory (the figure is written there).
+    log : callable
+        Called with a line of text per k.
+
+    Returns
+    -------
+    str
+        The section's markdown.
+    """
     plt = pyplot(style=None)
     ks = [0.2, 0.35, 0.5, 0.75, 1.0, 1.5, 2.0]
     got = []
@@ -231,6 +305,22 @@ def garrick_section(out: Path, log) -> str:
 
 
 def lev_section(out: Path, log, dts=(0.015, 0.0125, 0.01, 0.0075)) -> str:
+    """The convergence of an LEV-shedding case with the time step.
+
+    Parameters
+    ----------
+    out : Path
+        The report directory (the figure is written there).
+    log : callable
+        Called with a line of text per run.
+    dts : sequence of float, optional
+        The time steps [c/U].
+
+    Returns
+    -------
+    str
+        The section's markdown.
+    """
     plt = pyplot(style=None)
     kin = anderson(0.75, math.radians(38.1), math.radians(75), 0.355, reading="pitch_amplitude")
     motion = kin.motion()
@@ -280,8 +370,23 @@ def lev_section(out: Path, log, dts=(0.015, 0.0125, 0.01, 0.0075)) -> str:
 
 
 def write_report(out: str | Path = "docs/validation", quick: bool = False, log=print) -> Path:
-    """Run every section and write ``out/README.md`` with its figures. ``quick`` skips the slow
-    parts (k = 0.1, the node-count column's 140-node runs stay; the LEV case at two time steps)."""
+    """Run every section and write ``out/README.md`` with its figures.
+
+    Parameters
+    ----------
+    out : str or Path, optional
+        The report directory (created if needed).
+    quick : bool, optional
+        Skip the slow parts (k = 0.1; the node-count column's 140-node runs stay; the LEV case at two
+        time steps).
+    log : callable, optional
+        Called with a line of text per run.
+
+    Returns
+    -------
+    Path
+        ``out/README.md``.
+    """
     from .. import __version__
 
     out = Path(out)
