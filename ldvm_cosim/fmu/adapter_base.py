@@ -39,12 +39,24 @@ _NEUTRAL = {"Real": math.nan, "Integer": 0, "Boolean": False, "String": ""}
 
 
 def describe(exc: BaseException) -> str:
-    """``Type: message`` of an exception, for the log (the type alone when it has no message)."""
+    """``Type: message`` of an exception, for the log (the type alone when it has no message).
+
+    Parameters
+    ----------
+    exc : BaseException
+        The exception.
+
+    Returns
+    -------
+    str
+        The text.
+    """
     text = str(exc)
     return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
 
 
 def _time_tolerance(t: float) -> float:
+    """The tolerance on a ``doStep``'s start time at time ``t``: 1e-9 max(1, |t|)."""
     return 1e-9 * max(1.0, abs(t))
 
 
@@ -55,12 +67,32 @@ class AdapterBase:
     and may override three hooks: :meth:`_before_get` (called before values are read),
     :meth:`_parameter_changed` (after a parameter was set) and :meth:`_refusal` (why a ``doStep``
     cannot run).
+
+    Parameters
+    ----------
+    emit : callable, optional
+        ``emit(status, message)`` with status 0 ok, 1 warning, 2 discard, 3 error; default: discard
+        the messages.
+
+    Attributes
+    ----------
+    values : list
+        Every variable's current value, indexed by value reference.
+    phase : str
+        :data:`INSTANTIATED`, :data:`INITIALISATION`, :data:`STEPPING` or :data:`TERMINATED`.
+    start_time : float
+        The experiment's start time.
+    time : float
+        The time the instance is at.
+    config_error : str or None
+        Why a configuration failed.
     """
 
     variables: tuple = ()
     state_kind = "ldvm-cosim FMU state"
 
     def __init_subclass__(cls, **kwargs):
+        """Index the subclass's variable table: names, references per type, inputs, parameters, ``last_error``."""
         super().__init_subclass__(**kwargs)
         rows = cls.variables
         cls._names = tuple(v.name for v in rows)
@@ -78,12 +110,24 @@ class AdapterBase:
         self._emit = emit if emit is not None else (lambda status, message: None)
 
     def parameters(self, values=None) -> dict:
-        """``{name: value}`` of the parameters, from ``values`` (default: the current values)."""
+        """``{name: value}`` of the parameters, from ``values`` (default: the current values).
+
+        Parameters
+        ----------
+        values : list, optional
+            Values indexed by value reference.
+
+        Returns
+        -------
+        dict
+            The parameters by name, in value-reference order.
+        """
         values = self.values if values is None else values
         return {self._names[i]: values[i] for i in sorted(self._parameters)}
 
     @staticmethod
     def package_version() -> str:
+        """The version of ldvm-cosim."""
         return __version__
 
     # ------------------------------------------------------------------ life cycle
@@ -93,7 +137,17 @@ class AdapterBase:
         A start time that is not a finite number is refused at once, with an error naming
         ``startTime`` (the FMU's status gate turns it into fmi2Error), and the instance keeps its
         previous start time: accepting it would leave the instance at a time no ``doStep`` can
-        start from. Returns False on refusal.
+        start from.
+
+        Parameters
+        ----------
+        start_time : float
+            The start time [time unit].
+
+        Returns
+        -------
+        bool
+            False on refusal.
         """
         try:
             t = float(start_time)
@@ -107,6 +161,7 @@ class AdapterBase:
         return True
 
     def enter_initialisation(self) -> None:
+        """Enter initialisation mode."""
         self.phase = INITIALISATION
 
     def _refusal(self) -> str:
@@ -118,6 +173,7 @@ class AdapterBase:
         return "the instance is not initialised (call exitInitializationMode first)"
 
     def _refuse(self, current_time, step_size) -> bool:
+        """Log the refusal of a ``doStep`` (discard) with :meth:`_refusal`'s reason; returns False."""
         self._fail(DISCARD, f"doStep(t={current_time!r}, h={step_size!r}) refused: {self._refusal()}")
         return False
 
@@ -141,6 +197,7 @@ class AdapterBase:
 
     # ------------------------------------------------------------------ reporting
     def _fail(self, status: int, message: str) -> None:
+        """Report ``message`` with ``status``, and put it in the ``last_error`` output (a broken logger is ignored)."""
         if self._last_error is not None:
             self.values[self._last_error] = message
         try:
@@ -149,6 +206,7 @@ class AdapterBase:
             pass
 
     def _info(self, message: str) -> None:
+        """Report ``message`` as OK (a broken logger is ignored)."""
         try:
             self._emit(OK, message)
         except Exception:
@@ -163,8 +221,21 @@ class AdapterBase:
 
     # ------------------------------------------------------------------ getters and setters
     def get(self, type_name: str, vrs) -> list:
-        """Values of ``vrs`` (all of type ``type_name``); a wrong or unknown reference gives a neutral
-        value and an error in the log."""
+        """Values of ``vrs`` (all of type ``type_name``).
+
+        Parameters
+        ----------
+        type_name : str
+            "Real", "Integer", "Boolean" or "String".
+        vrs : iterable of int
+            Value references.
+
+        Returns
+        -------
+        list
+            The values; a wrong or unknown reference gives a neutral value (NaN, 0, false, '') and an error
+            in the log.
+        """
         self._before_get()
         values, valid = self.values, self._by_type[type_name]
         try:
@@ -182,7 +253,20 @@ class AdapterBase:
         return out
 
     def set(self, type_name: str, vrs, new_values) -> None:
-        """Set ``vrs`` to ``new_values`` under the rules of the module docstring."""
+        """Set ``vrs`` to ``new_values`` under the rules of the module docstring.
+
+        Inputs can be set at any time, parameters until the end of initialisation mode, outputs never; a
+        refused value is ignored, with an error in the log (nothing raises).
+
+        Parameters
+        ----------
+        type_name : str
+            "Real", "Integer", "Boolean" or "String".
+        vrs : iterable of int
+            Value references.
+        new_values : iterable
+            The values, converted to the type.
+        """
         values = self.values
         vrs = list(vrs)
         new_values = list(new_values)

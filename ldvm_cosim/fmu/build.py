@@ -54,11 +54,22 @@ __all__ = ["build_fmu", "DEFAULT_FMU_PATH", "MODEL_IDENTIFIER", "SLAVE_MODULE", 
 class FmuModel:
     """What distinguishes one of the project's FMUs in the build.
 
-    ``slave_module`` is executed by pythonfmu for every instance (only an import);
-    ``impl_module`` holds the slave class, imported once per process; both live in
-    ``interface/`` and have names unique to the project. ``variables`` names the module with the
-    variable table (``VARIABLES``) and, optionally, ``INITIAL_DEPENDENCIES`` (output -> the
-    parameters its initial value depends on).
+    Attributes
+    ----------
+    key : str
+        "aero" or "section".
+    identifier : str
+        The model identifier (the FMU's file name).
+    slave_module : str
+        Executed by pythonfmu for every instance (only an import).
+    impl_module : str
+        Holds the slave class, imported once per process. Both live in ``interface/`` and have names
+        unique to the project.
+    variables : str
+        The module with the variable table (``VARIABLES``) and, optionally,
+        ``INITIAL_DEPENDENCIES`` (output -> the parameters its initial value depends on).
+    summary : str
+        One sentence for the documentation.
     """
 
     key: str
@@ -69,6 +80,7 @@ class FmuModel:
     summary: str
 
     def table(self):
+        """The model's ``(VARIABLES, INITIAL_DEPENDENCIES)``, the latter ``{}`` when not defined."""
         module = importlib.import_module(self.variables)
         return module.VARIABLES, getattr(module, "INITIAL_DEPENDENCIES", {})
 
@@ -95,11 +107,28 @@ def interface_dir() -> Path:
 
 
 def default_fmu_path(model: str = "aero") -> Path:
-    """``interface/build/<identifier>.fmu`` for the model ``"aero"`` or ``"section"``."""
+    """``interface/build/<identifier>.fmu`` for the model ``"aero"`` or ``"section"``.
+
+    Parameters
+    ----------
+    model : str, optional
+        "aero" or "section".
+
+    Returns
+    -------
+    Path
+        The default FMU path.
+
+    Raises
+    ------
+    ValueError
+        If the model is unknown.
+    """
     return interface_dir() / "build" / f"{_model(model).identifier}.fmu"
 
 
 def _model(model) -> FmuModel:
+    """The :class:`FmuModel` of ``model`` (a key or a model); ``ValueError`` if unknown."""
     if isinstance(model, FmuModel):
         return model
     try:
@@ -122,18 +151,43 @@ def build_fmu(
     validate: bool = False,
     precompile: bool = True,
 ) -> Path:
-    """Build the FMU of ``model`` ("aero", the default, or "section") and return its path (``dest``
-    default: ``interface/build/LdvmAero.fmu`` or ``interface/build/LdvmSection.fmu``).
+    """Build the FMU of ``model`` ("aero", the default, or "section") and return its path.
 
-    ``precompile`` (with ``bundle_package``, the aerofoil): compile the bundled solver once here and
-    ship numba's cache with it (``resources/ldvm_cosim/__pycache__``), so that a freshly extracted
-    FMU does not spend its first step compiling. The cache is keyed by
-    the sources' content, numba's version and the CPU: on another kind of machine numba compiles
-    once and caches in the extraction folder. The cache files do not enter the GUID.
+    The steps are those of the module docstring.
 
-    ``dest`` may be a file name ending in ``.fmu`` or an existing folder. Raises ``FileNotFoundError``
-    if the slave module is missing and ``ValueError`` if the result does not validate (with
-    ``validate=True``) or the model is unknown.
+    Parameters
+    ----------
+    dest : str or PathLike, optional
+        A file name ending in ``.fmu`` or an existing folder; default
+        ``interface/build/LdvmAero.fmu`` or ``interface/build/LdvmSection.fmu``.
+    model : str, optional
+        "aero" or "section".
+    bundle_package : bool, optional
+        Put a clean copy of the ``ldvm_cosim`` source in the FMU's ``resources/``.
+    slave_script : str or PathLike, optional
+        The slave module; default ``interface/<slave>.py`` (its implementation module is taken from the
+        same folder).
+    validate : bool, optional
+        Run :func:`ldvm_cosim.fmu.validate.validate_fmu` on the result.
+    precompile : bool, optional
+        With ``bundle_package``, the aerofoil: compile the bundled solver once here and ship numba's
+        cache with it (``resources/ldvm_cosim/__pycache__``), so that a freshly extracted FMU does not
+        spend its first step compiling. The cache is keyed by the sources' content, numba's version and
+        the CPU: on another kind of machine numba compiles once and caches in the extraction folder.
+        The cache files do not enter the GUID.
+
+    Returns
+    -------
+    Path
+        The FMU.
+
+    Raises
+    ------
+    FileNotFoundError
+        If the slave module (or its implementation) is missing.
+    ValueError
+        If the result does not validate (with ``validate=True``), the model is unknown, or ``dest`` is
+        neither a ``.fmu`` name nor a folder.
     """
     from pythonfmu.builder import FmuBuilder
 
@@ -216,18 +270,23 @@ def _stage_documentation(folder: Path, spec: FmuModel) -> Path:
 
 
 class _isolated_import_state:
-    """pythonfmu's builder imports the slave module and leaves it (and its folder) in sys.modules and
-    sys.path; undo that, so that an FMU loaded later by this process imports its own copy."""
+    """Undo what pythonfmu's builder leaves in the import state.
+
+    pythonfmu's builder imports the slave module and leaves it (and its folder) in sys.modules and
+    sys.path; undo that, so that an FMU loaded later by this process imports its own copy.
+    """
 
     def __init__(self, modules=(SLAVE_MODULE, IMPL_MODULE)):
         self._modules = tuple(modules)
 
     def __enter__(self):
+        """Remember ``sys.path`` and which of the modules were imported."""
         self._path = list(sys.path)
         self._had = {m for m in self._modules if m in sys.modules}
         return self
 
     def __exit__(self, *exc):
+        """Restore ``sys.path`` and drop the modules imported since; exceptions propagate."""
         sys.path[:] = self._path
         for m in self._modules:
             if m not in self._had:
@@ -287,8 +346,10 @@ INNER_SUFFIX = ".pythonfmu"  # pythonfmu's library: binaries/linux64/<id>.python
 
 
 def _compile_status_gate(folder: Path) -> bytes | None:
-    """The status gate (``status_gate.c``) compiled for this Linux machine, or None (with a warning)
-    when it cannot be built here: the FMU then keeps pythonfmu's binary alone."""
+    """The status gate (``status_gate.c``) compiled for this Linux machine, or None.
+
+    None (with a warning) when it cannot be built here: the FMU then keeps pythonfmu's binary alone.
+    """
     import subprocess
     import warnings
 
@@ -326,9 +387,11 @@ def _gated(entries, spec: FmuModel, gate: bytes | None):
 
 def _finish(raw: Path, out: Path, bundled: bool, spec: FmuModel, stage: Path | None = None, *,
             gate: bytes | None = None) -> None:
-    """Copy ``raw`` to ``out`` with the completed modelDescription, the build information, the
-    status gate in front of the linux64 binary (``gate``: its bytes, None: none) and the numba
-    cache of the bundled package (not part of the content digest: it is derived from it)."""
+    """Copy ``raw`` to ``out`` with the completed modelDescription and the build information.
+
+    Also the status gate in front of the linux64 binary (``gate``: its bytes, None: none) and the
+    numba cache of the bundled package (not part of the content digest: it is derived from it).
+    """
     with zipfile.ZipFile(raw) as zin:
         entries = [(info, zin.read(info.filename)) for info in zin.infolist() if not info.is_dir()]
     entries = _gated(entries, spec, gate)

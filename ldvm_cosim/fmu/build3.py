@@ -36,7 +36,27 @@ _FLAGS = {
 
 
 def build_fmu3(dest: str | os.PathLike, *, bundle_package: bool = True) -> Path:
-    """Build the FMI 3.0 FMU at ``dest`` (a ``.fmu`` file name) and return its path."""
+    """Build the FMI 3.0 FMU at ``dest`` (a ``.fmu`` file name) and return its path.
+
+    Parameters
+    ----------
+    dest : str or PathLike
+        The FMU's file name, ending in ``.fmu``.
+    bundle_package : bool, optional
+        Bundle the ``ldvm_cosim`` source into ``resources/``, as the FMI 2.0 build does.
+
+    Returns
+    -------
+    Path
+        ``dest``.
+
+    Raises
+    ------
+    ValueError
+        If ``dest`` does not end in ``.fmu``.
+    FileNotFoundError
+        If the slave module ``interface/ldvm_cosim_aero_fmi3_slave.py`` does not exist.
+    """
     from pythonfmu3.builder import FmuBuilder
 
     dest = Path(dest)
@@ -79,6 +99,11 @@ def build_fmu3(dest: str | os.PathLike, *, bundle_package: bool = True) -> Path:
 
 
 def _complete3(xml_bytes: bytes) -> bytes:
+    """pythonfmu3's modelDescription with the capability flags, the version and no output dependencies.
+
+    Sets ``dependencies=""`` on every output and initial unknown (no direct feedthrough), the
+    capability flags and the package version, and pretty-prints the result.
+    """
     root = ET.fromstring(xml_bytes)
     for element in root.iter():
         if element.text is not None and not element.text.strip():

@@ -23,18 +23,24 @@ SECTION_END = "<!-- END GENERATED SECTION TABLE -->"
 
 
 def _tables():
+    """(begin marker, end marker, generated table) of the aerofoil's and the section's variables."""
     from .section.variables import VARIABLES as SECTION_VARIABLES
 
     return ((BEGIN, END, markdown_table()), (SECTION_BEGIN, SECTION_END, markdown_table(SECTION_VARIABLES)))
 
 
 def variables_md_path() -> Path:
+    """The source tree's ``interface/VARIABLES.md``."""
     from .build import interface_dir
 
     return interface_dir() / "VARIABLES.md"
 
 
 def _split(text: str, begin: str = BEGIN, end: str = END) -> tuple[str, str, str]:
+    """(head, table, tail) of ``text`` around the ``begin`` … ``end`` markers.
+
+    ``ValueError`` if the markers are missing.
+    """
     try:
         head, rest = text.split(begin + "\n", 1)
         table, tail = rest.split(end, 1)
@@ -44,7 +50,23 @@ def _split(text: str, begin: str = BEGIN, end: str = END) -> tuple[str, str, str
 
 
 def write_variables_md(path: Path | None = None) -> Path:
-    """Rewrite both generated tables of ``path`` (default ``interface/VARIABLES.md``)."""
+    """Rewrite both generated tables of ``path`` (default ``interface/VARIABLES.md``).
+
+    Parameters
+    ----------
+    path : Path, optional
+        The file.
+
+    Returns
+    -------
+    Path
+        The file written.
+
+    Raises
+    ------
+    ValueError
+        If a pair of markers is missing.
+    """
     path = Path(path) if path is not None else variables_md_path()
     text = path.read_text(encoding="utf-8")
     for begin, end, table in _tables():
@@ -55,7 +77,23 @@ def write_variables_md(path: Path | None = None) -> Path:
 
 
 def variables_md_is_current(path: Path | None = None) -> bool:
-    """True if both generated tables of ``path`` match the variable tables."""
+    """True if both generated tables of ``path`` match the variable tables.
+
+    Parameters
+    ----------
+    path : Path, optional
+        The file; default ``interface/VARIABLES.md``.
+
+    Returns
+    -------
+    bool
+        Whether both tables are current.
+
+    Raises
+    ------
+    ValueError
+        If a pair of markers is missing.
+    """
     path = Path(path) if path is not None else variables_md_path()
     text = path.read_text(encoding="utf-8")
     return all(_split(text, begin, end)[1] == table for begin, end, table in _tables())

@@ -25,12 +25,29 @@ __all__ = ["end_of_step_inputs", "start_of_step_inputs", "SlaveSession", "commun
 
 
 def communication_times(start: float, step: float, n: int) -> np.ndarray:
-    """The communication points fmpy's ``simulate_fmu`` uses: ``start + k·step``, k = 0…n (the same
-    floating-point operations, so the values are identical)."""
+    """The communication points fmpy's ``simulate_fmu`` uses: ``start + k·step``, k = 0…n.
+
+    The same floating-point operations, so the values are identical.
+
+    Parameters
+    ----------
+    start : float
+        The start time.
+    step : float
+        The communication step.
+    n : int
+        The number of steps.
+
+    Returns
+    -------
+    ndarray, shape (n + 1,)
+        The points.
+    """
     return start + np.arange(n + 1) * step
 
 
 def _table(times, rows_time, columns):
+    """An empty input table with a ``time`` column at ``rows_time`` and one per input in ``columns``; ``ValueError`` on a name that is not an input."""
     names = [n for n in columns]
     unknown = [n for n in names if n not in INPUT_NAMES]
     if unknown:
@@ -43,9 +60,27 @@ def _table(times, rows_time, columns):
 def end_of_step_inputs(times, **signals) -> np.ndarray:
     """Input table for ``fmpy.simulate_fmu`` such that ``doStep(t_k, h)`` sees the signals at t_{k+1}.
 
-    ``times`` are the communication points t_0…t_N (use :func:`communication_times`), each signal an
-    array of its values at those points (``alpha=…, alpha_dot=…``; missing inputs stay at their start
-    value 0). During initialisation the FMU sees the values at t_0.
+    During initialisation the FMU sees the values at t_0 (see the module docstring: a duplicated time
+    stamp at the start time is an input event).
+
+    Parameters
+    ----------
+    times : array_like
+        The communication points t_0…t_N (use :func:`communication_times`), at least two, strictly
+        increasing.
+    **signals : array_like
+        Each an array of its values at those points (``alpha=…, alpha_dot=…``); missing inputs stay at
+        their start value 0.
+
+    Returns
+    -------
+    ndarray
+        A structured array with ``time`` and one field per signal.
+
+    Raises
+    ------
+    ValueError
+        On bad ``times``, a signal of the wrong length, or a name that is not an input of the FMU.
     """
     t = np.asarray(times, dtype=np.float64)
     if t.ndim != 1 or t.size < 2 or np.any(np.diff(t) <= 0):
@@ -63,7 +98,25 @@ def end_of_step_inputs(times, **signals) -> np.ndarray:
 
 
 def start_of_step_inputs(times, **signals) -> np.ndarray:
-    """The plain table (what fmpy expects by default): ``doStep(t_k, h)`` sees the values at t_k."""
+    """The plain table (what fmpy expects by default): ``doStep(t_k, h)`` sees the values at t_k.
+
+    Parameters
+    ----------
+    times : array_like
+        The communication points.
+    **signals : array_like
+        Each an array of its values at those points.
+
+    Returns
+    -------
+    ndarray
+        A structured array with ``time`` and one field per signal.
+
+    Raises
+    ------
+    ValueError
+        On a name that is not an input of the FMU.
+    """
     t = np.asarray(times, dtype=np.float64)
     table, names = _table(t, t, signals)
     for n in names:
@@ -83,9 +136,31 @@ class SlaveSession:
             cl, cm = s.get("Cl", "Cm")
             s.messages                      # [(status, category, text), ...]
 
-    ``unzip_dir`` reuses an extracted FMU (fast when instantiating many times); otherwise the FMU
-    is extracted to a temporary folder that is removed on :meth:`close`. Variables are looked up by
-    name in the FMU's modelDescription, so any FMU works (``LdvmAero``, ``LdvmSection``, ...).
+    Variables are looked up by name in the FMU's modelDescription, so any FMU works (``LdvmAero``,
+    ``LdvmSection``, ...).
+
+    Parameters
+    ----------
+    fmu : str or Path
+        The FMU file.
+    unzip_dir : str or Path, optional
+        Reuses an extracted FMU (fast when instantiating many times); otherwise the FMU is extracted to
+        a temporary folder that is removed on :meth:`close`.
+    instance_name : str, optional
+        The instance name.
+    parameters : dict, optional
+        Variables set by name right after instantiation.
+    logging_on : bool, optional
+        Instantiate with logging on.
+    model_description : optional
+        fmpy's model description, if already read.
+
+    Attributes
+    ----------
+    messages : list of tuple
+        (status, category, text) of every FMU message.
+    time : float
+        The time the instance is at.
     """
 
     def __init__(self, fmu, *, unzip_dir=None, instance_name: str = "aero", parameters: dict | None = None,
@@ -117,8 +192,11 @@ class SlaveSession:
             raise KeyError(f"{self.model_description.modelName}: no variable {name!r}") from None
 
     def set(self, **values) -> None:
-        """Set variables by name: one fmi2Set<Type> call per type, in the order given (a master's
-        batched call; one call per value costs a C/Python round trip each)."""
+        """Set variables by name: one fmi2Set<Type> call per type, in the order given.
+
+        A master's batched call; one call per value costs a C/Python round trip each. A name the FMU does
+        not have raises a KeyError naming the FMU.
+        """
         batches: dict[str, tuple[list, list]] = {}
         for name, value in values.items():
             vr = self.vr(name)  # a KeyError naming the FMU for a name it does not have
@@ -136,6 +214,7 @@ class SlaveSession:
                 self.fmu.setString(vrs, [str(v) for v in vals])
 
     def get(self, *names):
+        """The values of the variables ``names`` (one value for one name, else a list; strings decoded)."""
         out = []
         for name in names:
             vr = self.vr(name)
@@ -156,9 +235,21 @@ class SlaveSession:
         self.time = start_time
 
     def step(self, step_size: float, /, **inputs) -> bool:
-        """Set ``inputs`` (the state at the end of the step; ``h`` is the heave), then
-        doStep(time, step_size). True on success; a failed step (fmi2Discard or worse) returns
-        False and leaves ``time`` where it was."""
+        """Set ``inputs``, then doStep(time, step_size).
+
+        Parameters
+        ----------
+        step_size : float
+            The communication step.
+        **inputs
+            The state at the end of the step (``h`` is the heave).
+
+        Returns
+        -------
+        bool
+            True on success; a failed step (fmi2Discard or worse) returns False and leaves ``time`` where
+            it was.
+        """
         from fmpy.fmi1 import FMICallException
 
         if inputs:
@@ -172,16 +263,20 @@ class SlaveSession:
 
     # -- FMU state ---------------------------------------------------------------------------------
     def get_state(self):
+        """``(FMU state, time)``: an fmi2GetFMUstate and the session's time."""
         return self.fmu.getFMUstate(), self.time
 
     def set_state(self, saved) -> None:
+        """Restore ``saved`` (from :meth:`get_state`), the time included."""
         state, self.time = saved
         self.fmu.setFMUstate(state)
 
     def free_state(self, saved) -> None:
+        """Free the FMU state of ``saved``."""
         self.fmu.freeFMUstate(saved[0])
 
     def serialize(self) -> bytes:
+        """The serialized current FMU state."""
         state = self.fmu.getFMUstate()
         try:
             return bytes(self.fmu.serializeFMUstate(state))
@@ -189,6 +284,7 @@ class SlaveSession:
             self.fmu.freeFMUstate(state)
 
     def deserialize(self, data: bytes, time: float) -> None:
+        """Restore a serialized FMU state, and set the session's time to ``time``."""
         state = self.fmu.deSerializeFMUstate(data)
         try:
             self.fmu.setFMUstate(state)
@@ -197,6 +293,7 @@ class SlaveSession:
         self.time = time
 
     def close(self) -> None:
+        """Terminate and free the instance (once), removing the extraction folder if the session made it."""
         if self._closed:
             return
         self._closed = True
@@ -211,9 +308,11 @@ class SlaveSession:
             shutil.rmtree(self.unzip_dir, ignore_errors=True)
 
     def __enter__(self) -> "SlaveSession":
+        """The session."""
         return self
 
     def __exit__(self, *exc) -> None:
+        """Close the session."""
         self.close()
 
 
@@ -223,6 +322,7 @@ def _callbacks(sink: list):
 
     def logger(env, instance, status, category, message):
         # the message is a printf format (FMI 2.0); the FMU escapes '%' as '%%' and passes no arguments
+        """The FMU logger: decode the message ('%%' back to '%') and keep it."""
         text = (message or b"").decode(errors="replace").replace("%%", "%")
         sink.append((int(status), (category or b"").decode(errors="replace"), text))
 

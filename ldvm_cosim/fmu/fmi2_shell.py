@@ -45,7 +45,13 @@ def hold_namespace(namespace) -> None:
     pythonfmu 0.7.0 executes the entry module (``interface/<model>_slave.py``) again for every
     fmi2Instantiate and releases one reference to its namespace that it never took; without this
     the namespace is freed after a few instances and instantiation fails (interface/README.md).
-    Every entry module calls ``hold_namespace(globals())``."""
+    Every entry module calls ``hold_namespace(globals())``.
+
+    Parameters
+    ----------
+    namespace : dict
+        The entry module's ``globals()``.
+    """
     _NAMESPACES.append(namespace)
 
 
@@ -61,6 +67,11 @@ class AdapterSlave(AdapterForwarding, Fmi2Slave):
     (the variable table; value reference = index), ``state_magic`` (the 8-byte tag of serialized
     states) and pythonfmu's metadata (``description``, ``default_experiment``, ...). The methods named
     alike in FMI 2.0 and 3.0 are :class:`~ldvm_cosim.fmu.slave_support.AdapterForwarding`'s.
+
+    Parameters
+    ----------
+    **kwargs
+        pythonfmu's instantiation arguments.
     """
 
     author = "ldvm-cosim"
@@ -90,6 +101,7 @@ class AdapterSlave(AdapterForwarding, Fmi2Slave):
     # -- life cycle --------------------------------------------------------------------------------
     @guard("setupExperiment")
     def setup_experiment(self, start_time, stop_time=None, tolerance=None):
+        """fmi2SetupExperiment: the adapter's start time, then where ldvm_cosim was imported from (in the log)."""
         if not self._adapter.setup_experiment(start_time):
             return
         where = getattr(ldvm_cosim, "__file__", "?")
@@ -99,16 +111,20 @@ class AdapterSlave(AdapterForwarding, Fmi2Slave):
     # -- values (fast paths: one list indexed by value reference) ----------------------------------
     @guard("getReal", default=neutral("Real"))
     def get_real(self, vrs):
+        """fmi2GetReal: the adapter's values."""
         return self._adapter.get("Real", vrs)
 
     @guard("getInteger", default=neutral("Integer"))
     def get_integer(self, vrs):
+        """fmi2GetInteger: the adapter's values."""
         return self._adapter.get("Integer", vrs)
 
     @guard("setReal")
     def set_real(self, vrs, values):
+        """fmi2SetReal: the adapter's rules."""
         self._adapter.set("Real", vrs, values)
 
     @guard("setInteger")
     def set_integer(self, vrs, values):
+        """fmi2SetInteger: the adapter's rules."""
         self._adapter.set("Integer", vrs, values)

@@ -47,7 +47,25 @@ DIGEST_BLAKE2B_16 = sealed.DIGEST_BLAKE2B_16
 
 @dataclass(frozen=True)
 class FmuState:
-    """A snapshot of one slave (see the module docstring). ``values`` is in value-reference order."""
+    """A snapshot of one slave (see the module docstring).
+
+    Attributes
+    ----------
+    values : tuple
+        Every variable's value, in value-reference order.
+    phase : str
+        The slave's phase.
+    start_time : float
+        The experiment's start time.
+    time : float
+        The communication time.
+    solver_blob : bytes or None
+        The bytes of ``AeroSolver.get_state()``; None before initialisation.
+    config_error : str or None
+        Why the configuration failed, if it did.
+    broken : str or None
+        Why the instance cannot step any more, if so.
+    """
 
     values: tuple
     phase: str
@@ -60,14 +78,36 @@ class FmuState:
 
 @dataclass(frozen=True)
 class InvalidState:
-    """What deserialisation returns for bytes it cannot read (the slave must never raise)."""
+    """What deserialisation returns for bytes it cannot read (the slave must never raise).
+
+    Attributes
+    ----------
+    reason : str
+        What is wrong with the bytes.
+    """
 
     reason: str
 
 
 def to_bytes(state: FmuState, package_version: str = "", *, variables=None, magic: bytes = MAGIC) -> bytes:
-    """The byte form of ``state`` (see the module docstring). ``variables``: the FMU's variable
-    table (default the aerofoil's); ``magic``: the 8-byte tag of the FMU's states."""
+    """The byte form of ``state`` (see the module docstring).
+
+    Parameters
+    ----------
+    state : FmuState
+        The snapshot.
+    package_version : str, optional
+        Written in the header.
+    variables : sequence, optional
+        The FMU's variable table (default the aerofoil's).
+    magic : bytes, optional
+        The 8-byte tag of the FMU's states.
+
+    Returns
+    -------
+    bytes
+        The sealed frame and payload.
+    """
     variables = VARIABLES if variables is None else variables
     header = {
         "format": FORMAT,
@@ -88,8 +128,10 @@ def to_bytes(state: FmuState, package_version: str = "", *, variables=None, magi
 
 
 def _checked_payload(blob: bytes, magic: bytes) -> bytes:
-    """The payload of a format-2 frame (:func:`~ldvm_cosim.aero.sealed.unseal`); raises
-    ``ValueError`` saying what is wrong (an older format is named as such)."""
+    """The payload of a format-2 frame (:func:`~ldvm_cosim.aero.sealed.unseal`).
+
+    Raises ``ValueError`` saying what is wrong (an older format is named as such).
+    """
     if len(blob) < 12 or blob[:8] != magic:
         raise ValueError(f"FMU state: not a serialized ldvm-cosim FMU state of this model (bad magic, "
                          f"expected {magic!r})")
@@ -109,8 +151,30 @@ def _looks_like_format_1(blob: bytes) -> bool:
 
 
 def from_bytes(blob, *, variables=None, magic: bytes = MAGIC) -> FmuState:
-    """Read bytes made by :func:`to_bytes` (with the same ``variables`` and ``magic``); raises
-    ``ValueError`` saying what is wrong."""
+    """Read bytes made by :func:`to_bytes` (with the same ``variables`` and ``magic``).
+
+    Values are matched by variable name; a variable the state does not have takes its start value.
+
+    Parameters
+    ----------
+    blob : bytes-like
+        The serialized state.
+    variables : sequence, optional
+        The FMU's variable table (default the aerofoil's).
+    magic : bytes, optional
+        The 8-byte tag of the FMU's states.
+
+    Returns
+    -------
+    FmuState
+        The snapshot.
+
+    Raises
+    ------
+    ValueError
+        Saying what is wrong: not bytes, bad magic, format 1, a digest mismatch, a truncated or corrupt
+        header, another header format, or a solver state of the wrong length.
+    """
     variables = VARIABLES if variables is None else variables
     try:
         blob = bytes(blob)
@@ -146,6 +210,7 @@ def from_bytes(blob, *, variables=None, magic: bytes = MAGIC) -> FmuState:
 
 
 def _coerce(var, value):
+    """``value`` converted to the Python type of ``var`` (Real, Integer, Boolean, else str)."""
     if var.type == "Real":
         return float(value)
     if var.type == "Integer":

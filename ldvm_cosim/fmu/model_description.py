@@ -48,10 +48,34 @@ def complete(xml_bytes: bytes, *, content_digest: str = "", version: str | None 
              variables=None, initial_dependencies: dict | None = None) -> bytes:
     """The completed modelDescription.xml (UTF-8 bytes) for pythonfmu's ``xml_bytes``.
 
-    ``content_digest`` (e.g. a hash of the FMU's resources) enters the GUID, so that FMUs that
-    differ in what they run differ in GUID. ``variables``: the variable table (default the
-    aerofoil's). ``initial_dependencies``: output name -> names of the parameters its initial
-    value depends on (default none: every initial value is fixed, ``dependencies=""``).
+    The GUID is deterministic: from the table, the digest, and the XML without the GUID and the date.
+
+    Parameters
+    ----------
+    xml_bytes : bytes
+        pythonfmu's modelDescription.xml.
+    content_digest : str, optional
+        E.g. a hash of the FMU's resources; it enters the GUID, so that FMUs that differ in what they
+        run differ in GUID.
+    version : str, optional
+        The package version to set.
+    variables : sequence, optional
+        The variable table (default the aerofoil's).
+    initial_dependencies : dict, optional
+        Output name -> names of the parameters its initial value depends on (default none: every
+        initial value is fixed, ``dependencies=""``).
+
+    Returns
+    -------
+    bytes
+        The completed, pretty-printed XML.
+
+    Raises
+    ------
+    ValueError
+        If it is not an FMI 2.0 modelDescription with ``<CoSimulation>``, if pythonfmu's variables are
+        not exactly the table's in order, a unit is not in ``UNITS``, or ``initial_dependencies`` names
+        a variable that is not an output.
     """
     variables = VARIABLES if variables is None else tuple(variables)
     root = ET.fromstring(xml_bytes)
@@ -87,6 +111,11 @@ def complete(xml_bytes: bytes, *, content_digest: str = "", version: str | None 
 
 
 def _complete_variables(root: ET.Element, variables) -> None:
+    """Set every ScalarVariable's attributes from the table (causality, variability, initial, start, units).
+
+    Raises ``ValueError`` unless pythonfmu's variables are the table's, in order, with value
+    reference = index and the table's types.
+    """
     mv = root.find("ModelVariables")
     svs = [] if mv is None else list(mv.findall("ScalarVariable"))
     names = [sv.get("name") for sv in svs]
@@ -122,6 +151,7 @@ def _complete_variables(root: ET.Element, variables) -> None:
 
 
 def _start_text(var) -> str:
+    """The ``start`` attribute's text of ``var`` (``repr`` of a Real, ``true``/``false`` of a Boolean)."""
     if var.type == "Real":
         return repr(float(var.start))
     if var.type == "Boolean":
@@ -130,6 +160,7 @@ def _start_text(var) -> str:
 
 
 def _unit_definitions(variables) -> ET.Element:
+    """``<UnitDefinitions>`` of the units used: SI base-unit exponents and the display units (``ValueError`` on a unit not in ``UNITS``)."""
     used = {v.unit for v in variables if v.unit}
     unknown = used - set(UNITS)
     if unknown:
@@ -144,6 +175,7 @@ def _unit_definitions(variables) -> ET.Element:
 
 
 def _model_structure(variables, initial_dependencies: dict) -> ET.Element:
+    """``<ModelStructure>``: every output in ``<Outputs>`` (no dependencies) and ``<InitialUnknowns>`` (``initial_dependencies``)."""
     ms = ET.Element("ModelStructure")
     outputs = ET.SubElement(ms, "Outputs")
     initial = ET.SubElement(ms, "InitialUnknowns")
@@ -161,6 +193,7 @@ def _model_structure(variables, initial_dependencies: dict) -> ET.Element:
 
 
 def _replace(root: ET.Element, tag: str, new: ET.Element) -> None:
+    """Replace the child ``tag`` of ``root`` by ``new`` (appended)."""
     old = root.find(tag)
     if old is not None:
         root.remove(old)
@@ -168,6 +201,7 @@ def _replace(root: ET.Element, tag: str, new: ET.Element) -> None:
 
 
 def _reorder(root: ET.Element) -> None:
+    """Put the children of ``root`` in the FMI 2.0 order (``_ORDER``)."""
     children = list(root)
     for child in children:
         root.remove(child)

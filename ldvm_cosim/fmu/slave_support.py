@@ -30,12 +30,28 @@ _CATEGORY = {0: "logAll", 1: "logStatusWarning", 2: "logStatusDiscard", 3: "logS
 
 
 def make_emit(queue: list, make_message, statuses: dict, printf_escape: bool = True):
-    """``emit(status, text)`` appending ``make_message(fmi_status, category, text)`` to ``queue``;
-    ``statuses`` maps the adapter's 0…3 to the binding's status enum. ``printf_escape``: FMI 2.0
-    loggers format the message like printf (escape ``%``); FMI 3.0 ones take it as it is."""
+    """``emit(status, text)`` appending ``make_message(fmi_status, category, text)`` to ``queue``.
+
+    Parameters
+    ----------
+    queue : list
+        pythonfmu's message queue (the logger holds no reference to the slave).
+    make_message : callable
+        The binding's message constructor.
+    statuses : dict
+        Maps the adapter's 0…3 to the binding's status enum (3 for an unknown status).
+    printf_escape : bool, optional
+        FMI 2.0 loggers format the message like printf (escape ``%``); FMI 3.0 ones take it as it is.
+
+    Returns
+    -------
+    callable
+        ``emit(status, message)``.
+    """
     fallback = statuses[3]
 
     def emit(status, message):
+        """Queue ``message`` with the binding's status and the log category of ``status``."""
         text = str(message)
         if printf_escape:
             text = text.replace("%", "%%")
@@ -49,11 +65,25 @@ def discard(status, message) -> None:
 
 
 def guard(method_name: str, default=None):
-    """Decorate a slave method: on any exception, log it and return ``default`` (called with the
-    method's arguments when callable)."""
+    """Decorate a slave method: on any exception, log it and return ``default``.
+
+    Parameters
+    ----------
+    method_name : str
+        The FMI name, for the log.
+    default : object or callable, optional
+        The return value on an exception; called with the method's arguments when callable.
+
+    Returns
+    -------
+    callable
+        The decorator.
+    """
 
     def decorate(fn):
+        """The guarded ``fn`` (same name and docstring)."""
         def wrapper(self, *args):
+            """``fn(self, *args)``; on any exception, an error in the adapter's log and ``default``."""
             try:
                 return fn(self, *args)
             except BaseException as exc:  # noqa: BLE001 - nothing may reach the host
@@ -74,7 +104,18 @@ def guard(method_name: str, default=None):
 
 
 def neutral(type_name: str):
-    """Getter fallback: NaN, 0, false or '' for each requested reference."""
+    """Getter fallback: NaN, 0, false or '' for each requested reference.
+
+    Parameters
+    ----------
+    type_name : str
+        "Real", "Integer", "Boolean" or "String".
+
+    Returns
+    -------
+    callable
+        ``vrs ↦ [value] * len(vrs)``.
+    """
     value = {"Real": float("nan"), "Integer": 0, "Boolean": False, "String": ""}[type_name]
     return lambda vrs: [value] * len(vrs)
 
@@ -90,11 +131,16 @@ def tidy_sys_path(resources) -> None:
 
 
 class AdapterForwarding:
-    """The slave methods that FMI 2.0 and FMI 3.0 (pythonfmu and pythonfmu3) name alike, forwarded to
-    ``self._adapter`` (:class:`~ldvm_cosim.fmu.adapter_base.AdapterBase`) under :func:`guard`.
+    """The slave methods that FMI 2.0 and FMI 3.0 (pythonfmu and pythonfmu3) name alike, forwarded.
 
-    Class attributes: ``variables`` (the variable table; value reference = index) and ``state_magic``
-    (the 8-byte tag of the serialized states), used by the state (de)serialization.
+    Forwarded to ``self._adapter`` (:class:`~ldvm_cosim.fmu.adapter_base.AdapterBase`) under :func:`guard`.
+
+    Attributes
+    ----------
+    variables : tuple
+        The variable table; value reference = index.
+    state_magic : bytes
+        The 8-byte tag of the serialized states, used by the state (de)serialization.
     """
 
     variables: tuple = ()
@@ -103,21 +149,26 @@ class AdapterForwarding:
     # -- life cycle --------------------------------------------------------------------------------
     @guard("enterInitializationMode")
     def enter_initialization_mode(self):
+        """Enter initialisation mode."""
         self._adapter.enter_initialisation()
 
     @guard("exitInitializationMode")
     def exit_initialization_mode(self):
+        """Leave initialisation mode (the adapter configures the instance)."""
         self._adapter.exit_initialisation()
 
     @guard("doStep", default=False)
     def do_step(self, current_time, step_size):
+        """The adapter's ``do_step``; False on an exception."""
         return self._adapter.do_step(current_time, step_size)
 
     @guard("terminate")
     def terminate(self):
+        """Terminate the instance."""
         self._adapter.terminate()
 
     def __del__(self):
+        """Release what the adapter holds for an instance freed without terminate, logging nothing."""
         # release what the adapter holds (the aerofoil's recording) for an instance freed without
         # terminate, logging nothing (the queue is not flushed any more at this point)
         try:
@@ -129,31 +180,38 @@ class AdapterForwarding:
     # -- Boolean and String values -----------------------------------------------------------------
     @guard("getBoolean", default=neutral("Boolean"))
     def get_boolean(self, vrs):
+        """The Boolean values of ``vrs``."""
         return self._adapter.get("Boolean", vrs)
 
     @guard("getString", default=neutral("String"))
     def get_string(self, vrs):
+        """The String values of ``vrs``."""
         return self._adapter.get("String", vrs)
 
     @guard("setBoolean")
     def set_boolean(self, vrs, values):
+        """Set Boolean values."""
         self._adapter.set("Boolean", vrs, values)
 
     @guard("setString")
     def set_string(self, vrs, values):
+        """Set String values."""
         self._adapter.set("String", vrs, values)
 
     # -- FMU state ---------------------------------------------------------------------------------
     @guard("getFMUstate", default=lambda: fmustate.InvalidState("getFMUstate failed"))
     def _get_fmu_state(self):
+        """The adapter's FMU state (an :class:`~.fmustate.InvalidState` on an exception)."""
         return self._adapter.get_state()
 
     @guard("setFMUstate")
     def _set_fmu_state(self, state):
+        """Restore an FMU state in the adapter."""
         self._adapter.set_state(state)
 
     @classmethod
     def _fmu_state_to_bytes(cls, state):
+        """The byte form of ``state``; ``b""`` for an invalid state or on any exception."""
         try:
             if isinstance(state, fmustate.InvalidState):
                 return b""
@@ -165,6 +223,7 @@ class AdapterForwarding:
 
     @classmethod
     def _fmu_state_from_bytes(cls, data):
+        """The state of ``data``; an :class:`~.fmustate.InvalidState` saying why when it cannot be read."""
         try:
             return fmustate.from_bytes(data, variables=cls.variables, magic=cls.state_magic)
         except BaseException as exc:

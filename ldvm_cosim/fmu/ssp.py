@@ -1,5 +1,7 @@
-"""Read what an SSP 1.0 system file (``.ssd``) of ``interface/systems/`` sets up: parameter values per
-component and the OSP fixed-step experiment. Used to run the same case in Python as under libcosim.
+"""Read what an SSP 1.0 system file (``.ssd``) of ``interface/systems/`` sets up.
+
+Parameter values per component and the OSP fixed-step experiment. Used to run the same case in
+Python as under libcosim.
 
 Only what the project's own files use is read: ``ssv:Parameter`` values (Real, Integer, Boolean,
 String) inside each ``ssd:Component``'s parameter bindings, the ``ssd:DefaultExperiment`` times and
@@ -23,7 +25,23 @@ _READ = {"Real": float, "Integer": int, "Boolean": lambda s: s.strip().lower() i
 
 
 def component_parameters(path: str | os.PathLike) -> dict[str, dict[str, object]]:
-    """``{component name: {parameter name: value}}`` of the system file ``path``."""
+    """``{component name: {parameter name: value}}`` of the system file ``path``.
+
+    Parameters
+    ----------
+    path : str or PathLike
+        The ``.ssd`` file.
+
+    Returns
+    -------
+    dict
+        Per component, its parameter values (float, int, bool or str by their SSP type).
+
+    Raises
+    ------
+    ValueError
+        If a parameter does not hold exactly one ssv:Real, ssv:Integer, ssv:Boolean or ssv:String.
+    """
     root = ET.parse(path).getroot()
     out: dict[str, dict[str, object]] = {}
     for comp in root.iter(f"{{{NAMESPACES['ssd']}}}Component"):
@@ -39,7 +57,23 @@ def component_parameters(path: str | os.PathLike) -> dict[str, dict[str, object]
 
 
 def fixed_step_experiment(path: str | os.PathLike) -> tuple[float, float, float]:
-    """(start time, stop time, base step) of the system file ``path``'s OSP fixed-step experiment."""
+    """(start time, stop time, base step) of the system file ``path``'s OSP fixed-step experiment.
+
+    Parameters
+    ----------
+    path : str or PathLike
+        The ``.ssd`` file.
+
+    Returns
+    -------
+    tuple of float
+        In the SSP file's time unit (the FMUs' seconds); the start time defaults to 0.
+
+    Raises
+    ------
+    ValueError
+        If there is no DefaultExperiment with an osp:FixedStepAlgorithm.
+    """
     root = ET.parse(path).getroot()
     exp = root.find("ssd:DefaultExperiment", NAMESPACES)
     algo = root.find(".//osp:FixedStepAlgorithm", NAMESPACES)

@@ -19,8 +19,25 @@ _BUILT: dict[str, Path] = {}
 
 
 def built_fmu(folder, *, bundle_package: bool = True, model: str = "aero") -> Path:
-    """``LdvmAero.fmu`` (``model="section"``: ``LdvmSection.fmu``) built into ``folder`` (once per
-    process, model and option)."""
+    """``LdvmAero.fmu`` (``model="section"``: ``LdvmSection.fmu``) built into ``folder``.
+
+    Once per process, model and option; later calls return the same path.
+
+    Parameters
+    ----------
+    folder : str or Path
+        Where to build (e.g. from pytest's ``tmp_path_factory``); the FMU goes into its ``bundled/`` or
+        ``plain/`` subfolder.
+    bundle_package : bool, optional
+        As for :func:`~.build.build_fmu`.
+    model : str, optional
+        "aero" or "section".
+
+    Returns
+    -------
+    Path
+        The FMU.
+    """
     from .build import MODELS, build_fmu
 
     key = f"{model}:bundle={bundle_package}"
@@ -34,8 +51,26 @@ def built_fmu(folder, *, bundle_package: bool = True, model: str = "aero") -> Pa
 
 
 def harmonic_motion(t, *, alpha0=0.05, h0=0.1, beta0=0.03, omega=1.2, phase_beta=0.7):
-    """Pitch α = α0 sin ωt, heave h = h0 cos ωt, flap β = β0 sin(ωt + φ), with their exact rates,
-    as a dict of arrays at the times ``t`` (names as the FMU inputs)."""
+    """Pitch α = α0 sin ωt, heave h = h0 cos ωt, flap β = β0 sin(ωt + φ), with their exact rates.
+
+    Parameters
+    ----------
+    t : array_like
+        The times.
+    alpha0, beta0 : float, optional
+        Amplitudes [rad].
+    h0 : float, optional
+        Heave amplitude [length].
+    omega : float, optional
+        ω [rad/time].
+    phase_beta : float, optional
+        φ [rad].
+
+    Returns
+    -------
+    dict of ndarray
+        The arrays at the times ``t`` (names as the FMU inputs).
+    """
     import numpy as np
 
     t = np.asarray(t, dtype=float)
@@ -48,12 +83,31 @@ def harmonic_motion(t, *, alpha0=0.05, h0=0.1, beta0=0.03, omega=1.2, phase_beta
 
 
 def reference_run(config, times, signals, fields=("cl", "cd", "cm", "ch", "lesp", "n_tev")):
-    """Loads of the Python API for the motion ``signals`` at the communication points ``times``:
-    ``reset`` to the state at times[0], then ``step(state(t_{k+1}), t_{k+1} − t_k)``. Returns a
-    list of tuples of ``fields``, one per step."""
+    """Loads of the Python API for the motion ``signals`` at the communication points ``times``.
+
+    ``reset`` to the state at times[0], then ``step(state(t_{k+1}), t_{k+1} − t_k)``, the way the FMU
+    does.
+
+    Parameters
+    ----------
+    config : SolverConfig
+        The solver's configuration.
+    times : sequence of float
+        The communication points.
+    signals : dict of array_like
+        The inputs by name at those points (missing ones are 0).
+    fields : sequence of str, optional
+        The load fields returned.
+
+    Returns
+    -------
+    list of tuple
+        ``fields`` of the loads, one tuple per step.
+    """
     from ..aero.solver import AeroSolver
 
     def state(k):
+        """The body state at communication point ``k``."""
         return BodyState(*(float(signals[n][k]) if n in signals else 0.0 for n in INPUT_NAMES))
 
     solver = AeroSolver(config)

@@ -44,12 +44,36 @@ SECTION_REQUIRED = {
 
 
 def required_for(model_identifier: str) -> dict:
-    """The required variables of the model ``LdvmAero`` or ``LdvmSection`` (others: the aerofoil's)."""
+    """The required variables of the model ``LdvmAero`` or ``LdvmSection`` (others: the aerofoil's).
+
+    Parameters
+    ----------
+    model_identifier : str
+        The FMU's model identifier.
+
+    Returns
+    -------
+    dict
+        name -> (causality, type): :data:`SECTION_REQUIRED` or :data:`REQUIRED`.
+    """
     return SECTION_REQUIRED if model_identifier == "LdvmSection" else REQUIRED
 
 
 def validate_fmu(path: str | os.PathLike) -> list[str]:
-    """All problems found in the FMU at ``path`` (a .fmu file or an extracted folder)."""
+    """All problems found in the FMU at ``path`` (a .fmu file or an extracted folder).
+
+    fmpy's problems alone when it finds any; otherwise the project's checks of the module docstring.
+
+    Parameters
+    ----------
+    path : str or PathLike
+        The FMU.
+
+    Returns
+    -------
+    list of str
+        The problems; empty: the FMU is fine.
+    """
     from fmpy import read_model_description
     from fmpy.validation import validate_fmu as fmpy_validate
 

@@ -48,6 +48,18 @@ class SectionAdapter(AdapterBase):
 
     ``values`` is every variable's current value, indexed by value reference; typed get/set and
     reporting are :class:`AdapterBase`'s.
+
+    Parameters
+    ----------
+    emit : callable, optional
+        ``emit(status, message)`` (0 ok, 1 warning, 2 discard, 3 error).
+
+    Attributes
+    ----------
+    section : TypicalSection or None
+        The section, once initialised.
+    hold : bool
+        The ``hold_loads`` parameter: the input loads act over the whole step.
     """
 
     variables = VARIABLES
@@ -61,14 +73,17 @@ class SectionAdapter(AdapterBase):
         self._preview_due = True
 
     def _before_get(self) -> None:
+        """Before initialisation the outputs show the initial state the parameters give."""
         # before initialisation the outputs show the initial state the parameters give
         if self._preview_due and self.phase in (INSTANTIATED, INITIALISATION):
             self._preview()
 
     def _parameter_changed(self) -> None:
+        """Show the new initial state at the next get."""
         self._preview_due = True
 
     def _write_outputs(self, section) -> None:
+        """The motion, energy and step count of ``section`` into the outputs."""
         body = section.body_state()
         self.values[_MOTION] = [body.alpha, body.alpha_dot, body.h, body.h_dot, body.beta, body.beta_dot]
         self.values[_ENERGY] = section.energy()
@@ -86,7 +101,15 @@ class SectionAdapter(AdapterBase):
 
     # ------------------------------------------------------------------ life cycle
     def exit_initialisation(self) -> bool:
-        """Build the section; False, with the reason logged, if the parameters are bad."""
+        """Build the section; False, with the reason logged, if the parameters are bad.
+
+        A bad parameter then makes every ``do_step`` fail with the same message.
+
+        Returns
+        -------
+        bool
+            True when the section was built.
+        """
         self.phase = STEPPING
         self.section, self.config_error = None, None
         params = self.parameters()
@@ -104,7 +127,21 @@ class SectionAdapter(AdapterBase):
         return True
 
     def do_step(self, current_time: float, step_size: float) -> bool:
-        """One communication step; True on success (see the module docstring)."""
+        """One communication step; True on success (see the module docstring).
+
+        Parameters
+        ----------
+        current_time : float
+            t, where the instance must be [s].
+        step_size : float
+            h [s].
+
+        Returns
+        -------
+        bool
+            False on a refused step (not initialised, misplaced, non-finite load, h ≤ 0, Newton failure),
+            which leaves the section as it was, with the reason logged and in ``last_error``.
+        """
         section = self.section
         if section is None or self.phase != STEPPING:
             return self._refuse(current_time, step_size)
@@ -132,6 +169,7 @@ class SectionAdapter(AdapterBase):
         return True
 
     def terminate(self) -> None:
+        """Enter the terminated phase."""
         self.phase = TERMINATED
 
     def close(self) -> None:
@@ -139,12 +177,26 @@ class SectionAdapter(AdapterBase):
 
     # ------------------------------------------------------------------ FMU state
     def get_state(self) -> FmuState:
+        """The FMU state: the values, phase, times and ``TypicalSection.get_state()`` (None before initialisation)."""
         blob = self.section.get_state() if self.section is not None else None
         return FmuState(tuple(self.values), self.phase, self.start_time, self.time, blob, self.config_error)
 
     def set_state(self, state) -> bool:
-        """Restore ``state`` (possibly made by an instance with other parameters: the section is then
-        rebuilt from the state's). On failure the instance is unchanged and False is returned."""
+        """Restore ``state``.
+
+        It may have been made by an instance with other parameters: the section is then rebuilt from the
+        state's.
+
+        Parameters
+        ----------
+        state : FmuState
+            The state to restore.
+
+        Returns
+        -------
+        bool
+            False on failure; the instance is then unchanged.
+        """
         state = self._checked_state(state)
         if state is None:
             return False

@@ -24,6 +24,7 @@ _DOFS = ("h", "alpha", "beta")
 
 
 def _real(p: dict, name: str) -> float:
+    """The parameter ``name`` of ``p`` as a finite float (``ValueError`` naming it otherwise)."""
     try:
         x = float(p[name])
     except (TypeError, ValueError):
@@ -34,6 +35,7 @@ def _real(p: dict, name: str) -> float:
 
 
 def _reword(exc: ValueError) -> ValueError:
+    """A ``ValueError`` of the section's classes reworded to name the FMU parameter."""
     text = str(exc)
     for prefix in ("SectionParameters.", "TypicalSection: "):
         if text.startswith(prefix):
@@ -43,7 +45,25 @@ def _reword(exc: ValueError) -> ValueError:
 
 
 def section_parameters(p: dict):
-    """The non-dimensional :class:`~ldvm_cosim.structure.SectionParameters` of the values ``p``."""
+    """The non-dimensional :class:`~ldvm_cosim.structure.SectionParameters` of the values ``p``.
+
+    The flap parameters are read only with ``has_flap``.
+
+    Parameters
+    ----------
+    p : dict
+        The FMU's parameter values by name.
+
+    Returns
+    -------
+    SectionParameters
+        The section.
+
+    Raises
+    ------
+    ValueError
+        Naming the FMU parameter that is bad.
+    """
     from ...structure.parameters import SectionParameters
 
     flap = bool(p["has_flap"])
@@ -57,7 +77,23 @@ def section_parameters(p: dict):
 
 
 def springs(p: dict) -> dict:
-    """Restoring laws per degree of freedom, ``{"h": Spring, "alpha": Spring(, "beta": Spring)}``."""
+    """Restoring laws per degree of freedom, ``{"h": Spring, "alpha": Spring(, "beta": Spring)}``.
+
+    Parameters
+    ----------
+    p : dict
+        The FMU's parameter values by name (``cubic_*``, ``freeplay_*``; 0: linear).
+
+    Returns
+    -------
+    dict
+        ``{dof: Spring}``; ``beta`` only with ``has_flap``.
+
+    Raises
+    ------
+    ValueError
+        Naming a coefficient that is not finite or is < 0.
+    """
     from ...structure.section import Spring
 
     out = {}
@@ -71,7 +107,23 @@ def springs(p: dict) -> dict:
 
 
 def initial_state(p: dict) -> BodyState:
-    """The state at the start time from ``alpha0``, ``alpha_dot0``, ``h0``, ``h_dot0``, ``beta0``, ``beta_dot0``."""
+    """The state at the start time from ``alpha0``, ``alpha_dot0``, ``h0``, ``h_dot0``, ``beta0``, ``beta_dot0``.
+
+    Parameters
+    ----------
+    p : dict
+        The FMU's parameter values by name.
+
+    Returns
+    -------
+    BodyState
+        The initial state (angles [rad], heave positive up [length]).
+
+    Raises
+    ------
+    ValueError
+        Naming a value that is not finite, or a nonzero ``beta0`` / ``beta_dot0`` without a flap.
+    """
     values = {n: _real(p, f"{n}0") for n in ("alpha", "alpha_dot", "h", "h_dot", "beta", "beta_dot")}
     if not p["has_flap"]:
         for n in ("beta", "beta_dot"):
@@ -87,8 +139,25 @@ def hold_loads(p: dict) -> bool:
 
 
 def typical_section(p: dict):
-    """The :class:`~ldvm_cosim.structure.TypicalSection` of the parameter values ``p`` (name -> value),
-    at its initial state, with no force acting. Raises ``ValueError`` naming the parameter."""
+    """The :class:`~ldvm_cosim.structure.TypicalSection` of the parameter values ``p`` (name -> value).
+
+    At its initial state, with no force acting.
+
+    Parameters
+    ----------
+    p : dict
+        The FMU's parameter values by name.
+
+    Returns
+    -------
+    TypicalSection
+        The section.
+
+    Raises
+    ------
+    ValueError
+        Naming the parameter.
+    """
     from ...structure.section import TypicalSection
 
     params = section_parameters(p)

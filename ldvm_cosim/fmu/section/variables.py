@@ -34,16 +34,19 @@ _OMEGA_BETA_685 = 0.25 * math.sqrt(1.5)   # NACA Report 685-type section: ω_β 
 
 
 def _in(name, unit, quantity, description):
+    """A Real input, start 0."""
     return FmuVariable(name, "Real", "input", "continuous", 0.0, description, unit, None, quantity)
 
 
 def _out(name, source, description, type="Real", unit=None, quantity=None, display_unit=None):
+    """An output (continuous if Real, else discrete) with a neutral start, read from ``source``."""
     variability = "continuous" if type == "Real" else "discrete"
     start = {"Real": 0.0, "Integer": 0, "Boolean": False, "String": ""}[type]
     return FmuVariable(name, type, "output", variability, start, description, unit, display_unit, quantity, source)
 
 
 def _par(name, type, start, description, unit=None, quantity=None, display_unit=None):
+    """A fixed parameter."""
     return FmuVariable(name, type, "parameter", "fixed", start, description, unit, display_unit, quantity)
 
 
