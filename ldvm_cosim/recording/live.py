@@ -33,8 +33,25 @@ _COLUMNS = ("step", "t", "u", "dt", "cl", "cd", "cm", "ch", "lesp", *INPUT_FIELD
 class LiveViewer:
     """Streams ``on_step`` / ``on_snapshot`` messages of a :class:`~.writer.Recorder` to Rerun.
 
-    ``spawn=True`` starts a native viewer (default when no ``connect`` URL is given); ``connect``
-    is the gRPC URL of a running one; ``stream`` lets you pass your own ``rerun.RecordingStream``.
+    Steps are buffered and sent as columns with each snapshot (and at the end).
+
+    Parameters
+    ----------
+    config : SolverConfig
+        The run's configuration (logged as static data; its ``lesp_crit`` and ``chord`` set the view).
+    spawn : bool, optional
+        Start a native viewer (default when no ``connect`` URL is given).
+    connect : str, optional
+        The gRPC URL of a running viewer.
+    stream : rerun.RecordingStream, optional
+        Your own stream (then neither spawned nor connected here).
+    recording_id : str, optional
+        The Rerun recording id of a new stream.
+
+    Attributes
+    ----------
+    stream : rerun.RecordingStream
+        Where the messages go.
     """
 
     def __init__(self, config, *, spawn: bool | None = None, connect: str | None = None, stream=None,
@@ -61,12 +78,14 @@ class LiveViewer:
         self._c0: float | None = None
 
     def on_step(self, msg) -> None:
+        """Buffer one ``Step`` message (sent with the next snapshot)."""
         rows = self._rows
         for k in _COLUMNS:
             rows[k].append(getattr(msg, k))
         self._travelled += msg.u * msg.dt
 
     def _send_rows(self) -> None:
+        """Send the buffered steps as columns, if any."""
         if not self._rows["step"]:
             return
         cols = {k: np.asarray(v) for k, v in self._rows.items()}
@@ -74,6 +93,11 @@ class LiveViewer:
         self._rows = {k: [] for k in _COLUMNS}
 
     def on_snapshot(self, msg) -> None:
+        """Send the buffered steps, then the wake snapshot ``msg``.
+
+        The strength that gets full colour (the 95th percentile of |Γ| per kind) only grows as stronger
+        vortices appear; the foil-following frame is anchored at the first snapshot.
+        """
         self._send_rows()
         gamma = np.asarray(msg.gamma)
         kind = np.asarray(msg.kind)
@@ -88,12 +112,26 @@ class LiveViewer:
         scene.log_snapshot(self.stream, msg, x_ref, scales)
 
     def on_close(self) -> None:
+        """Send the remaining steps and flush the stream."""
         self._send_rows()
         self.stream.flush()
 
 
 def add_live_viewer(recorder, *, spawn: bool | None = None, connect: str | None = None) -> LiveViewer:
-    """Attach a :class:`LiveViewer` to ``recorder`` (from now on) and return it."""
+    """Attach a :class:`LiveViewer` to ``recorder`` (from now on) and return it.
+
+    Parameters
+    ----------
+    recorder : Recorder
+        The recorder.
+    spawn, connect
+        As for :class:`LiveViewer`.
+
+    Returns
+    -------
+    LiveViewer
+        The viewer, already a listener of ``recorder``.
+    """
     live = LiveViewer(recorder.solver.config, spawn=spawn, connect=connect)
     recorder.add_listener(live)
     return live

@@ -21,10 +21,20 @@ _FIELD_TYPE = {name: ftype for name, _, ftype, _, _ in STEP_FIELDS}
 
 
 class StepFiller:
-    """Fills one pre-built ``Step`` message per call and returns its serialised bytes.
+    """Fills one pre-built ``Step`` message per call and returns it, ready to serialise.
 
     The message object and the per-field converters are built once, so a step costs a few dozen
     attribute assignments and one ``SerializeToString`` (no dicts, no dataclass conversion).
+
+    Parameters
+    ----------
+    u_ref : float
+        The reference speed U [length/time], written when the body state has no speed of its own.
+
+    Attributes
+    ----------
+    message : Step
+        The reused protobuf message.
     """
 
     def __init__(self, u_ref: float):
@@ -34,7 +44,22 @@ class StepFiller:
         self._loads = tuple((name, conv[_FIELD_TYPE[name]]) for name in LOAD_FIELDS)
 
     def fill(self, state, dt: float, loads):
-        """Set every field from the body ``state`` (end of step), ``dt`` and the solver's ``loads``."""
+        """Set every field from the body ``state`` (end of step), ``dt`` and the solver's ``loads``.
+
+        Parameters
+        ----------
+        state : BodyState
+            The body state at the end of the step; ``state.u`` None: ``u`` = U and ``u_is_reference``.
+        dt : float
+            The step [time unit].
+        loads : Loads
+            The solver's loads of the step.
+
+        Returns
+        -------
+        Step
+            The filled message (the same object every call).
+        """
         m = self.message
         m.step = int(loads.step)
         m.t = float(loads.time)
@@ -62,6 +87,18 @@ def flap_line(cx: np.ndarray, cz: np.ndarray, hinge) -> tuple[np.ndarray, np.nda
     A node is aft of the hinge when it is farther from the leading edge than the hinge is; this is
     exact for a deflected flap on any mildly cambered foil (flap rotation keeps the distance order
     for |beta| < 90 deg) and needs no knowledge of the solver's node layout.
+
+    Parameters
+    ----------
+    cx, cz : ndarray
+        The camber nodes [length], leading edge first.
+    hinge : tuple of float or None
+        The hinge point (x, z); None: no flap.
+
+    Returns
+    -------
+    tuple of ndarray
+        (x, z) of the strip; empty without a flap.
     """
     if hinge is None or cx.size == 0:
         return np.empty(0), np.empty(0)
@@ -72,7 +109,18 @@ def flap_line(cx: np.ndarray, cz: np.ndarray, hinge) -> tuple[np.ndarray, np.nda
 
 
 def snapshot_message(solver):
-    """A ``WakeSnapshot`` message of the solver's current wake and deformed camber line."""
+    """A ``WakeSnapshot`` message of the solver's current wake and deformed camber line.
+
+    Parameters
+    ----------
+    solver : AeroSolver
+        The solver.
+
+    Returns
+    -------
+    WakeSnapshot
+        A fresh message: vortex positions, strengths, kinds, ages and births, camber line, hinge and flap.
+    """
     wake = solver.wake
     t = float(solver.time)
     birth = np.asarray(wake.birth, dtype=np.float64)

@@ -43,6 +43,22 @@ def time_to_ns(t: float) -> int:
 
 
 def software_metadata(version: str, schema_package: str, snapshot_every: int | None) -> dict[str, str]:
+    """The ``ldvm_cosim`` metadata record (see the module docstring).
+
+    Parameters
+    ----------
+    version : str
+        The ldvm-cosim version.
+    schema_package : str
+        The protobuf package.
+    snapshot_every : int or None
+        Steps between wake snapshots (None: 0).
+
+    Returns
+    -------
+    dict of str
+        The record.
+    """
     return {
         "software": "ldvm-cosim",
         "version": str(version),
@@ -56,6 +72,7 @@ def software_metadata(version: str, schema_package: str, snapshot_every: int | N
 
 
 def _flatten(prefix: str, value, out: dict[str, str]) -> None:
+    """One key per setting of ``value`` (nested ones dotted) into ``out``, each value as JSON."""
     if isinstance(value, dict):
         for key in sorted(value):
             _flatten(f"{prefix}.{key}" if prefix else str(key), value[key], out)
@@ -64,7 +81,18 @@ def _flatten(prefix: str, value, out: dict[str, str]) -> None:
 
 
 def config_metadata(config) -> dict[str, str]:
-    """The ``config`` metadata record of a ``SolverConfig``."""
+    """The ``config`` metadata record of a ``SolverConfig``.
+
+    Parameters
+    ----------
+    config : SolverConfig
+        The run's configuration.
+
+    Returns
+    -------
+    dict of str
+        ``json`` (the whole configuration, keys sorted) and one key per setting.
+    """
     d = config.as_dict()
     out = {"json": json.dumps(d, sort_keys=True, separators=(",", ":"))}
     _flatten("", d, out)
@@ -72,13 +100,28 @@ def config_metadata(config) -> dict[str, str]:
 
 
 def run_metadata(extra: dict | None) -> dict[str, str] | None:
+    """The ``run`` metadata record of the caller's ``metadata=``, or None without it.
+
+    Keys as strings, in sorted order; a value that is not a string is written as JSON.
+    """
     if not extra:
         return None
     return {str(k): v if isinstance(v, str) else json.dumps(v) for k, v in sorted(extra.items())}
 
 
 def config_from_metadata(record: dict[str, str]):
-    """Rebuild the ``SolverConfig`` from a ``config`` metadata record."""
+    """Rebuild the ``SolverConfig`` from a ``config`` metadata record.
+
+    Parameters
+    ----------
+    record : dict of str
+        The record (its ``json`` key is read).
+
+    Returns
+    -------
+    SolverConfig
+        The run's configuration.
+    """
     from ..aero.config import SolverConfig
 
     return SolverConfig.from_dict(json.loads(record["json"]))

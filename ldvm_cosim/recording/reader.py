@@ -37,6 +37,7 @@ class IncompleteRecordingError(ValueError):
 
 
 def _dtype(field) -> np.dtype:
+    """The numpy dtype of a ``Step`` field: bool, float64 for reals, int64 otherwise."""
     if field.type == FieldDescriptor.TYPE_BOOL:
         return np.dtype(bool)
     if field.type in (FieldDescriptor.TYPE_DOUBLE, FieldDescriptor.TYPE_FLOAT):
@@ -45,7 +46,15 @@ def _dtype(field) -> np.dtype:
 
 
 class StepTable(Mapping):
-    """Named numpy columns of the ``/step`` topic (a read-only mapping; also ``table.cl``)."""
+    """Named numpy columns of the ``/step`` topic (a read-only mapping; also ``table.cl``).
+
+    ``table["time"]`` is ``t`` when there is no ``time`` column.
+
+    Parameters
+    ----------
+    columns : dict of ndarray
+        The columns; made read-only.
+    """
 
     def __init__(self, columns: dict[str, np.ndarray]):
         self._columns = columns
@@ -53,17 +62,20 @@ class StepTable(Mapping):
             col.setflags(write=False)
 
     def __getitem__(self, name: str) -> np.ndarray:
+        """The column ``name`` (``time``: ``t``)."""
         if name == "time" and "time" not in self._columns:
             return self._columns["t"]
         return self._columns[name]
 
     def __getattr__(self, name: str) -> np.ndarray:
+        """The column ``name`` as an attribute."""
         try:
             return self[name]
         except KeyError:
             raise AttributeError(name) from None
 
     def __iter__(self):
+        """The column names."""
         return iter(self._columns)
 
     def __len__(self) -> int:
@@ -72,6 +84,7 @@ class StepTable(Mapping):
 
     @property
     def n_rows(self) -> int:
+        """Number of steps."""
         return len(next(iter(self._columns.values()))) if self._columns else 0
 
     def row(self, i: int) -> dict:
@@ -93,6 +106,7 @@ class StepTable(Mapping):
         return arr
 
     def __repr__(self) -> str:
+        """The number of steps and the column names."""
         return f"StepTable({self.n_rows} steps: {', '.join(self._columns)})"
 
 
@@ -100,9 +114,26 @@ class StepTable(Mapping):
 class WakeSnapshot:
     """One ``/wake`` message: free vortices (inertial frame) and the deformed camber line.
 
-    ``x, z`` [length], ``gamma`` [length²/time] clockwise positive, ``kind`` int8 (0 TEV, 1 LEV),
-    ``age`` and ``birth`` [time]; ``camber_x, camber_z`` at the chord nodes, LE first; ``hinge``
-    ``(x, z)`` or None; ``flap_x, flap_z`` the hinge then the nodes aft of it (empty if no flap).
+    Attributes
+    ----------
+    step : int
+        The solver step.
+    t : float
+        The time [time].
+    x, z : ndarray
+        Vortex positions [length].
+    gamma : ndarray
+        Strengths [length²/time], clockwise positive.
+    kind : ndarray of int8
+        0 TEV, 1 LEV.
+    age, birth : ndarray
+        [time].
+    camber_x, camber_z : ndarray
+        The camber line at the chord nodes, LE first [length].
+    hinge : tuple of float or None
+        ``(x, z)``, or None.
+    flap_x, flap_z : ndarray
+        The hinge then the nodes aft of it (empty if no flap).
     """
 
     step: int
@@ -120,19 +151,35 @@ class WakeSnapshot:
     flap_z: np.ndarray
 
     def __len__(self) -> int:
+        """Number of free vortices."""
         return int(self.x.shape[0])
 
     @property
     def is_lev(self) -> np.ndarray:
+        """Mask of the LEVs."""
         return self.kind == 1
 
     @property
     def is_tev(self) -> np.ndarray:
+        """Mask of the TEVs."""
         return self.kind == 0
 
 
 class Snapshots(Sequence):
-    """The wake snapshots in step order, with look-up by step index or by time."""
+    """The wake snapshots in step order, with look-up by step index or by time.
+
+    Parameters
+    ----------
+    items : list of WakeSnapshot
+        The snapshots, in step order.
+
+    Attributes
+    ----------
+    steps : ndarray of int64
+        Their solver steps.
+    times : ndarray of float64
+        Their times.
+    """
 
     def __init__(self, items: list[WakeSnapshot]):
         self._items = items
@@ -140,9 +187,11 @@ class Snapshots(Sequence):
         self.times = np.array([s.t for s in items], dtype=np.float64)
 
     def __getitem__(self, i):
+        """Snapshot (or slice of them) ``i``."""
         return self._items[i]
 
     def __len__(self) -> int:
+        """Number of snapshots."""
         return len(self._items)
 
     def at_step(self, step: int) -> WakeSnapshot:
@@ -153,7 +202,7 @@ class Snapshots(Sequence):
         return self._items[int(idx[0])]
 
     def at_time(self, t: float) -> WakeSnapshot:
-        """The latest snapshot taken at or before time ``t`` (within 1e-9 relative round-off)."""
+        """The latest snapshot taken at or before time ``t`` (within 1e-9 relative round-off; ``KeyError`` if none)."""
         tol = 1e-9 * max(1.0, abs(float(t)))
         i = int(np.searchsorted(self.times, float(t) + tol, side="right")) - 1
         if i < 0:
@@ -161,12 +210,33 @@ class Snapshots(Sequence):
         return self._items[i]
 
     def __repr__(self) -> str:
+        """The number of snapshots and their first steps."""
         return f"Snapshots({len(self)} at steps {self.steps.tolist()[:6]}{'...' if len(self) > 6 else ''})"
 
 
 @dataclass(frozen=True)
 class Recording:
-    """A recording read back into memory (see the module docstring)."""
+    """A recording read back into memory (see the module docstring).
+
+    Attributes
+    ----------
+    path : Path
+        The file.
+    steps : StepTable
+        The ``/step`` columns.
+    snapshots : Snapshots
+        The ``/wake`` snapshots.
+    config_dict : dict
+        The plain dict the run's ``SolverConfig`` came from.
+    metadata : dict
+        ``{record name: {key: value}}``.
+    attachments : dict
+        ``{name: bytes}``.
+    complete : bool
+        False if the file had no footer (a killed writer).
+    stop_reason : str
+        Why reading stopped.
+    """
 
     path: Path
     steps: StepTable
@@ -186,22 +256,28 @@ class Recording:
 
     @property
     def version(self) -> str | None:
+        """The ldvm-cosim version that wrote the file (None if not recorded)."""
         return self.metadata.get(md.SOFTWARE_RECORD, {}).get("version")
 
     @property
     def case_file(self) -> tuple[str, bytes] | None:
+        """The first attachment ``(name, bytes)`` (the case file), or None."""
         for name, data in self.attachments.items():
             return name, data
         return None
 
     def snapshot(self, step: int | None = None, t: float | None = None) -> WakeSnapshot:
-        """``snapshots.at_step(step)`` or ``snapshots.at_time(t)`` (give exactly one)."""
+        """``snapshots.at_step(step)`` or ``snapshots.at_time(t)`` (give exactly one).
+
+        Raises ``ValueError`` unless exactly one is given, ``KeyError`` if there is no such snapshot.
+        """
         if (step is None) == (t is None):
             raise ValueError("give exactly one of step= or t=")
         return self.snapshots.at_step(step) if step is not None else self.snapshots.at_time(t)
 
 
 def _message_class(schema, cache: dict):
+    """The protobuf class of an MCAP ``schema`` (its own file descriptor set), cached by schema id."""
     if schema.id not in cache:
         fds = descriptor_pb2.FileDescriptorSet.FromString(schema.data)
         pool = descriptor_pool.DescriptorPool()
@@ -212,6 +288,7 @@ def _message_class(schema, cache: dict):
 
 
 def _decode_steps(cls, payloads: list[bytes]) -> StepTable:
+    """The :class:`StepTable` of the ``Step`` messages ``payloads`` (one column per field of ``cls``)."""
     fields = cls.DESCRIPTOR.fields
     names = [f.name for f in fields]
     values = {n: [] for n in names}
@@ -224,7 +301,9 @@ def _decode_steps(cls, payloads: list[bytes]) -> StepTable:
 
 
 def _decode_snapshot(m) -> WakeSnapshot:
+    """The :class:`WakeSnapshot` of a decoded ``/wake`` message."""
     def arr(name):
+        """The repeated field ``name`` as float64."""
         return np.array(getattr(m, name), dtype=np.float64)
 
     return WakeSnapshot(
@@ -239,8 +318,25 @@ def _decode_snapshot(m) -> WakeSnapshot:
 def read_recording(path, strict: bool = True) -> Recording:
     """Read the recording at ``path`` into memory.
 
-    ``strict=True`` refuses a file without a footer (:class:`IncompleteRecordingError`); with
-    ``strict=False`` everything readable up to the break is returned (``rec.complete`` is False).
+    Messages are decoded with the schema stored in the file itself.
+
+    Parameters
+    ----------
+    path : str or Path
+        The MCAP file.
+    strict : bool, optional
+        True refuses a file without a footer; with False everything readable up to the break is
+        returned (``rec.complete`` is False).
+
+    Returns
+    -------
+    Recording
+        The recording.
+
+    Raises
+    ------
+    IncompleteRecordingError
+        With ``strict`` when the file has no footer.
     """
     path = Path(path)
     res = scan(path)

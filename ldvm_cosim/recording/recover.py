@@ -26,7 +26,23 @@ __all__ = ["recover", "RecoveryReport"]
 
 @dataclass(frozen=True)
 class RecoveryReport:
-    """What ``recover`` kept: counts per topic, whether ``src`` was already whole, and why it stopped."""
+    """What ``recover`` kept: counts per topic, whether ``src`` was already whole, and why it stopped.
+
+    Attributes
+    ----------
+    src, dst : Path
+        The files.
+    source_complete : bool
+        Whether ``src`` was already whole.
+    stop_reason : str
+        Why the scan of ``src`` stopped (empty if complete).
+    messages : int
+        Messages written.
+    messages_per_topic : dict
+        ``{topic: count}``.
+    metadata, attachments : int
+        Metadata and attachment records written.
+    """
 
     src: Path
     dst: Path
@@ -41,7 +57,24 @@ class RecoveryReport:
 def recover(src, dst, *, chunk_size: int = 4 * 1024 * 1024) -> RecoveryReport:
     """Write to ``dst`` a complete, indexed copy of everything readable in ``src``; returns a report.
 
-    ``src`` and ``dst`` must differ. Raises ``ValueError`` if ``src`` is not an MCAP file at all.
+    Parameters
+    ----------
+    src : str or Path
+        The (possibly damaged) recording.
+    dst : str or Path
+        Where to write; must differ from ``src``.
+    chunk_size : int, optional
+        The chunk size of the copy [bytes].
+
+    Returns
+    -------
+    RecoveryReport
+        What was kept.
+
+    Raises
+    ------
+    ValueError
+        If ``src`` and ``dst`` are the same file, or ``src`` is not an MCAP file at all.
     """
     src, dst = Path(src), Path(dst)
     if src.resolve() == dst.resolve():
@@ -77,6 +110,13 @@ def recover(src, dst, *, chunk_size: int = 4 * 1024 * 1024) -> RecoveryReport:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """The command line ``python -m ldvm_cosim.recording.recover SRC DST``.
+
+    Returns
+    -------
+    int
+        0, or 2 on an error (printed to stderr).
+    """
     import argparse
 
     parser = argparse.ArgumentParser(prog="python -m ldvm_cosim.recording.recover", description=__doc__.split("\n")[0])

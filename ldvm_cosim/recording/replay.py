@@ -27,7 +27,19 @@ __all__ = ["replay", "log_recording", "ReplaySummary", "default_bounds"]
 
 @dataclass(frozen=True)
 class ReplaySummary:
-    """What was logged: number of step rows and of snapshots, and the entity paths."""
+    """What was logged: number of step rows and of snapshots, and the entity paths.
+
+    Attributes
+    ----------
+    steps : int
+        Step rows.
+    snapshots : int
+        Wake snapshots.
+    entities : tuple of str
+        The entity paths, sorted.
+    complete_source : bool
+        Whether the recording was complete.
+    """
 
     steps: int
     snapshots: int
@@ -36,7 +48,20 @@ class ReplaySummary:
 
 
 def default_bounds(rec: Recording, frame: scene.FollowFrame) -> tuple[tuple[float, float], tuple[float, float]]:
-    """Initial view ranges (x', z) [length]: the foil and up to 8 chords of wake, all of the heave."""
+    """Initial view ranges (x', z) [length]: the foil and up to 8 chords of wake, all of the heave.
+
+    Parameters
+    ----------
+    rec : Recording
+        The recording.
+    frame : scene.FollowFrame
+        The foil-following frame (x' = x − x_ref).
+
+    Returns
+    -------
+    tuple of tuple of float
+        ((x'_min, x'_max), (z_min, z_max)).
+    """
     c = float(rec.config_dict.get("chord", 1.0))
     x_hi, z_lo, z_hi = 2.0 * c, -0.75 * c, 0.75 * c
     if len(rec.snapshots):
@@ -51,7 +76,20 @@ def default_bounds(rec: Recording, frame: scene.FollowFrame) -> tuple[tuple[floa
 
 
 def log_recording(rec: Recording, stream) -> ReplaySummary:
-    """Log everything of ``rec`` to the Rerun ``stream`` (static styles, series, snapshots)."""
+    """Log everything of ``rec`` to the Rerun ``stream`` (static styles, series, snapshots).
+
+    Parameters
+    ----------
+    rec : Recording
+        The recording.
+    stream : rerun.RecordingStream
+        Where to log.
+
+    Returns
+    -------
+    ReplaySummary
+        What was logged.
+    """
     frame = scene.FollowFrame.from_recording(rec)
     scales = {k: scene.strength_scale([s.gamma[s.kind == k] for s in rec.snapshots]) for k in (0, 1)}
     x_range, _ = default_bounds(rec, frame)
@@ -67,6 +105,7 @@ def log_recording(rec: Recording, stream) -> ReplaySummary:
 
 
 def _recording_id(path: Path) -> str:
+    """A Rerun recording id derived from the file's bytes (SHA-256), so the output depends only on the recording."""
     digest = hashlib.sha256(path.read_bytes()).digest()
     return str(uuid.UUID(bytes=digest[:16]))
 
@@ -74,10 +113,28 @@ def _recording_id(path: Path) -> str:
 def replay(source, *, save=None, spawn: bool = False, connect: str | None = None) -> ReplaySummary:
     """Replay the recording ``source`` (a path, or a :class:`Recording`) into Rerun.
 
-    Give one or more sinks: ``save`` (path of an ``.rrd`` to write, with the default blueprint),
-    ``spawn`` (start a native viewer), ``connect`` (gRPC URL of a running viewer, e.g.
-    ``rerun+http://127.0.0.1:9876/proxy``). An incomplete recording (killed writer) is replayed up to
-    where it breaks, with a warning.
+    An incomplete recording (killed writer) is replayed up to where it breaks, with a warning.
+
+    Parameters
+    ----------
+    source : str or Path or Recording
+        The recording.
+    save : str or Path, optional
+        Path of an ``.rrd`` to write, with the default blueprint.
+    spawn : bool, optional
+        Start a native viewer.
+    connect : str, optional
+        gRPC URL of a running viewer, e.g. ``rerun+http://127.0.0.1:9876/proxy``.
+
+    Returns
+    -------
+    ReplaySummary
+        What was logged.
+
+    Raises
+    ------
+    ValueError
+        If no sink is given.
     """
     import rerun as rr
 

@@ -29,7 +29,7 @@ PHASE_BETA = 0.0  # = pi/2 + phi_beta with phi_beta = -pi/2: the flap moves in p
 
 
 def sample_config():
-    """The sample case's SolverConfig (flat plate, flap at 0.75c, pivot c/3, LESP_crit 0.11)."""
+    """The sample case's SolverConfig (flat plate, flap at 0.75c, pivot c/3, LESP_crit 0.11, dt = 0.015 c/U)."""
     from .. import SolverConfig
 
     return SolverConfig(pivot=1.0 / 3.0, hinge=0.75, lesp_crit=0.11, dt=0.015)
@@ -37,7 +37,28 @@ def sample_config():
 
 def harmonic_state(t: float, h0: float = H0, alpha0: float = ALPHA0, beta0: float = BETA0,
                    omega: float = OMEGA, phase_alpha: float = PHASE_ALPHA, phase_beta: float = PHASE_BETA):
-    """BodyState of the harmonic heave / pitch / flap motion at time ``t`` (values and exact rates)."""
+    """BodyState of the harmonic heave / pitch / flap motion at time ``t`` (values and exact rates).
+
+    h = h0 sin ωt, α = α0 sin(ωt + φ_α), β = β0 sin(ωt + φ), with the defaults of the module docstring.
+
+    Parameters
+    ----------
+    t : float
+        Time [c/U].
+    h0 : float, optional
+        Heave amplitude [c].
+    alpha0, beta0 : float, optional
+        Pitch and flap amplitudes [rad].
+    omega : float, optional
+        ω [rad per c/U].
+    phase_alpha, phase_beta : float, optional
+        φ_α and the flap's phase [rad] (π/2 + φ_β).
+
+    Returns
+    -------
+    BodyState
+        The state.
+    """
     from .. import BodyState
 
     return BodyState(
@@ -51,7 +72,26 @@ def harmonic_state(t: float, h0: float = H0, alpha0: float = ALPHA0, beta0: floa
 
 
 def make_sample(path, n_steps: int | None = None, snapshot_every: int = 10, case_file=None) -> Path:
-    """Run the sample case for ``n_steps`` (default: two periods) and record it to ``path``."""
+    """Run the sample case for ``n_steps`` (default: two periods) and record it to ``path``.
+
+    Recorded without wall-clock flushes, so the file is the same bytes on any machine.
+
+    Parameters
+    ----------
+    path : str or Path
+        The MCAP file.
+    n_steps : int, optional
+        Steps to run.
+    snapshot_every : int, optional
+        A wake snapshot every that many steps.
+    case_file : optional
+        Attached to the recording, as for :class:`~.writer.Recorder`.
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     from .. import AeroSolver
     from .writer import Recorder
 
@@ -70,6 +110,13 @@ def make_sample(path, n_steps: int | None = None, snapshot_every: int = 10, case
 
 
 def main(argv: list[str] | None = None) -> int:
+    """The command line (see the module docstring).
+
+    Returns
+    -------
+    int
+        0.
+    """
     parser = argparse.ArgumentParser(prog="python -m ldvm_cosim.recording.sample", description=__doc__.split("\n")[0])
     parser.add_argument("out", nargs="?", default="recordings/sample.mcap")
     parser.add_argument("--steps", type=int, default=None, help="number of steps (default: two periods)")

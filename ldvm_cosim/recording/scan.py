@@ -26,7 +26,25 @@ _RECORD_HEAD = struct.Struct("<BQ")
 
 @dataclass
 class ScanResult:
-    """Everything readable in a file, in file order (``messages`` as ``mcap.records.Message``)."""
+    """Everything readable in a file, in file order (``messages`` as ``mcap.records.Message``).
+
+    Attributes
+    ----------
+    header : Header or None
+        The header record.
+    schemas, channels : dict
+        By id (the first of each id).
+    messages : list of Message
+        The messages of the whole chunks.
+    metadata, attachments : list
+        The metadata and attachment records (outside the summary).
+    complete : bool
+        A footer and the closing magic were found.
+    stop_reason : str
+        Why the scan ended before a footer (empty if complete).
+    bytes_used : int
+        Offset just past the last record that was read whole.
+    """
 
     header: Header | None = None
     schemas: dict[int, Schema] = field(default_factory=dict)
@@ -40,6 +58,7 @@ class ScanResult:
 
 
 def _parse(opcode: int, body: bytes):
+    """The ``mcap`` record of ``opcode`` parsed from ``body``; None for records not needed (indexes, statistics, summary offsets)."""
     stream = ReadDataStream(io.BytesIO(body))
     if opcode == Opcode.MESSAGE:
         return Message.read(stream, len(body))
@@ -56,6 +75,7 @@ def _parse(opcode: int, body: bytes):
 
 
 def _take(result: ScanResult, record, in_summary: bool) -> None:
+    """Keep ``record`` in ``result`` (schemas and channels always; messages, metadata, attachments outside the summary)."""
     if isinstance(record, Schema):
         result.schemas.setdefault(record.id, record)
     elif isinstance(record, Channel):
@@ -71,7 +91,20 @@ def _take(result: ScanResult, record, in_summary: bool) -> None:
 def scan(path) -> ScanResult:
     """Read every whole record of the MCAP file at ``path`` (see the module docstring).
 
-    Raises ``ValueError`` if the file does not even start like an MCAP file.
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+
+    Returns
+    -------
+    ScanResult
+        Everything readable, and why the scan stopped.
+
+    Raises
+    ------
+    ValueError
+        If the file does not even start like an MCAP file.
     """
     with open(path, "rb") as f:
         data = f.read()

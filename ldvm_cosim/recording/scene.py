@@ -65,14 +65,43 @@ SERIES = {
 
 
 def strength_scale(gammas) -> float:
-    """The |Γ| that gets full colour: the 95th percentile of |Γ| (1 if there is none)."""
+    """The |Γ| that gets full colour: the 95th percentile of |Γ| (1 if there is none).
+
+    Parameters
+    ----------
+    gammas : iterable of array_like
+        Circulations [length²/time]; non-finite and zero values are ignored.
+
+    Returns
+    -------
+    float
+        The scale [length²/time].
+    """
     g = np.abs(np.concatenate([np.asarray(x, dtype=float).ravel() for x in gammas] or [np.empty(0)]))
     g = g[np.isfinite(g) & (g > 0)]
     return float(np.percentile(g, 95)) if g.size else 1.0
 
 
 def vortex_colors(gamma: np.ndarray, kind: int, scale: float) -> np.ndarray:
-    """RGBA uint8 colours of vortices of one ``kind`` (0 TEV, 1 LEV) with circulations ``gamma``."""
+    """RGBA uint8 colours of vortices of one ``kind`` (0 TEV, 1 LEV) with circulations ``gamma``.
+
+    By sign (Γ > 0, clockwise: red TEVs, orange LEVs; Γ < 0: blue TEVs, green LEVs) and by strength:
+    grey for |Γ| → 0, full colour from |Γ| = ``scale`` (blended with √(|Γ|/scale)).
+
+    Parameters
+    ----------
+    gamma : ndarray
+        Circulations [length²/time], clockwise positive.
+    kind : int
+        0 TEV, 1 LEV.
+    scale : float
+        The |Γ| that gets full colour (≤ 0: 1).
+
+    Returns
+    -------
+    ndarray of uint8, shape (n, 4)
+        The colours.
+    """
     gamma = np.asarray(gamma, dtype=float)
     frac = np.sqrt(np.clip(np.abs(gamma) / (scale if scale > 0 else 1.0), 0.0, 1.0))[:, None]
     pos, neg = _SIGN_COLOURS[int(kind)]
@@ -90,6 +119,15 @@ class FollowFrame:
     x_ref = c0 − S(step), where S is the distance travelled, Σ u·dt over the recorded steps, and c0
     is chosen so that the leading edge sits on average at x' = 0 over the snapshots. The pitching and
     flapping motion therefore shows in the view, the steady translation does not.
+
+    Parameters
+    ----------
+    steps : array_like of int
+        The recorded solver steps.
+    travelled : array_like of float
+        S at those steps [length].
+    c0 : float, optional
+        [length].
     """
 
     def __init__(self, steps, travelled, c0: float = 0.0):
@@ -99,6 +137,7 @@ class FollowFrame:
 
     @classmethod
     def from_recording(cls, rec) -> "FollowFrame":
+        """The frame of a :class:`~.reader.Recording`: S from its ``u`` and ``dt`` columns, c0 from its snapshots."""
         st = rec.steps
         travelled = np.cumsum(st["u"] * st["dt"]) if st.n_rows else np.empty(0)
         frame = cls(st["step"] if st.n_rows else np.empty(0, np.int64), travelled)
@@ -108,22 +147,39 @@ class FollowFrame:
         return frame
 
     def distance(self, step: int) -> float:
-        """Distance travelled up to solver step ``step`` (0 before the first recorded step)."""
+        """Distance travelled up to solver step ``step`` (0 before the first recorded step) [length]."""
         if self.steps.size == 0:
             return 0.0
         i = int(np.searchsorted(self.steps, step, side="right")) - 1
         return float(self.travelled[i]) if i >= 0 else 0.0
 
     def x_ref(self, step: int) -> float:
+        """x_ref = c0 − S at solver step ``step`` [length]."""
         return self.c0 - self.distance(step)
 
 
 def _fmt(v) -> str:
+    """A float with four significant digits, anything else as ``str``."""
     return f"{v:.4g}" if isinstance(v, float) else str(v)
 
 
 def legend_text(config_dict: dict, version: str | None, scales: dict) -> str:
-    """Markdown legend: the run's main settings and what the colours mean."""
+    """Markdown legend: the run's main settings and what the colours mean.
+
+    Parameters
+    ----------
+    config_dict : dict
+        The run's ``SolverConfig`` as a dict.
+    version : str or None
+        The ldvm-cosim version that wrote it.
+    scales : dict
+        ``{kind: |Γ| of full colour}``.
+
+    Returns
+    -------
+    str
+        The legend.
+    """
     lc = config_dict.get("lesp_crit")
     hinge = config_dict.get("hinge")
     lines = [
@@ -140,7 +196,23 @@ def legend_text(config_dict: dict, version: str | None, scales: dict) -> str:
 
 
 def log_static(stream, config_dict: dict, version: str | None, scales: dict, x_range=(-0.75, 6.0)) -> None:
-    """Series styles, the z-up transform, the z = 0 reference line and the legend (all static)."""
+    """Series styles, the z-up transform, the z = 0 reference line and the legend (all static).
+
+    Rerun's 2-D views draw y downwards: the world is flipped so that z is up.
+
+    Parameters
+    ----------
+    stream : rerun.RecordingStream
+        Where to log.
+    config_dict : dict
+        The run's configuration.
+    version : str or None
+        The ldvm-cosim version.
+    scales : dict
+        ``{kind: |Γ| of full colour}``.
+    x_range : tuple of float, optional
+        The x' extent of the reference line [length].
+    """
     import rerun as rr
 
     # Rerun's 2-D views draw y downwards: flip the world so that z is up (hover shows true z).
@@ -155,12 +227,25 @@ def log_static(stream, config_dict: dict, version: str | None, scales: dict, x_r
 
 
 def set_time(stream, step: int, t: float) -> None:
+    """Set the ``step`` (sequence) and ``time`` (duration) timelines of ``stream``."""
     stream.set_time("step", sequence=int(step))
     stream.set_time("time", duration=float(t))
 
 
 def log_snapshot(stream, snap, x_ref: float, scales: dict) -> None:
-    """Log one wake snapshot (any object with the fields of :class:`.reader.WakeSnapshot`)."""
+    """Log one wake snapshot (any object with the fields of :class:`.reader.WakeSnapshot`).
+
+    Parameters
+    ----------
+    stream : rerun.RecordingStream
+        Where to log.
+    snap : WakeSnapshot
+        The snapshot.
+    x_ref : float
+        The frame's x_ref at the snapshot [length] (x' = x − x_ref).
+    scales : dict
+        ``{kind: |Γ| of full colour}``.
+    """
     import rerun as rr
 
     set_time(stream, snap.step, snap.t)
@@ -194,7 +279,19 @@ def log_snapshot(stream, snap, x_ref: float, scales: dict) -> None:
 
 
 def send_step_columns(stream, steps, lesp_crit) -> None:
-    """All the time series at once (``steps``: a mapping of numpy columns like ``Recording.steps``)."""
+    """All the time series at once (``steps``: a mapping of numpy columns like ``Recording.steps``).
+
+    Angles are sent in degrees; ±LESP_crit only when ``lesp_crit`` is given.
+
+    Parameters
+    ----------
+    stream : rerun.RecordingStream
+        Where to send.
+    steps : mapping of ndarray
+        The step columns.
+    lesp_crit : float or None
+        The critical LESP.
+    """
     import rerun as rr
 
     n = len(steps["step"])
@@ -217,7 +314,18 @@ def send_step_columns(stream, steps, lesp_crit) -> None:
 
 
 def blueprint(x_range=(-0.75, 6.0), z_range=(-1.5, 1.5)):
-    """The default layout: the wake view and the legend on top, the four plots in a 2 x 2 grid below."""
+    """The default layout: the wake view and the legend on top, the four plots in a 2 x 2 grid below.
+
+    Parameters
+    ----------
+    x_range, z_range : tuple of float, optional
+        The wake view's initial ranges [length].
+
+    Returns
+    -------
+    rerun.blueprint.Blueprint
+        The layout.
+    """
     import rerun.blueprint as rrb
 
     return rrb.Blueprint(

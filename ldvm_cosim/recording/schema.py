@@ -108,6 +108,7 @@ _KIND_VALUES = (("TEV", 0), ("LEV", 1))  # equal to ldvm_cosim.aero.wake.TEV / L
 
 
 def _add_message(fdp, name: str, table) -> None:
+    """Add the message ``name`` with the fields of ``table`` to the file descriptor ``fdp``."""
     F = descriptor_pb2.FieldDescriptorProto
     msg = fdp.message_type.add(name=name)
     for fname, number, ftype, repeated, _ in table:
@@ -122,6 +123,7 @@ def _add_message(fdp, name: str, table) -> None:
 
 @lru_cache(maxsize=None)
 def _file_descriptor_bytes() -> bytes:
+    """The schema's ``FileDescriptorProto``, serialised deterministically (cached)."""
     fdp = descriptor_pb2.FileDescriptorProto(name=FILE_NAME, package=PACKAGE, syntax="proto3")
     enum = fdp.enum_type.add(name=KIND_ENUM)
     for name, number in _KIND_VALUES:
@@ -183,7 +185,18 @@ def render_proto() -> str:
 
 
 def write_proto(path=None) -> Path:
-    """Write :func:`render_proto` to ``path`` (default: the committed ``ldvm_recording.proto``)."""
+    """Write :func:`render_proto` to ``path`` (default: the committed ``ldvm_recording.proto``).
+
+    Parameters
+    ----------
+    path : str or Path, optional
+        Where to write.
+
+    Returns
+    -------
+    Path
+        The file written.
+    """
     path = Path(path) if path is not None else PROTO_PATH
     path.write_text(render_proto(), encoding="utf-8")
     return path

@@ -79,37 +79,51 @@ class Recorder:
 
     Parameters
     ----------
-    solver:
-        An ``AeroSolver`` (anything with ``step``, ``time``, ``step_count``, ``config``, ``wake``,
-        ``camber_line()`` and ``hinge_point()``). It is used, never modified, by the recorder.
-    path:
+    solver : AeroSolver
+        Anything with ``step``, ``time``, ``step_count``, ``config``, ``wake``, ``camber_line()`` and
+        ``hinge_point()``. It is used, never modified, by the recorder.
+    path : str or Path
         The ``.mcap`` file to write (replaced if it exists; parent folders are created).
-    snapshot_every:
+    snapshot_every : int or None, optional
         Take a wake snapshot whenever the solver's step count passes a multiple of this (K steps);
         ``0`` or ``None``: only on demand (:meth:`snapshot`) and at the end.
-    case_file:
+    case_file : str or Path or tuple, optional
         Optional case file (e.g. TOML) to store as an MCAP attachment, byte for byte: a path, or a
         ``(name, bytes)`` pair for a case held in memory.
-    metadata:
+    metadata : dict, optional
         Optional extra ``{key: value}`` stored as the ``run`` metadata record (values as strings,
         non-strings as JSON). Keep it deterministic (no dates) if you want identical files.
-    final_snapshot:
+    final_snapshot : bool, optional
         Take a snapshot of the final state when closing (unless the last step already has one).
-    compression:
-        "zstd" (default), "lz4" or "none"; ``chunk_size`` [bytes] closes a chunk early if it grows
-        beyond this between two flushes.
-    flush_every:
+    compression : str, optional
+        "zstd" (default), "lz4" or "none".
+    chunk_size : int, optional
+        [bytes]: closes a chunk early if it grows beyond this between two flushes.
+    flush_every : int or None, optional
         Close the chunk in progress and hand it to the OS after this many steps (N, default
         :data:`FLUSH_EVERY`), whatever the snapshot interval; ``None`` or ``0``: no step bound.
         A process killed outright loses at most the steps since the last flush.
-    flush_seconds:
+    flush_seconds : float or None, optional
         Also flush at the first step taken ``flush_seconds`` (T, default :data:`FLUSH_SECONDS`) of
         wall-clock time or more after the last flush; ``None``: no time bound, and the file's bytes
         depend only on the run (the chunk boundaries otherwise depend on the machine's speed).
-    listeners:
+    listeners : iterable, optional
         Objects with ``on_step(step_message)`` and ``on_snapshot(wake_message)`` (e.g. the live Rerun
         viewer of :mod:`ldvm_cosim.recording.live`); called after each write. A listener that raises
         is warned about and dropped; it never breaks the recording.
+
+    Attributes
+    ----------
+    n_steps : int
+        Step messages written.
+    n_snapshots : int
+        WakeSnapshot messages written.
+
+    Raises
+    ------
+    ValueError
+        On a negative or non-integer ``snapshot_every`` or ``flush_every``, an unknown
+        ``compression``, or a ``flush_seconds`` that is not positive.
     """
 
     def __init__(
@@ -127,6 +141,7 @@ class Recorder:
         flush_seconds: float | None = FLUSH_SECONDS,
         listeners=(),
     ):
+        """Check the options, open the file and write everything before the first message (see the class)."""
         if snapshot_every is not None and (int(snapshot_every) != snapshot_every or snapshot_every < 0):
             raise ValueError(f"snapshot_every = {snapshot_every!r}: must be a non-negative integer or None")
         if compression not in _COMPRESSION:
@@ -165,11 +180,13 @@ class Recorder:
 
     # -- set-up -----------------------------------------------------------------------------------
     def _first_boundary(self, step_count: int) -> int | None:
+        """The first multiple of ``snapshot_every`` after ``step_count`` (None without periodic snapshots)."""
         if not self.snapshot_every:
             return None
         return (step_count // self.snapshot_every + 1) * self.snapshot_every
 
     def _write_header_records(self, case, extra) -> None:
+        """The metadata records, the case-file attachment, the schemas and the channels."""
         from .. import __version__
 
         w = self._writer
@@ -213,7 +230,22 @@ class Recorder:
     def step(self, state, dt: float):
         """``solver.step(state, dt)``, then one ``/step`` message (and a snapshot when due).
 
-        Returns the solver's ``Loads`` unchanged. If the solver raises, nothing is written.
+        Parameters
+        ----------
+        state : BodyState
+            The body state at the end of the step.
+        dt : float
+            The step [time unit].
+
+        Returns
+        -------
+        Loads
+            The solver's ``Loads``, unchanged. If the solver raises, nothing is written.
+
+        Raises
+        ------
+        RuntimeError
+            If the recorder is closed.
         """
         self._check_open()
         loads = self.solver.step(state, dt)
@@ -241,6 +273,16 @@ class Recorder:
         """Write a ``/wake`` snapshot of the current state now and flush; returns its step index.
 
         A second call at the same step writes nothing more.
+
+        Returns
+        -------
+        int
+            The solver step of the snapshot.
+
+        Raises
+        ------
+        RuntimeError
+            If the recorder is closed.
         """
         self._check_open()
         step = int(self.solver.step_count)
@@ -275,14 +317,17 @@ class Recorder:
     # -- pass-throughs ----------------------------------------------------------------------------
     @property
     def time(self) -> float:
+        """The solver's time."""
         return self.solver.time
 
     @property
     def step_count(self) -> int:
+        """The solver's step count."""
         return self.solver.step_count
 
     @property
     def closed(self) -> bool:
+        """Whether the recorder is closed."""
         return self._closed
 
     # -- closing ----------------------------------------------------------------------------------
@@ -309,16 +354,20 @@ class Recorder:
                     warnings.warn(f"Recorder: listener {listener!r} failed on close: {exc!r}", stacklevel=2)
 
     def __enter__(self) -> "Recorder":
+        """The recorder."""
         return self
 
     def __exit__(self, exc_type, exc, tb) -> None:
+        """Close the recorder (the file is finished even when leaving by an exception)."""
         self.close()
 
     def _check_open(self) -> None:
+        """``RuntimeError`` if the recorder is closed."""
         if self._closed:
             raise RuntimeError(f"Recorder for {os.fspath(self.path)!r} is closed")
 
     def _notify(self, method: str, msg) -> None:
+        """Call ``method(msg)`` of every listener; one that raises is warned about and dropped."""
         for listener in list(self._listeners):
             try:
                 getattr(listener, method)(msg)
@@ -327,5 +376,6 @@ class Recorder:
                 self._listeners.remove(listener)
 
     def __repr__(self) -> str:
+        """The path, the counts and whether the recorder is open."""
         state = "closed" if self._closed else "open"
         return f"Recorder({os.fspath(self.path)!r}, {self.n_steps} steps, {self.n_snapshots} snapshots, {state})"
