@@ -28,30 +28,85 @@ __all__ = ["AeroComponent", "StructureComponent", "CouplingDiverged", "Master"]
 
 @runtime_checkable
 class AeroComponent(Protocol):
-    def step(self, body: BodyState, dt: float) -> Any: ...
+    """The aerofoil as the masters see it: ``step(body, dt) -> loads`` (see the module docstring).
+
+    The implicit master also needs ``get_state()`` / ``set_state(state)``; ``reset(body)`` is used when
+    present.
+    """
+    def step(self, body: BodyState, dt: float) -> Any:
+        """Step to ``body``, the body state at the **end** of the step.
+
+        Parameters
+        ----------
+        body : BodyState
+            The motion at t + dt.
+        dt : float
+            The step [time unit].
+
+        Returns
+        -------
+        object
+            Loads-like: ``lift``, ``moment``, ``hinge_moment`` (dimensional; lift positive up, moment
+            nose-up, hinge moment in the +β sense), and optionally the coefficients.
+        """
+        ...
 
 
 @runtime_checkable
 class StructureComponent(Protocol):
+    """The structure as the masters see it (the step interface of :class:`~ldvm_cosim.structure.TypicalSection`).
+
+    Attributes
+    ----------
+    load_scale : ndarray
+        The array that makes the generalised force non-dimensional.
+    """
+
     load_scale: np.ndarray
 
-    def step(self, loads, dt: float) -> BodyState: ...
+    def step(self, loads, dt: float) -> BodyState:
+        """Step with ``loads`` acting at the end of the step; returns the body state at t + dt."""
+        ...
 
-    def set_loads(self, loads) -> None: ...
+    def set_loads(self, loads) -> None:
+        """Take ``loads`` as the force acting now."""
+        ...
 
-    def body_state(self) -> BodyState: ...
+    def body_state(self) -> BodyState:
+        """The current body state."""
+        ...
 
-    def generalised_force(self, loads) -> np.ndarray: ...
+    def generalised_force(self, loads) -> np.ndarray:
+        """The generalised force of ``loads`` (an array per degree of freedom)."""
+        ...
 
-    def get_state(self) -> Any: ...
+    def get_state(self) -> Any:
+        """An opaque snapshot of the structure."""
+        ...
 
-    def set_state(self, state) -> None: ...
+    def set_state(self, state) -> None:
+        """Restore a snapshot of :meth:`get_state`."""
+        ...
 
 
 class CouplingDiverged(RuntimeError):
     """A coupled run stopped: a component refused a step or the motion blew up.
 
-    ``history`` holds the steps completed before the failure; ``step`` is the failing step (1-based).
+    Parameters
+    ----------
+    message : str
+        What failed.
+    history : CouplingHistory
+        The steps completed before the failure.
+    step : int
+        The failing step (1-based).
+
+    Attributes
+    ----------
+    history : CouplingHistory
+        The steps completed before the failure.
+    step : int
+        The failing step (1-based).
     """
 
     def __init__(self, message: str, history: CouplingHistory, step: int):
@@ -61,7 +116,20 @@ class CouplingDiverged(RuntimeError):
 
 
 def motion_vector(body: BodyState, semichord: float) -> np.ndarray:
-    """[h/b, α, β]: the displacements, non-dimensional."""
+    """[h/b, α, β]: the displacements, non-dimensional.
+
+    Parameters
+    ----------
+    body : BodyState
+        The body state (h positive up [length], α, β [rad]).
+    semichord : float
+        b [length].
+
+    Returns
+    -------
+    ndarray, shape (3,)
+        [h/b, α, β].
+    """
     return np.array([body.h / semichord, body.alpha, body.beta])
 
 
@@ -72,6 +140,35 @@ class Master:
     current state) at t = 0; the structure starts with no aerodynamic force acting (the aerofoil
     has computed none yet: an impulsive start), so its first acceleration is the structural one.
     With ``reset=False`` the components are used as they are (e.g. to continue a run).
+
+    Parameters
+    ----------
+    aero : AeroComponent
+        The aerofoil.
+    structure : StructureComponent
+        The structure.
+    initial : BodyState, optional
+        The body state at the start (only with ``reset``).
+    reset : bool, optional
+        Reset both components to ``initial``.
+
+    Attributes
+    ----------
+    initial : BodyState
+        The structure's state at the start.
+    semichord : float
+        b [length] (1 when the structure has none), for motion convergence in h/b.
+    scale : ndarray
+        The structure's ``load_scale``.
+    time : float
+        The time the coupled system is at.
+    steps_done : int
+        Coupled steps taken.
+
+    Raises
+    ------
+    ValueError
+        If a component lacks a required method, or ``initial`` is given with ``reset=False``.
     """
 
     name = "master"
@@ -98,17 +195,52 @@ class Master:
         self.steps_done = 0
 
     def advance(self, dt: float):
-        """One coupled step; returns (body, loads, info dict with iterations/residuals)."""
+        """One coupled step; returns (body, loads, info dict with iterations/residuals).
+
+        Parameters
+        ----------
+        dt : float
+            The communication step [time unit].
+
+        Returns
+        -------
+        tuple
+            (BodyState at t + dt, the aerofoil's loads, ``{"iterations", "residual", "motion_residual",
+            "converged"}``).
+        """
         raise NotImplementedError
 
     def run(self, n_steps: int, dt: float, progress: bool = False, callback=None,
             description: str | None = None, stop=None) -> CouplingHistory:
         """``n_steps`` coupled steps of ``dt`` (the communication step, in the aerofoil's time unit).
 
-        ``callback(k, body, loads, info)`` after each step; ``stop(k, body, loads)``: end the run
-        (normally, with the steps so far) after a step where it returns True. Raises
-        :class:`CouplingDiverged` (with the partial history) if a component refuses a step or the
-        motion becomes non-finite.
+        Parameters
+        ----------
+        n_steps : int
+            The number of steps, ≥ 1.
+        dt : float
+            The communication step, finite and > 0.
+        progress : bool, optional
+            A progress bar (tqdm).
+        callback : callable, optional
+            ``callback(k, body, loads, info)`` after each step.
+        description : str, optional
+            The progress bar's label.
+        stop : callable, optional
+            ``stop(k, body, loads)``: end the run (normally, with the steps so far) after a step where it
+            returns True.
+
+        Returns
+        -------
+        CouplingHistory
+            The run.
+
+        Raises
+        ------
+        ValueError
+            On a bad ``n_steps`` or ``dt``.
+        CouplingDiverged
+            (With the partial history) if a component refuses a step or the motion becomes non-finite.
         """
         n_steps = int(n_steps)
         if n_steps < 1:
@@ -143,5 +275,6 @@ class Master:
         return out.history()
 
     def _commit(self, dt: float) -> None:
+        """Count an accepted step of ``dt``."""
         self.time += dt
         self.steps_done += 1

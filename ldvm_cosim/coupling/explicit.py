@@ -38,10 +38,25 @@ SCHEMES = ("gauss-seidel", "jacobi")
 class ExplicitStaggered(Master):
     """Explicit staggered coupling of ``aero`` and ``structure`` (see the module docstring).
 
-    ``initial``: the body state at the start (both components are reset to it when ``reset``;
-    default the structure's current state); ``predictor``: "last", "linear" or "quadratic";
-    ``scheme``: "gauss-seidel" (serial, default) or "jacobi" (parallel: the aerofoil sees the
-    motion one step late; see the module docstring).
+    Parameters
+    ----------
+    aero, structure
+        The components (:mod:`.components`).
+    initial : BodyState, optional
+        The body state at the start (both components are reset to it when ``reset``; default the
+        structure's current state).
+    predictor : str, optional
+        "last", "linear" or "quadratic" (:class:`~.predictors.LoadPredictor`).
+    reset : bool, optional
+        As for :class:`~.components.Master`.
+    scheme : str, optional
+        "gauss-seidel" (serial, default) or "jacobi" (parallel: the aerofoil sees the motion one step
+        late; see the module docstring).
+
+    Raises
+    ------
+    ValueError
+        On an unknown ``scheme`` (or as for :class:`~.components.Master`).
     """
 
     name = "explicit"
@@ -55,6 +70,20 @@ class ExplicitStaggered(Master):
         self.scheme = scheme
 
     def advance(self, dt: float):
+        """One staggered step (see the module docstring).
+
+        If the aerofoil refuses the motion, the structure goes back to t too and the error propagates.
+
+        Parameters
+        ----------
+        dt : float
+            The communication step [time unit].
+
+        Returns
+        -------
+        tuple
+            (BodyState at t + dt, loads, info with one iteration and NaN residuals).
+        """
         s = self.structure
         q_pred = self.predictor.predict(getattr(s, "force", np.zeros_like(self.scale)))
         saved = s.get_state() if callable(getattr(s, "get_state", None)) else None

@@ -52,7 +52,21 @@ __all__ = ["AeroFmu", "SectionFmu"]
 
 
 class _FmuComponent:
-    """One FMU instance behind a coupling component: extraction, (re)instantiation, state, close."""
+    """One FMU instance behind a coupling component: extraction, (re)instantiation, state, close.
+
+    Parameters
+    ----------
+    fmu : str or Path
+        The FMU file (not read when ``unzip_dir`` is given).
+    parameters : dict or None
+        FMU parameter values by name.
+    unzip_dir : str or Path, optional
+        An extracted FMU to reuse; otherwise the FMU is extracted here and removed on :meth:`close`.
+    instance_name : str
+        The instance name (in error messages too).
+    logging_on : bool
+        Instantiate with logging on.
+    """
 
     kind = "FMU"
 
@@ -68,6 +82,7 @@ class _FmuComponent:
         self._fresh_at = None   # the initial state of a fresh (not yet stepped) instance
 
     def _open(self, initial_inputs: dict, fresh_at) -> None:
+        """A new, initialised instance (the previous one closed) with ``initial_inputs``; fresh at ``fresh_at``."""
         from ..fmu.drive import SlaveSession
 
         self._close_session()
@@ -78,6 +93,7 @@ class _FmuComponent:
         self._fresh_at = fresh_at
 
     def _do_step(self, dt: float) -> None:
+        """doStep of ``dt``; ``ValueError`` with the FMU's ``last_error`` on a failed step (the FMU is then unchanged)."""
         session = self.session
         if not session.step(dt):
             message = session.get("last_error") or "doStep failed (no message)"
@@ -95,13 +111,16 @@ class _FmuComponent:
         return self.session.messages
 
     def _snapshot(self):
+        """(serialized FMU state, time)."""
         return self.session.serialize(), self.session.time
 
     def _restore(self, blob: bytes, time: float) -> None:
+        """Restore a serialized FMU state and its time."""
         self.session.deserialize(blob, time)
         self._fresh_at = None
 
     def _close_session(self) -> None:
+        """Free the current instance, if any."""
         if self.session is not None:
             self.session.close()
             self.session = None
@@ -114,19 +133,34 @@ class _FmuComponent:
             self._own_dir = False
 
     def __enter__(self):
+        """The component."""
         return self
 
     def __exit__(self, *exc) -> None:
+        """Close the component."""
         self.close()
 
 
 class AeroFmu(_FmuComponent):
     """``LdvmAero.fmu`` as an aerofoil component (``step(body, dt) -> Loads``, ``get/set_state``, ``reset``).
 
-    ``parameters``: FMU parameter values by name (``pivot``, ``hinge``, ``dt``, ``n_nodes``, ...);
-    ``initial``: the body state the instance starts at (default rest; a master's ``reset`` moves it).
     The loads returned are :class:`~ldvm_cosim.Loads` rebuilt from the FMU's outputs (``time`` and
     ``step`` are the solver's clock and step count), the same values the Python solver returns.
+
+    Parameters
+    ----------
+    fmu : str or Path
+        The FMU file.
+    parameters : dict, optional
+        FMU parameter values by name (``pivot``, ``hinge``, ``dt``, ``n_nodes``, ...).
+    initial : BodyState, optional
+        The body state the instance starts at (default rest; a master's ``reset`` moves it).
+    unzip_dir : str or Path, optional
+        An extracted FMU to reuse.
+    instance_name : str, optional
+        The instance name.
+    logging_on : bool, optional
+        Keep the FMU's log messages (:attr:`messages`).
     """
 
     kind = "LdvmAero"
@@ -144,13 +178,34 @@ class AeroFmu(_FmuComponent):
                              [src for _, src, ty in self._outputs if ty == t]) for t in ("Real", "Integer", "Boolean")}
 
     def reset(self, body: BodyState) -> None:
-        """Start again at t = 0 with the body at ``body`` (a new instance unless a fresh one is there)."""
+        """Start again at t = 0 with the body at ``body`` (a new instance unless a fresh one is there).
+
+        Raises ``ValueError`` if ``body.u`` is given: the FMU has no forward-speed input.
+        """
         _check_speed(body)
         if self._fresh_at != body:
             self._open(_inputs(body), body)
 
     def step(self, body: BodyState, dt: float) -> Loads:
-        """Set the body state at the END of the step, doStep(t, dt), return the loads at t + dt."""
+        """Set the body state at the END of the step, doStep(t, dt), return the loads at t + dt.
+
+        Parameters
+        ----------
+        body : BodyState
+            The motion at t + dt (``u`` must be None: u_ref applies).
+        dt : float
+            The communication step.
+
+        Returns
+        -------
+        Loads
+            The loads at t + dt.
+
+        Raises
+        ------
+        ValueError
+            On a failed step (with the FMU's ``last_error``), or a body with a forward speed.
+        """
         _check_speed(body)
         fmu = self.session.fmu
         fmu.setReal(self._vr_in, [float(getattr(body, n)) for n in MOTION_FIELDS])
@@ -167,17 +222,48 @@ class AeroFmu(_FmuComponent):
         return self._snapshot()
 
     def set_state(self, state) -> None:
+        """Restore a snapshot of :meth:`get_state`."""
         self._restore(*state)
 
 
 class SectionFmu(_FmuComponent):
     """``LdvmSection.fmu`` as a structural component (the step interface of ``TypicalSection``).
 
-    ``parameters``: the FMU's parameter values by name (``mu``, ``a``, ..., ``speed_index``,
-    ``alpha0``, ``hold_loads``, ...; the rest keep their start values). A local
-    :class:`~ldvm_cosim.structure.TypicalSection` built from the same values (never stepped)
+    A local :class:`~ldvm_cosim.structure.TypicalSection` built from the same values (never stepped)
     provides the unit conversions the masters use (``generalised_force``, ``load_scale``,
     ``semichord``). See the module docstring for ``hold_loads`` and the masters' ``set_loads``.
+
+    Parameters
+    ----------
+    fmu : str or Path
+        The FMU file.
+    parameters : dict, optional
+        The FMU's parameter values by name (``mu``, ``a``, ..., ``speed_index``, ``alpha0``,
+        ``hold_loads``, ...; the rest keep their start values).
+    unzip_dir : str or Path, optional
+        An extracted FMU to reuse.
+    instance_name : str, optional
+        The instance name.
+    logging_on : bool, optional
+        Keep the FMU's log messages.
+
+    Attributes
+    ----------
+    model : TypicalSection
+        The local section (conversions only).
+    hold : bool
+        The ``hold_loads`` parameter.
+    load_scale : ndarray
+        The model's.
+    semichord : float
+        b [length].
+    ndof : int
+        2 or 3.
+
+    Raises
+    ------
+    ValueError
+        On an unknown parameter name or a bad value.
     """
 
     kind = "LdvmSection"
@@ -220,7 +306,26 @@ class SectionFmu(_FmuComponent):
         self._force = self.generalised_force(loads)
 
     def step(self, loads, dt: float) -> BodyState:
-        """doStep(t, dt) with ``loads`` the force at t + dt; the motion at t + dt."""
+        """doStep(t, dt) with ``loads`` the force at t + dt; the motion at t + dt.
+
+        Parameters
+        ----------
+        loads : Loads
+            Loads-like, dimensional.
+        dt : float
+            The communication step.
+
+        Returns
+        -------
+        BodyState
+            The motion at t + dt.
+
+        Raises
+        ------
+        ValueError
+            With ``hold_loads``, when the load is not the force acting now (only the explicit master's
+            "last" predictor gives that); or on a failed step.
+        """
         q = self.generalised_force(loads)
         if self.hold and not np.array_equal(q, self._force):
             raise ValueError(f"{self.instance_name} (LdvmSection, hold_loads = true): the FMU holds its input load "
@@ -237,11 +342,16 @@ class SectionFmu(_FmuComponent):
         return BodyState(**dict(zip(MOTION_FIELDS, self.session.fmu.getReal(self._vr_out))))
 
     def energy(self) -> float:
+        """The FMU's ``energy`` output: structural energy per unit span [N]."""
         return float(self.session.get("energy"))
 
     def reset(self, body: BodyState, loads=None) -> None:
-        """Start again at t = 0 at ``body`` with no force acting: a new instance whose initial-condition
-        parameters are ``body`` (unless a fresh one is already there)."""
+        """Start again at t = 0 at ``body`` with no force acting.
+
+        A new instance whose initial-condition parameters are ``body`` (unless a fresh one is already
+        there). ``ValueError`` if ``loads`` is nonzero (the FMU starts with no force acting) or ``body.u``
+        is given.
+        """
         if loads is not None and np.any(self.generalised_force(loads) != 0.0):
             raise ValueError("SectionFmu.reset: the FMU starts with no force acting; loads must be None or zero")
         _check_speed(body)
@@ -257,15 +367,18 @@ class SectionFmu(_FmuComponent):
         return blob, time, self._force.copy()
 
     def set_state(self, state) -> None:
+        """Restore a snapshot of :meth:`get_state`, the force included."""
         blob, time, force = state
         self._restore(blob, time)
         self._force = np.array(force, dtype=float)
 
 
 def _inputs(body: BodyState) -> dict:
+    """The motion of ``body`` as FMU inputs by name."""
     return {n: float(getattr(body, n)) for n in MOTION_FIELDS}
 
 
 def _check_speed(body: BodyState) -> None:
+    """``ValueError`` unless ``body.u`` is None: the aerofoil FMU has no forward-speed input (u_ref applies)."""
     if body.u is not None:
         raise ValueError("the aerofoil FMU has no forward-speed input: BodyState.u must be None (u_ref applies)")

@@ -20,16 +20,28 @@ INFO_FIELDS = ("iterations", "residual", "motion_residual", "converged")
 class CouplingHistory(TimeSeries):
     """Coupled time histories. ``columns[name]`` is a float64 array (length: the number of steps).
 
-    Columns: ``t`` (end of each step, aerofoil time unit); the motion (alpha, alpha_dot, h, h_dot,
-    beta, beta_dot; signs and units of :class:`~ldvm_cosim.BodyState`); the loads (cl, cd, cm, ch,
-    lesp, lift, moment, hinge_moment, n_tev, n_lev, lev_shed (1.0 in a step that shed an LEV); NaN when
-    the aerofoil does not give one); and the
-    coupling: ``iterations`` per step, ``residual`` (the last loads residual, ∞-norm of the change of
-    the coefficients), ``motion_residual`` (of [h/b, α, β]) and ``converged`` (1.0 / 0.0).
-    ``initial`` is the body state at the start time ``t0``, ``master`` the master's name, ``dt`` its
-    step.
     Access as ``hist["alpha"]`` or ``hist.alpha``; ``with_initial(name)`` prepends the initial value;
     ``save(path)`` writes CSV or ``.npz`` (:class:`~ldvm_cosim.timeseries.TimeSeries`).
+
+    Attributes
+    ----------
+    columns : dict of ndarray
+        ``t`` (end of each step, aerofoil time unit); the motion (alpha, alpha_dot, h, h_dot, beta,
+        beta_dot; signs and units of :class:`~ldvm_cosim.BodyState`); the loads (cl, cd, cm, ch, lesp,
+        lift, moment, hinge_moment, n_tev, n_lev, lev_shed (1.0 in a step that shed an LEV); NaN when
+        the aerofoil does not give one); and the coupling: ``iterations`` per step, ``residual`` (the
+        last loads residual, ∞-norm of the change of the coefficients), ``motion_residual`` (of
+        [h/b, α, β]) and ``converged`` (1.0 / 0.0).
+    initial : BodyState
+        The body state at the start time ``t0``.
+    master : str
+        The master's name.
+    dt : float
+        Its step.
+    t0 : float
+        The start time.
+    meta : dict
+        Free-form information about the run.
     """
 
     initial: BodyState
@@ -45,20 +57,38 @@ class CouplingHistory(TimeSeries):
 
     @property
     def max_iterations(self) -> int:
+        """The most coupling iterations of a step (0 without steps)."""
         it = self.columns["iterations"]
         return int(it.max()) if it.size else 0
 
     @property
     def mean_iterations(self) -> float:
+        """The mean coupling iterations per step (0 without steps)."""
         it = self.columns["iterations"]
         return float(it.mean()) if it.size else 0.0
 
     @property
     def unconverged_steps(self) -> int:
+        """The number of steps kept without convergence."""
         return int(np.sum(self.columns["converged"] == 0.0))
 
 
 class HistoryCollector:
+    """Fills the columns of a :class:`CouplingHistory` step by step (NaN where nothing is given).
+
+    Parameters
+    ----------
+    n : int
+        The most steps.
+    initial : BodyState
+        The body state at the start.
+    master : str
+        The master's name.
+    dt : float
+        Its step.
+    t0 : float, optional
+        The start time.
+    """
     def __init__(self, n: int, initial: BodyState, master: str, dt: float, t0: float = 0.0):
         self.t0 = t0
         self.cols = {name: np.full(n, np.nan) for name in ("t", *MOTION_FIELDS, *LOAD_FIELDS, *INFO_FIELDS)}
@@ -66,6 +96,7 @@ class HistoryCollector:
         self.initial, self.master, self.dt = initial, master, dt
 
     def add(self, t: float, body: BodyState, loads, info: dict) -> None:
+        """Record one step: its end time, the motion, the loads given (others NaN) and the coupling information."""
         k, c = self.k, self.cols
         c["t"][k] = t
         for name in MOTION_FIELDS:
@@ -79,5 +110,6 @@ class HistoryCollector:
         self.k += 1
 
     def history(self) -> CouplingHistory:
+        """The :class:`CouplingHistory` of the steps recorded so far (copies)."""
         return CouplingHistory({k: v[: self.k].copy() for k, v in self.cols.items()}, self.initial,
                                self.master, self.dt, self.t0)

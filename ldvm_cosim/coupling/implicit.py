@@ -38,15 +38,45 @@ __all__ = ["ImplicitIterative"]
 class ImplicitIterative(Master):
     """Implicit coupling with rollback through ``get_state`` / ``set_state`` of both components.
 
-    Parameters: ``relaxation`` "aitken" (default: :class:`AitkenRelaxation` with ω_0 = 0.5, reusing
-    the last ω of the previous step), "none", a constant ω, or a relaxation object;
-    ``rtol`` / ``atol`` on the loads residual (coefficients); ``motion_tol`` on the change of the
-    motion between iterations; ``floor`` the magnitude below which tolerances are absolute;
-    ``max_iterations`` per step; ``predictor`` for the first iterate ("linear" by default);
-    ``on_unconverged`` "count" (keep the last iterate), "warn" or "raise"; ``commit_through``: an
-    object wrapping the same aerofoil (e.g. a :class:`~ldvm_cosim.recording.Recorder`) through which
-    the accepted iterate is stepped once more from the saved state, so that it sees only accepted
-    steps (the solver is deterministic: the loads are the same).
+    Parameters
+    ----------
+    aero, structure
+        The components (:mod:`.components`); both need ``get_state`` and ``set_state``.
+    initial : BodyState, optional
+        The body state at the start (as for :class:`~.components.Master`).
+    relaxation : str or float or object, optional
+        "aitken" (default: :class:`AitkenRelaxation` with ω_0 = 0.5, reusing the last ω of the previous
+        step), "none", a constant ω, or a relaxation object.
+    rtol, atol : float, optional
+        Tolerances on the loads residual (coefficients).
+    motion_tol : float, optional
+        Tolerance on the change of the motion between iterations.
+    floor : float, optional
+        The magnitude below which tolerances are absolute.
+    max_iterations : int, optional
+        Per step.
+    predictor : str, optional
+        For the first iterate ("linear" by default).
+    on_unconverged : str, optional
+        "count" (keep the last iterate), "warn" or "raise".
+    reset : bool, optional
+        As for :class:`~.components.Master`.
+    commit_through : object, optional
+        An object wrapping the same aerofoil (e.g. a :class:`~ldvm_cosim.recording.Recorder`) through
+        which the accepted iterate is stepped once more from the saved state, so that it sees only
+        accepted steps (the solver is deterministic: the loads are the same).
+
+    Attributes
+    ----------
+    total_iterations : int
+        Iterations over all steps.
+
+    Raises
+    ------
+    ValueError
+        If a component lacks ``get_state`` / ``set_state`` (rollback is needed), a tolerance is not
+        finite and ≥ 0, ``max_iterations`` is not an integer ≥ 1, ``on_unconverged`` is unknown, or
+        ``commit_through`` has no ``step``.
     """
 
     name = "implicit"
@@ -79,6 +109,26 @@ class ImplicitIterative(Master):
         self.total_iterations = 0
 
     def advance(self, dt: float):
+        """One implicit step: fixed-point iterations from the saved states (see the module docstring).
+
+        A refused iterate leaves both components at the start of the step, and the error propagates.
+
+        Parameters
+        ----------
+        dt : float
+            The communication step [time unit].
+
+        Returns
+        -------
+        tuple
+            (BodyState at t + dt, loads, ``{"iterations", "residual", "motion_residual", "converged"}``).
+
+        Raises
+        ------
+        RuntimeError
+            With ``on_unconverged="raise"``, when the step does not converge in ``max_iterations`` (both
+            components back at t).
+        """
         s, a, scale = self.structure, self.aero, self.scale
         s0, a0 = s.get_state(), a.get_state()
         q = self.predictor.predict(getattr(s, "force", np.zeros_like(scale)))
@@ -109,6 +159,11 @@ class ImplicitIterative(Master):
                              "converged": 1.0 if converged else 0.0}
 
     def _iterate(self, q, dt, s0, a0):
+        """The iterations of one step from the predicted loads ``q``.
+
+        Returns (body, loads, Q̃ of the last iterate, iterations, converged, loads residual, motion
+        residual).
+        """
         s, a, scale = self.structure, self.aero, self.scale
         x_prev = None
         converged = False

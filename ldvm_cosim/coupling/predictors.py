@@ -12,8 +12,18 @@ _ORDERS = {"last": 0, "linear": 1, "quadratic": 2}
 class LoadPredictor:
     """Predict Q(t + dt) from the loads of the last steps (equal steps assumed).
 
-    ``kind``: "last" (Q_n, the classic staggered scheme), "linear" (2Q_n − Q_{n−1}) or
-    "quadratic" (3Q_n − 3Q_{n−1} + Q_{n−2}); falls back to a lower order until enough loads are known.
+    Falls back to a lower order until enough loads are known.
+
+    Parameters
+    ----------
+    kind : str, optional
+        "last" (Q_n, the classic staggered scheme), "linear" (2Q_n − Q_{n−1}) or "quadratic"
+        (3Q_n − 3Q_{n−1} + Q_{n−2}).
+
+    Raises
+    ------
+    ValueError
+        On an unknown ``kind``.
     """
 
     def __init__(self, kind: str = "last"):
@@ -29,7 +39,18 @@ class LoadPredictor:
         del self._past[: -3]
 
     def predict(self, current: np.ndarray) -> np.ndarray:
-        """Q at t + dt; ``current`` is the force acting now (used until a step has been pushed)."""
+        """Q at t + dt.
+
+        Parameters
+        ----------
+        current : ndarray
+            The force acting now (used until a step has been pushed).
+
+        Returns
+        -------
+        ndarray
+            The prediction.
+        """
         p = self._past
         if not p:
             return np.array(current, dtype=float)

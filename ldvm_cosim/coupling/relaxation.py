@@ -15,7 +15,18 @@ __all__ = ["ConstantRelaxation", "AitkenRelaxation", "relaxation_from_spec"]
 
 
 class ConstantRelaxation:
-    """ω_k = ``omega`` in every iteration (1: plain fixed point)."""
+    """ω_k = ``omega`` in every iteration (1: plain fixed point).
+
+    Parameters
+    ----------
+    omega : float, optional
+        ω, in (0, 2].
+
+    Raises
+    ------
+    ValueError
+        If ``omega`` is outside (0, 2].
+    """
 
     def __init__(self, omega: float = 0.5):
         if not (math.isfinite(omega) and 0 < omega <= 2):
@@ -23,19 +34,40 @@ class ConstantRelaxation:
         self.omega = float(omega)
 
     def start_step(self) -> None:
+        """Nothing to do at the start of a step."""
         pass
 
     def factor(self, residual: np.ndarray) -> float:
+        """ω, whatever the residual."""
         return self.omega
 
 
 class AitkenRelaxation:
-    """Aitken's dynamic relaxation (Irons & Tuck form, as used by Küttler & Wall 2008):
+    """Aitken's dynamic relaxation (Irons & Tuck form, as used by Küttler & Wall 2008).
 
         ω_k = −ω_{k−1} r_{k−1}·(r_k − r_{k−1}) / |r_k − r_{k−1}|²,
 
     with ω_0 = ``omega0`` in the first iteration of every step, or, when ``reuse``, the magnitude of
     the previous step's last ω; |ω| is capped at ``omega_max``.
+
+    Parameters
+    ----------
+    omega0 : float, optional
+        ω_0, in (0, 2].
+    omega_max : float, optional
+        The cap on |ω|, ≥ ``omega0``.
+    reuse : bool, optional
+        Start each step from the previous step's last |ω| (at least 1e-3).
+
+    Raises
+    ------
+    ValueError
+        On an ``omega0`` outside (0, 2] or an ``omega_max`` below it.
+
+    References
+    ----------
+    U. Küttler and W. A. Wall, "Fixed-point fluid–structure interaction solvers with dynamic
+    relaxation", Comput. Mech. 43 (2008) 61–72.
     """
 
     def __init__(self, omega0: float = 0.5, omega_max: float = 2.0, reuse: bool = False):
@@ -48,6 +80,7 @@ class AitkenRelaxation:
         self._r_prev = None
 
     def start_step(self) -> None:
+        """Reset ω for a new step (ω_0, or the previous step's last |ω| with ``reuse``)."""
         if self.reuse and self._r_prev is not None:
             self._omega = min(max(abs(self._omega), 1e-3), self.omega_max)
         else:
@@ -55,6 +88,18 @@ class AitkenRelaxation:
         self._r_prev = None
 
     def factor(self, residual: np.ndarray) -> float:
+        """ω_k for the residual r_k (the formula of the class docstring).
+
+        Parameters
+        ----------
+        residual : ndarray
+            r_k, non-dimensional.
+
+        Returns
+        -------
+        float
+            ω_k (unchanged when the update is not finite or zero).
+        """
         r = np.asarray(residual, dtype=float)
         if self._r_prev is not None:
             dr = r - self._r_prev
@@ -68,7 +113,23 @@ class AitkenRelaxation:
 
 
 def relaxation_from_spec(spec) -> ConstantRelaxation | AitkenRelaxation:
-    """"aitken", a number (constant ω), or a relaxation object."""
+    """"aitken", a number (constant ω), or a relaxation object.
+
+    Parameters
+    ----------
+    spec : str or float or ConstantRelaxation or AitkenRelaxation
+        "aitken" (Aitken with ``reuse``), "none" (ω = 1), a number, or an object (returned as is).
+
+    Returns
+    -------
+    ConstantRelaxation or AitkenRelaxation
+        The relaxation.
+
+    Raises
+    ------
+    ValueError
+        On anything else.
+    """
     if isinstance(spec, (ConstantRelaxation, AitkenRelaxation)):
         return spec
     if isinstance(spec, str):
