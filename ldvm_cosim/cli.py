@@ -21,6 +21,13 @@ COMMAND_MODULES = (
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The ``ldvm-cosim`` argument parser, with every subcommand of :data:`COMMAND_MODULES` registered.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The parser.
+    """
     from . import __version__
 
     parser = argparse.ArgumentParser(
@@ -35,6 +42,19 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run the command line.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit code: the subcommand's, or 2 without a subcommand or on bad input (``ValueError``,
+        ``FileNotFoundError``: a clear message on stderr, no traceback).
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):

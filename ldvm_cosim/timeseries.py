@@ -18,25 +18,48 @@ __all__ = ["TimeSeries"]
 
 @dataclass
 class TimeSeries:
+    """Named float64 columns, one value per step, ``t`` among them (see the module docstring).
+
+    Parameters
+    ----------
+    columns : dict of ndarray
+        ``{name: array}``, all of the same length; ``t`` is the end of each step [the aerofoil's time
+        unit].
+    """
     columns: dict[str, np.ndarray]
 
     def __getitem__(self, name):
+        """The column ``name``."""
         return self.columns[name]
 
     def __getattr__(self, name):
+        """The column ``name`` as an attribute (``AttributeError`` if there is none)."""
         cols = self.__dict__.get("columns", {})
         if name in cols:
             return cols[name]
         raise AttributeError(name)
 
     def __len__(self):
+        """The number of steps (the length of ``t``)."""
         return len(self.columns["t"])
 
     def names(self):
+        """The column names, in order."""
         return tuple(self.columns)
 
     def to_csv(self, path: str | Path) -> Path:
-        """One column per series, full precision (``repr`` of each float)."""
+        """One column per series, full precision (``repr`` of each float).
+
+        Parameters
+        ----------
+        path : str or Path
+            The CSV file.
+
+        Returns
+        -------
+        Path
+            The file written.
+        """
         path = Path(path)
         names = self.names()
         with path.open("w", newline="") as fh:
@@ -47,12 +70,40 @@ class TimeSeries:
         return path
 
     def to_npz(self, path: str | Path) -> Path:
+        """The columns as a NumPy ``.npz`` archive, one array per name.
+
+        Parameters
+        ----------
+        path : str or Path
+            The file.
+
+        Returns
+        -------
+        Path
+            The file written.
+        """
         path = Path(path)
         np.savez(path, **self.columns)
         return path
 
     def save(self, path: str | Path) -> Path:
-        """Write CSV (``.csv``) or NumPy ``.npz`` by the file's suffix."""
+        """Write CSV (``.csv``) or NumPy ``.npz`` by the file's suffix.
+
+        Parameters
+        ----------
+        path : str or Path
+            The file.
+
+        Returns
+        -------
+        Path
+            The file written.
+
+        Raises
+        ------
+        ValueError
+            If the suffix is neither ``.csv`` nor ``.npz``.
+        """
         path = Path(path)
         if path.suffix.lower() == ".npz":
             return self.to_npz(path)

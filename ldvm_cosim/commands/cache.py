@@ -6,6 +6,13 @@ import json
 
 
 def register(sub) -> None:
+    """Add the ``cache`` subcommand to ``sub``.
+
+    Parameters
+    ----------
+    sub : argparse subparsers
+        The ``ldvm-cosim`` subcommands.
+    """
     p = sub.add_parser("cache", help="show or clear the compiled solver's cache (numba)",
                        description="Print the folder that holds numba's cache of the compiled solver "
                                    "(per user; see ldvm_cosim.aero.jit) with its size. --clear deletes it: "
@@ -17,6 +24,7 @@ def register(sub) -> None:
 
 
 def _main(args) -> int:
+    """Print the cache folder with its size, or clear it (``--clear``), as text or JSON; exit code 0."""
     from ..aero.jit import cache_dir, clear_cache
 
     folder = cache_dir()

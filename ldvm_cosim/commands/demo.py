@@ -11,6 +11,13 @@ DEFAULT_RECORDING = Path("recordings") / "runs" / "demo.mcap"
 
 
 def register(sub) -> None:
+    """Add the ``demo`` subcommand (the run options of ``ldvm-cosim run`` too) to ``sub``.
+
+    Parameters
+    ----------
+    sub : argparse subparsers
+        The ``ldvm-cosim`` subcommands.
+    """
     p = sub.add_parser("demo", help="run the built-in demo case (heaving, pitching foil with a flap)",
                        description="Run the built-in demo: Anderson et al. case (0.75, 15 deg, 90 deg) at "
                                    "St = 0.27 with a 10 deg flap at 0.75c, LESP_crit 0.11. Records to "
@@ -22,6 +29,7 @@ def register(sub) -> None:
 
 
 def _main(args) -> int:
+    """Print the demo case file (``--print-case``) or run it, recording to ``DEFAULT_RECORDING`` unless told otherwise; the run's exit code."""
     text = demo_case_text()
     if args.print_case:
         print(text)

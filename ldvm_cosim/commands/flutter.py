@@ -27,6 +27,16 @@ _SECTION_OPTIONS = (
 
 
 def register(sub) -> None:
+    """Add the ``flutter`` subcommand to ``sub``.
+
+    Section options are non-dimensional (a, c, x_alpha, x_beta in semichords; frequencies over ω_α);
+    they override the case file.
+
+    Parameters
+    ----------
+    sub : argparse subparsers
+        The ``ldvm-cosim`` subcommands.
+    """
     p = sub.add_parser(
         "flutter", help="flutter speed of a typical section (Theodorsen, Jones, or coupled LDVM simulation)",
         description="Flutter speed U* = U/(b omega_alpha) of a typical section given by a case file or by "
@@ -84,6 +94,12 @@ def register(sub) -> None:
 
 
 def _study(args):
+    """The :class:`~ldvm_cosim.flutter.study.FlutterStudy` of the case file and the options.
+
+    Angles given in degrees (``--alpha0-deg``, ``--lco-alpha0-deg``) are converted to radians; ``--mu``
+    and ``--kappa`` each replace the other in the file. ``FileNotFoundError`` / ``ValueError`` on a
+    missing or invalid case file or a bad option.
+    """
     from ..flutter.cases import study_from_dict
 
     raw = {}
@@ -133,6 +149,7 @@ def _study(args):
 
 
 def _main(args) -> int:
+    """Run the study and print the report (or JSON); exit code 0, or 1 when the study fails (no flutter in range, a run that blew up)."""
     from ..flutter.report import format_report
     from ..flutter.workflow import run_study
 
@@ -151,6 +168,7 @@ def _main(args) -> int:
 
 
 def _jsonable(x):
+    """``x`` with non-finite floats as None and numpy scalars as Python numbers (recursively)."""
     if isinstance(x, dict):
         return {k: _jsonable(v) for k, v in x.items()}
     if isinstance(x, (list, tuple)):
@@ -163,7 +181,18 @@ def _jsonable(x):
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m ldvm_cosim.commands.flutter ...``: this command on its own (same options)."""
+    """``python -m ldvm_cosim.commands.flutter ...``: this command on its own (same options).
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit code (2 on bad input).
+    """
     import argparse
 
     parser = argparse.ArgumentParser(prog="ldvm-cosim")

@@ -24,6 +24,13 @@ __all__ = ["register", "build", "validate", "variables"]
 
 
 def register(subparsers) -> None:
+    """Add the ``fmu`` subcommand and its actions (build, validate, variables) to ``subparsers``.
+
+    Parameters
+    ----------
+    subparsers : argparse subparsers
+        The ``ldvm-cosim`` subcommands.
+    """
     p = subparsers.add_parser(
         "fmu",
         help="build and check the FMI 2.0 co-simulation FMUs (LdvmAero.fmu, LdvmSection.fmu)",
@@ -61,6 +68,23 @@ def register(subparsers) -> None:
 
 
 def build(args) -> int:
+    """``ldvm-cosim fmu build``: build the FMU(s) and validate them.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        ``model``, ``output``, ``no_bundle``, ``no_validate``, ``no_precompile``.
+
+    Returns
+    -------
+    int
+        0 when every FMU validates (or validation is skipped), 1 when one does not.
+
+    Raises
+    ------
+    ValueError
+        With ``--model all`` and an ``-o`` ending in ``.fmu`` (it must be a folder).
+    """
     from ..fmu.build import build_fmu
 
     models = ("aero", "section") if getattr(args, "model", "aero") == "all" else (getattr(args, "model", "aero"),)
@@ -84,6 +108,23 @@ def build(args) -> int:
 
 
 def validate(args) -> int:
+    """``ldvm-cosim fmu validate``: fmpy's validation and the project's checks.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        ``fmu``: the file (default ``interface/build/LdvmAero.fmu``).
+
+    Returns
+    -------
+    int
+        0 when valid, 1 with one line per problem on stderr.
+
+    Raises
+    ------
+    FileNotFoundError
+        If there is no such FMU.
+    """
     from ..fmu.build import DEFAULT_FMU_PATH
 
     path = Path(args.fmu) if args.fmu else DEFAULT_FMU_PATH
@@ -93,6 +134,7 @@ def validate(args) -> int:
 
 
 def _report(path) -> int:
+    """Validate ``path`` and print the result; 0 when valid, 1 with the problems on stderr."""
     from ..fmu.validate import validate_fmu
 
     problems = validate_fmu(path)
@@ -106,6 +148,18 @@ def _report(path) -> int:
 
 
 def variables(args) -> int:
+    """``ldvm-cosim fmu variables``: print a variable table (Markdown), or rewrite ``interface/VARIABLES.md``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        ``model`` ("aero" or "section") and ``write``.
+
+    Returns
+    -------
+    int
+        0.
+    """
     from ..fmu.docs import write_variables_md
     from ..fmu.aero.variables import markdown_table
 

@@ -8,6 +8,13 @@ __all__ = ["register"]
 
 
 def register(sub) -> None:
+    """Add the ``study`` subcommand (``anderson``, ``flap``) to ``sub``.
+
+    Parameters
+    ----------
+    sub : argparse subparsers
+        The ``ldvm-cosim`` subcommands.
+    """
     p = sub.add_parser("study", help="figures and tables of the propulsion studies from sweep results",
                        description="Make the figures and the Markdown tables of a study from the results "
                                    "tables of its sweeps (see examples/sweeps/ and docs/studies/README.md).")
@@ -33,12 +40,14 @@ def register(sub) -> None:
 
 
 def _read(path):
+    """The results table at ``path`` (None for None)."""
     from ..sweep import read_results
 
     return None if path is None else read_results(path)
 
 
 def _anderson(args) -> int:
+    """Write ``anderson.md`` and its figures to ``--out`` from the Anderson sweeps' results; exit code 0."""
     from ..studies.report import anderson_report
 
     out = Path(args.out)
@@ -52,6 +61,7 @@ def _anderson(args) -> int:
 
 
 def _flap(args) -> int:
+    """Write ``flap.md`` and its figures to ``--out`` from the flap sweeps' results; exit code 0."""
     from ..studies.report import flap_report
 
     out = Path(args.out)

@@ -9,6 +9,13 @@ __all__ = ["register"]
 
 
 def register(sub) -> None:
+    """Add the ``sweep`` subcommand to ``sub``.
+
+    Parameters
+    ----------
+    sub : argparse subparsers
+        The ``ldvm-cosim`` subcommands.
+    """
     p = sub.add_parser(
         "sweep", help="run a parameter sweep (a sweep file: base case + [sweep] grid) into a results table",
         description="Run every point of a sweep file (a case file plus a [sweep] grid; see "
@@ -34,6 +41,18 @@ def register(sub) -> None:
 
 
 def _main(args) -> int:
+    """Run the missing points of the sweep (or ``--dry-run``, ``--export-case``, ``--recheck``).
+
+    Returns
+    -------
+    int
+        0, or 1 when a point failed (the first failures on stderr).
+
+    Raises
+    ------
+    ValueError
+        If ``--workers`` is < 1.
+    """
     from ..sweep import default_results_path, load_sweep, run_sweep
     from ..sweep.results import ResultsWriter
 
@@ -67,7 +86,7 @@ def _main(args) -> int:
 
 
 def _recheck(out: Path, args) -> int:
-    """Exit status 0 when every re-run point reproduces bit for bit, 1 otherwise."""
+    """Exit status 0 when every re-run point reproduces bit for bit, 1 otherwise (``ValueError`` if ``--recheck`` < 1)."""
     import json
 
     from ..sweep.recheck import recheck
@@ -80,7 +99,7 @@ def _recheck(out: Path, args) -> int:
 
 
 def _export(spec, key: str) -> int:
-    """Print the point's case file, with the sweep's time step written in as [solver] dt."""
+    """Print the point's case file, with the sweep's time step written in as [solver] dt (``ValueError`` for an unknown key)."""
     import copy
 
     import tomli_w

@@ -6,6 +6,13 @@ import sys
 
 
 def register(sub) -> None:
+    """Add the ``validate`` subcommand to ``sub``.
+
+    Parameters
+    ----------
+    sub : argparse subparsers
+        The ``ldvm-cosim`` subcommands.
+    """
     p = sub.add_parser("validate", help="rerun the validation report against Theodorsen, Wagner, Garrick",
                        description="Run the validation cases and write a markdown report with figures.")
     p.add_argument("--out", default="docs/validation", help="output folder (default: docs/validation)")
@@ -15,6 +22,7 @@ def register(sub) -> None:
 
 
 def _main(args) -> int:
+    """Write the validation report to ``--out`` (progress on stderr); exit code 0."""
     from ..validation.report import write_report
 
     path = write_report(args.out, quick=args.quick, log=lambda m: print(f"  {m}", file=sys.stderr, flush=True))

@@ -20,6 +20,13 @@ __all__ = ["register", "run"]
 
 
 def register(subparsers) -> None:
+    """Add the ``view`` subcommand to ``subparsers``.
+
+    Parameters
+    ----------
+    subparsers : argparse subparsers
+        The ``ldvm-cosim`` subcommands.
+    """
     p = subparsers.add_parser(
         "view",
         help="replay a recording (.mcap) in Rerun",
@@ -34,6 +41,23 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
+    """``ldvm-cosim view``: replay the recording into Rerun (a viewer, ``--save`` or ``--connect``).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        ``recording``, ``save``, ``connect``.
+
+    Returns
+    -------
+    int
+        0, or 3 when rerun-sdk is not installed.
+
+    Raises
+    ------
+    FileNotFoundError
+        If there is no such recording.
+    """
     path = Path(args.recording)
     if not path.is_file():
         raise FileNotFoundError(f"no such recording: {path}")
