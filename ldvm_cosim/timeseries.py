@@ -26,6 +26,7 @@ class TimeSeries:
         ``{name: array}``, all of the same length; ``t`` is the end of each step [the aerofoil's time
         unit].
     """
+
     columns: dict[str, np.ndarray]
 
     def __getitem__(self, name):

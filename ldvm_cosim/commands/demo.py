@@ -29,7 +29,10 @@ def register(sub) -> None:
 
 
 def _main(args) -> int:
-    """Print the demo case file (``--print-case``) or run it, recording to ``DEFAULT_RECORDING`` unless told otherwise; the run's exit code."""
+    """Print the demo case file (``--print-case``) or run it; the run's exit code.
+
+    The run is recorded to ``DEFAULT_RECORDING`` unless ``--record`` or ``--no-record`` is given.
+    """
     text = demo_case_text()
     if args.print_case:
         print(text)

@@ -149,7 +149,10 @@ def _study(args):
 
 
 def _main(args) -> int:
-    """Run the study and print the report (or JSON); exit code 0, or 1 when the study fails (no flutter in range, a run that blew up)."""
+    """Run the study and print the report (or JSON).
+
+    Exit code 0, or 1 when the study fails (no flutter in range, a run that blew up).
+    """
     from ..flutter.report import format_report
     from ..flutter.workflow import run_study
 

@@ -86,7 +86,10 @@ def _main(args) -> int:
 
 
 def _recheck(out: Path, args) -> int:
-    """Exit status 0 when every re-run point reproduces bit for bit, 1 otherwise (``ValueError`` if ``--recheck`` < 1)."""
+    """Exit status 0 when every re-run point reproduces bit for bit, 1 otherwise.
+
+    ``ValueError`` if ``--recheck`` is < 1.
+    """
     import json
 
     from ..sweep.recheck import recheck
@@ -99,7 +102,10 @@ def _recheck(out: Path, args) -> int:
 
 
 def _export(spec, key: str) -> int:
-    """Print the point's case file, with the sweep's time step written in as [solver] dt (``ValueError`` for an unknown key)."""
+    """Print the point's case file, with the sweep's time step written in as [solver] dt.
+
+    ``ValueError`` for a key no point has.
+    """
     import copy
 
     import tomli_w

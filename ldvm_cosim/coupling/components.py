@@ -33,6 +33,7 @@ class AeroComponent(Protocol):
     The implicit master also needs ``get_state()`` / ``set_state(state)``; ``reset(body)`` is used when
     present.
     """
+
     def step(self, body: BodyState, dt: float) -> Any:
         """Step to ``body``, the body state at the **end** of the step.
 
@@ -54,7 +55,9 @@ class AeroComponent(Protocol):
 
 @runtime_checkable
 class StructureComponent(Protocol):
-    """The structure as the masters see it (the step interface of :class:`~ldvm_cosim.structure.TypicalSection`).
+    """The structure as the masters see it.
+
+    The step interface of :class:`~ldvm_cosim.structure.TypicalSection`.
 
     Attributes
     ----------

@@ -82,7 +82,10 @@ class _FmuComponent:
         self._fresh_at = None   # the initial state of a fresh (not yet stepped) instance
 
     def _open(self, initial_inputs: dict, fresh_at) -> None:
-        """A new, initialised instance (the previous one closed) with ``initial_inputs``; fresh at ``fresh_at``."""
+        """A new, initialised instance (the previous one closed), with ``initial_inputs``.
+
+        It is fresh at the body state ``fresh_at``.
+        """
         from ..fmu.drive import SlaveSession
 
         self._close_session()
@@ -93,7 +96,10 @@ class _FmuComponent:
         self._fresh_at = fresh_at
 
     def _do_step(self, dt: float) -> None:
-        """doStep of ``dt``; ``ValueError`` with the FMU's ``last_error`` on a failed step (the FMU is then unchanged)."""
+        """doStep of ``dt``.
+
+        ``ValueError`` with the FMU's ``last_error`` on a failed step (the FMU is then unchanged).
+        """
         session = self.session
         if not session.step(dt):
             message = session.get("last_error") or "doStep failed (no message)"

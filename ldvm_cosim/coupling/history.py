@@ -89,6 +89,7 @@ class HistoryCollector:
     t0 : float, optional
         The start time.
     """
+
     def __init__(self, n: int, initial: BodyState, master: str, dt: float, t0: float = 0.0):
         self.t0 = t0
         self.cols = {name: np.full(n, np.nan) for name in ("t", *MOTION_FIELDS, *LOAD_FIELDS, *INFO_FIELDS)}
@@ -96,7 +97,10 @@ class HistoryCollector:
         self.initial, self.master, self.dt = initial, master, dt
 
     def add(self, t: float, body: BodyState, loads, info: dict) -> None:
-        """Record one step: its end time, the motion, the loads given (others NaN) and the coupling information."""
+        """Record one step: its end time, the motion, the loads and the coupling information.
+
+        Loads the aerofoil does not give stay NaN.
+        """
         k, c = self.k, self.cols
         c["t"][k] = t
         for name in MOTION_FIELDS:

@@ -265,7 +265,10 @@ class ModalFit:
 
 
 def _signal_matrix(hist: CouplingHistory, semichord: float, t_from: float, t_to: float | None = None):
-    """The motion channels h/b, α (and β if nonzero) of ``hist`` between ``t_from`` and ``t_to`` (times, channels × samples)."""
+    """The motion channels h/b, α (and β if nonzero) of ``hist`` from ``t_from`` to ``t_to``.
+
+    Returns (times, channels × samples).
+    """
     t = hist["t"]
     chans = [hist["h"] / semichord, hist["alpha"]]
     if np.any(hist["beta"] != 0.0):

@@ -253,7 +253,10 @@ def run_limit_cycle(params: SectionParameters, speed_index: float, *, lesp_crit:
     recorders = []
 
     def wrap(solver):
-        """A :class:`~ldvm_cosim.recording.Recorder` around ``solver`` writing to ``record`` (closed by the caller)."""
+        """A :class:`~ldvm_cosim.recording.Recorder` around ``solver`` writing to ``record``.
+
+        Closed by the caller.
+        """
         from ..recording import Recorder
 
         record.parent.mkdir(parents=True, exist_ok=True)

@@ -92,7 +92,10 @@ class AdapterBase:
     state_kind = "ldvm-cosim FMU state"
 
     def __init_subclass__(cls, **kwargs):
-        """Index the subclass's variable table: names, references per type, inputs, parameters, ``last_error``."""
+        """Index the subclass's variable table.
+
+        Names, references per type, inputs, parameters and ``last_error``.
+        """
         super().__init_subclass__(**kwargs)
         rows = cls.variables
         cls._names = tuple(v.name for v in rows)
@@ -197,7 +200,10 @@ class AdapterBase:
 
     # ------------------------------------------------------------------ reporting
     def _fail(self, status: int, message: str) -> None:
-        """Report ``message`` with ``status``, and put it in the ``last_error`` output (a broken logger is ignored)."""
+        """Report ``message`` with ``status``, and put it in the ``last_error`` output.
+
+        A broken logger is ignored: it must not break the FMU.
+        """
         if self._last_error is not None:
             self.values[self._last_error] = message
         try:

@@ -47,7 +47,10 @@ def communication_times(start: float, step: float, n: int) -> np.ndarray:
 
 
 def _table(times, rows_time, columns):
-    """An empty input table with a ``time`` column at ``rows_time`` and one per input in ``columns``; ``ValueError`` on a name that is not an input."""
+    """An empty input table: a ``time`` column at ``rows_time`` and one per input in ``columns``.
+
+    ``ValueError`` on a name that is not an input of the FMU.
+    """
     names = [n for n in columns]
     unknown = [n for n in names if n not in INPUT_NAMES]
     if unknown:

@@ -101,7 +101,10 @@ class AdapterSlave(AdapterForwarding, Fmi2Slave):
     # -- life cycle --------------------------------------------------------------------------------
     @guard("setupExperiment")
     def setup_experiment(self, start_time, stop_time=None, tolerance=None):
-        """fmi2SetupExperiment: the adapter's start time, then where ldvm_cosim was imported from (in the log)."""
+        """fmi2SetupExperiment: the adapter's start time.
+
+        Then where ldvm_cosim was imported from, in the log.
+        """
         if not self._adapter.setup_experiment(start_time):
             return
         where = getattr(ldvm_cosim, "__file__", "?")

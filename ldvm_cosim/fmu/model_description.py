@@ -160,7 +160,10 @@ def _start_text(var) -> str:
 
 
 def _unit_definitions(variables) -> ET.Element:
-    """``<UnitDefinitions>`` of the units used: SI base-unit exponents and the display units (``ValueError`` on a unit not in ``UNITS``)."""
+    """``<UnitDefinitions>`` of the units used: SI base-unit exponents and the display units.
+
+    ``ValueError`` on a unit not in ``UNITS``.
+    """
     used = {v.unit for v in variables if v.unit}
     unknown = used - set(UNITS)
     if unknown:
@@ -175,7 +178,11 @@ def _unit_definitions(variables) -> ET.Element:
 
 
 def _model_structure(variables, initial_dependencies: dict) -> ET.Element:
-    """``<ModelStructure>``: every output in ``<Outputs>`` (no dependencies) and ``<InitialUnknowns>`` (``initial_dependencies``)."""
+    """``<ModelStructure>``: every output in ``<Outputs>`` and ``<InitialUnknowns>``.
+
+    Outputs have no dependencies; initial unknowns those of ``initial_dependencies``
+    (``ValueError`` if it names a variable that is not an output).
+    """
     ms = ET.Element("ModelStructure")
     outputs = ET.SubElement(ms, "Outputs")
     initial = ET.SubElement(ms, "InitialUnknowns")

@@ -202,7 +202,10 @@ class Snapshots(Sequence):
         return self._items[int(idx[0])]
 
     def at_time(self, t: float) -> WakeSnapshot:
-        """The latest snapshot taken at or before time ``t`` (within 1e-9 relative round-off; ``KeyError`` if none)."""
+        """The latest snapshot taken at or before time ``t`` (within 1e-9 relative round-off).
+
+        ``KeyError`` if there is none.
+        """
         tol = 1e-9 * max(1.0, abs(float(t)))
         i = int(np.searchsorted(self.times, float(t) + tol, side="right")) - 1
         if i < 0:

@@ -105,7 +105,10 @@ def log_recording(rec: Recording, stream) -> ReplaySummary:
 
 
 def _recording_id(path: Path) -> str:
-    """A Rerun recording id derived from the file's bytes (SHA-256), so the output depends only on the recording."""
+    """A Rerun recording id derived from the file's bytes (SHA-256).
+
+    So that the output depends only on the recording.
+    """
     digest = hashlib.sha256(path.read_bytes()).digest()
     return str(uuid.UUID(bytes=digest[:16]))
 

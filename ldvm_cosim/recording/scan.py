@@ -58,7 +58,10 @@ class ScanResult:
 
 
 def _parse(opcode: int, body: bytes):
-    """The ``mcap`` record of ``opcode`` parsed from ``body``; None for records not needed (indexes, statistics, summary offsets)."""
+    """The ``mcap`` record of ``opcode`` parsed from ``body``.
+
+    None for records not needed (indexes, statistics, summary offsets).
+    """
     stream = ReadDataStream(io.BytesIO(body))
     if opcode == Opcode.MESSAGE:
         return Message.read(stream, len(body))
@@ -75,7 +78,10 @@ def _parse(opcode: int, body: bytes):
 
 
 def _take(result: ScanResult, record, in_summary: bool) -> None:
-    """Keep ``record`` in ``result`` (schemas and channels always; messages, metadata, attachments outside the summary)."""
+    """Keep ``record`` in ``result``.
+
+    Schemas and channels always; messages, metadata and attachments only outside the summary.
+    """
     if isinstance(record, Schema):
         result.schemas.setdefault(record.id, record)
     elif isinstance(record, Channel):

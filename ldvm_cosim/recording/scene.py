@@ -137,7 +137,10 @@ class FollowFrame:
 
     @classmethod
     def from_recording(cls, rec) -> "FollowFrame":
-        """The frame of a :class:`~.reader.Recording`: S from its ``u`` and ``dt`` columns, c0 from its snapshots."""
+        """The frame of a :class:`~.reader.Recording`.
+
+        S from its ``u`` and ``dt`` columns, c0 from its snapshots.
+        """
         st = rec.steps
         travelled = np.cumsum(st["u"] * st["dt"]) if st.n_rows else np.empty(0)
         frame = cls(st["step"] if st.n_rows else np.empty(0, np.int64), travelled)

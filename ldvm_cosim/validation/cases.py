@@ -60,6 +60,7 @@ class HarmonicResult:
     omega : float
         ω [rad/time unit].
     """
+
     k: float
     cl: complex           # first harmonic of the solver's Cl (Cl(t) ≈ mean + Re[cl e^{iωt}])
     cm: complex

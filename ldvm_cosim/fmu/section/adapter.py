@@ -177,7 +177,10 @@ class SectionAdapter(AdapterBase):
 
     # ------------------------------------------------------------------ FMU state
     def get_state(self) -> FmuState:
-        """The FMU state: the values, phase, times and ``TypicalSection.get_state()`` (None before initialisation)."""
+        """The FMU state: the values, phase, times and ``TypicalSection.get_state()``.
+
+        The solver blob is None before initialisation.
+        """
         blob = self.section.get_state() if self.section is not None else None
         return FmuState(tuple(self.values), self.phase, self.start_time, self.time, blob, self.config_error)
 

@@ -107,7 +107,9 @@ def springs(p: dict) -> dict:
 
 
 def initial_state(p: dict) -> BodyState:
-    """The state at the start time from ``alpha0``, ``alpha_dot0``, ``h0``, ``h_dot0``, ``beta0``, ``beta_dot0``.
+    """The state at the start time, from the parameters ``alpha0`` … ``beta_dot0``.
+
+    ``alpha0``, ``alpha_dot0``, ``h0``, ``h_dot0``, ``beta0``, ``beta_dot0``.
 
     Parameters
     ----------
