@@ -50,6 +50,11 @@ class GustHistory:
     x: np.ndarray
     w: np.ndarray
     last: float = 0.0
+    nonzero: bool | None = None  # whether any input so far was not 0 (None: look at ``w`` and ``last``)
+
+    def __post_init__(self) -> None:
+        if self.nonzero is None:
+            object.__setattr__(self, "nonzero", bool(self.last != 0.0 or np.any(self.w != 0.0)))
 
     @classmethod
     def empty(cls) -> "GustHistory":
@@ -73,21 +78,28 @@ class GustHistory:
     def appended(self, t1: float, x_le: float, w: float) -> "GustHistory":
         """The input ``w`` reaching the leading edge at ``x_le`` at time ``t1``: a new point if the
         leading edge has passed the front (else only the newest input changes)."""
+        nonzero = self.nonzero or w != 0.0
+        if not nonzero:  # the field is 0 everywhere: only the front matters (where a gust would start)
+            if self.x.shape[0] == 0 or x_le < self.x[-1]:
+                return GustHistory(np.array([t1]), np.array([x_le]), np.zeros(1), 0.0, False)
+            return self
         if self.x.shape[0] == 0 or x_le < self.x[-1]:
-            return GustHistory(np.append(self.t, t1), np.append(self.x, x_le), np.append(self.w, w), w)
-        return GustHistory(self.t, self.x, self.w, w)
+            return GustHistory(np.append(self.t, t1), np.append(self.x, x_le), np.append(self.w, w), w, nonzero)
+        return GustHistory(self.t, self.x, self.w, w, nonzero)
 
     def pruned(self, x_reach: float) -> "GustHistory":
         """Without the points downstream of ``x_reach``, but for the nearest of them."""
+        if not self.nonzero:
+            return self
         beyond = int(np.count_nonzero(self.x > x_reach))  # a prefix: x decreases
         if beyond < 2:
             return self
         k = beyond - 1
-        return GustHistory(self.t[k:].copy(), self.x[k:].copy(), self.w[k:].copy(), self.last)
+        return GustHistory(self.t[k:].copy(), self.x[k:].copy(), self.w[k:].copy(), self.last, self.nonzero)
 
     def is_zero(self) -> bool:
         """Whether the field is 0 everywhere (every input so far 0)."""
-        return self.last == 0.0 and not np.any(self.w != 0.0)
+        return not self.nonzero
 
     def field(self) -> tuple:
         """(X increasing, w, newest input) for the compiled sub-step; :data:`NO_GUST` when the field

@@ -414,7 +414,7 @@ class AeroSolver:
                         gamma_le=r.gamma_le, gamma_le_prev=st.gamma_le, gamma_le_prev2=st.gamma_le_prev,
                         gamma_removed=gamma_removed, lev_active=bool(r.shed), wake=Wake(*r.wake),
                         eta_nodes=r.eta_nodes, last_loads=loads,
-                        gust=history.pruned(_gust.reach(x_le + c, r.wake[0], c)))
+                        gust=history.pruned(_gust.reach(x_le + c, r.wake[0], c)) if history.nonzero else history)
         return st_new, loads
 
     def _leading_edge_x(self, body: BodyState, x_pivot: float) -> float:
