@@ -148,6 +148,13 @@ class SolverConfig:
       method (``ldvm_cosim.aero.fastsum``, needs ``pyfmmlib``; about 1e-7 relative error); ``None``: always
       direct summation (the default, bitwise reproducible).
     * ``alpha_limit`` / ``beta_limit`` — largest |α| / |β| accepted [rad] (80° / 60°).
+    * ``modes`` — mode shapes φ_1, φ_2, … of a flexible camber line η_def = c Σ q_j φ_j(x/c), driven
+      by ``BodyState.q`` and ``q_dot`` (:mod:`ldvm_cosim.aero.modes`): each a built-in dict
+      (``{"kind": "chebyshev", "n": 2}``, ``{"kind": "beam", "n": 1, "support": "clamped_le"}``, …),
+      a table ``(x_over_c, eta_over_c)`` (cubic spline) or a vectorised callable. Stored as
+      :class:`~ldvm_cosim.aero.modes.ModeShape` objects; combinable with ``hinge``. ``as_dict``
+      writes built-ins and tables in full and a callable by its name only (it cannot be read
+      back); a configuration without modes has no ``modes`` key, as before modes existed.
     """
 
     foil: str = "flat"
@@ -166,8 +173,15 @@ class SolverConfig:
     fast_summation: int | None = None
     alpha_limit: float = math.radians(80.0)
     beta_limit: float = math.radians(60.0)
+    modes: tuple = ()
 
     def __post_init__(self):
+        from .modes import from_spec
+
+        specs = self.modes
+        if isinstance(specs, dict) or callable(specs) or not isinstance(specs, (tuple, list)):
+            raise ValueError(f"SolverConfig.modes = {specs!r}: must be a sequence of mode shapes")
+        object.__setattr__(self, "modes", tuple(from_spec(m, j) for j, m in enumerate(specs)))
         if isinstance(self.scheme, str):
             if self.scheme not in _SCHEMES:
                 raise ValueError(f"SolverConfig.scheme = {self.scheme!r}: must be one of {sorted(_SCHEMES)} or a Scheme")
@@ -230,6 +244,11 @@ class SolverConfig:
         return self.hinge is not None
 
     @property
+    def n_modes(self) -> int:
+        """The number of camber modes (0: a rigid camber line, with or without a flap)."""
+        return len(self.modes)
+
+    @property
     def q_ref(self) -> float:
         """Dynamic pressure ½ρU² of the reference speed."""
         return 0.5 * self.rho * self.u_ref**2
@@ -242,6 +261,10 @@ class SolverConfig:
         d = {f.name: getattr(self, f.name) for f in fields(self)}
         d["scheme"] = asdict(self.scheme)
         d["wake"] = asdict(self.wake)
+        if self.modes:
+            d["modes"] = [m.as_dict() for m in self.modes]
+        else:
+            del d["modes"]
         return d
 
     @classmethod

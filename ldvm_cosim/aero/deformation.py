@@ -8,7 +8,17 @@ flexible foil, say) needs no change in the solver:
   ``body`` (a :class:`~ldvm_cosim.aero.state.BodyState`); ∂η/∂t is in 1/time units times c, so the
   solver multiplies η and ∂η/∂t by the chord;
 * ``force_weight(xc)`` → the weight w(x)/c of the generalised force conjugate to the deformation
-  coordinate: the hinge moment is ∫ Δp w dx with w = (x_b − x) aft of the hinge.
+  coordinate: the hinge moment is ∫ Δp w dx with w = (x_b − x) aft of the hinge;
+* ``mode_weights(xc)`` → the weights φ_j(x/c) of the modal generalised forces, shape
+  (n_modes, len(xc)) (no rows without modes): C_Qj = ∫ ΔC_p φ_j d(x/c);
+* ``on_grid(xc_nodes, xc_q, xc_panel)`` → a function of the body state giving the six arrays the
+  sub-step takes (η/c and ∂η/∂t / c at the nodes; η/c, ∂η/∂x, ∂η/∂t / c at the quadrature points;
+  η/c at the panels). The default calls ``shape`` on each grid; :class:`Modes` tabulates its shapes
+  on the grids once and then needs two small matrix products a step.
+
+Modal camber (:class:`Modes`, :class:`FlapModes`): η_def(x, t) = c Σ_j q_j φ_j(x/c), so
+∂η/∂x = Σ_j q_j φ_j'(x/c) and ∂η/∂t = c Σ_j q̇_j φ_j(x/c), with q = ``body.q``, q̇ = ``body.q_dot``
+and the shapes of :mod:`.modes`. With a flap too, the two deformations add.
 
 Conventions: η positive up; the flap angle β positive trailing-edge down, so aft of the hinge
 η_def = (x_b − x) tan β (negative for β > 0), ∂η/∂x = −tan β, ∂η/∂t = (x_b − x) β̇ sec²β.
@@ -20,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Deformation", "Rigid", "Flap"]
+__all__ = ["Deformation", "Rigid", "Flap", "Modes", "FlapModes", "deformation_for"]
 
 
 class Deformation:
@@ -33,6 +43,23 @@ class Deformation:
 
     def force_weight(self, xc: np.ndarray) -> np.ndarray:  # pragma: no cover
         raise NotImplementedError
+
+    n_modes: int = 0
+
+    def mode_weights(self, xc: np.ndarray) -> np.ndarray:
+        """φ_j at ``xc``, shape (n_modes, len(xc)); no rows unless the deformation has modes."""
+        return np.zeros((0, np.asarray(xc).shape[0]))
+
+    def on_grid(self, xc_nodes: np.ndarray, xc_q: np.ndarray, xc_panel: np.ndarray):
+        """A function ``body -> (η_n, rate_n, η_q, slope_q, rate_q, η_p)`` (each over c as in
+        ``shape``) on these three fixed grids."""
+
+        def deform(body):
+            eta_n, _, rate_n = self.shape(xc_nodes, body)
+            eta_q, slope_q, rate_q = self.shape(xc_q, body)
+            return eta_n, rate_n, eta_q, slope_q, rate_q, self.shape(xc_panel, body)[0]
+
+        return deform
 
 
 @dataclass(frozen=True)
@@ -69,3 +96,100 @@ class Flap(Deformation):
 
     def force_weight(self, xc):
         return np.where(xc > self.hinge, self.hinge - xc, 0.0)
+
+
+@dataclass(frozen=True)
+class Modes(Deformation):
+    """Modal camber η_def = c Σ q_j φ_j(x/c) (module docstring); ``shapes`` the
+    :class:`~.modes.ModeShape` of each mode, ``pivot`` x_p/c (for shapes that depend on it)."""
+
+    shapes: tuple
+    pivot: float = 0.25
+
+    @property
+    def n_modes(self) -> int:
+        return len(self.shapes)
+
+    @property
+    def breaks(self):
+        return tuple(sorted({b for m in self.shapes for b in m.breaks}))
+
+    def _tables(self, xc):
+        phi = np.array([m.values(xc, self.pivot) for m in self.shapes], dtype=float).reshape(self.n_modes, -1)
+        dphi = np.array([m.slopes(xc, self.pivot) for m in self.shapes], dtype=float).reshape(self.n_modes, -1)
+        return phi, dphi
+
+    def shape(self, xc, body):
+        phi, dphi = self._tables(np.asarray(xc, dtype=float))
+        q = np.array(body.q, dtype=float)
+        qd = np.array(body.q_dot, dtype=float)
+        return q @ phi, q @ dphi, qd @ phi
+
+    def force_weight(self, xc):
+        return np.zeros_like(np.asarray(xc, dtype=float))
+
+    def mode_weights(self, xc):
+        return np.ascontiguousarray(self._tables(np.asarray(xc, dtype=float))[0])
+
+    def on_grid(self, xc_nodes, xc_q, xc_panel):
+        n_n, n_q = len(xc_nodes), len(xc_q)
+        phi_all = np.ascontiguousarray(self._tables(np.concatenate([xc_nodes, xc_q, xc_panel]))[0])
+        dphi_q = np.ascontiguousarray(self._tables(np.asarray(xc_q, dtype=float))[1])
+        m = self.n_modes
+        i_q, i_p = n_n, n_n + n_q
+
+        def deform(body):
+            qq = np.empty((2, m))
+            qq[0] = body.q
+            qq[1] = body.q_dot
+            both = qq @ phi_all            # rows: η/c and (∂η/∂t)/c on all three grids
+            eta, rate = both[0], both[1]
+            slope_q = qq[0] @ dphi_q
+            return eta[:i_q], rate[:i_q], eta[i_q:i_p], slope_q, rate[i_q:i_p], eta[i_p:]
+
+        return deform
+
+
+@dataclass(frozen=True)
+class FlapModes(Deformation):
+    """A flap and modal camber together: their deformations add (η, slope and rate); the
+    hinge-moment weight is the flap's, the modal weights the modes'."""
+
+    flap: Flap
+    modes: Modes
+
+    @property
+    def n_modes(self) -> int:
+        return self.modes.n_modes
+
+    @property
+    def breaks(self):
+        return tuple(sorted(set(self.flap.breaks) | set(self.modes.breaks)))
+
+    def shape(self, xc, body):
+        a, b = self.flap.shape(xc, body), self.modes.shape(xc, body)
+        return a[0] + b[0], a[1] + b[1], a[2] + b[2]
+
+    def force_weight(self, xc):
+        return self.flap.force_weight(xc)
+
+    def mode_weights(self, xc):
+        return self.modes.mode_weights(xc)
+
+    def on_grid(self, xc_nodes, xc_q, xc_panel):
+        f = Deformation.on_grid(self.flap, xc_nodes, xc_q, xc_panel)
+        m = self.modes.on_grid(xc_nodes, xc_q, xc_panel)
+
+        def deform(body):
+            return tuple(a + b for a, b in zip(f(body), m(body)))
+
+        return deform
+
+
+def deformation_for(hinge: float | None, shapes: tuple = (), pivot: float = 0.25) -> Deformation:
+    """The deformation of a configuration: :class:`Rigid`, :class:`Flap`, :class:`Modes` or
+    :class:`FlapModes`."""
+    if not shapes:
+        return Flap(hinge) if hinge is not None else Rigid()
+    modes = Modes(tuple(shapes), float(pivot))
+    return modes if hinge is None else FlapModes(Flap(hinge), modes)

@@ -37,8 +37,10 @@ def _hermite(y0, d0, y1, d1, h, s):
 def hermite_states(b0: BodyState, b1: BodyState, interval: float, n: int) -> list[BodyState]:
     """The n states at fractions k/n (k = 1…n) of ``interval`` between ``b0`` and ``b1``.
 
-    α, h, β follow cubic Hermite interpolation of their values and rates at both ends; the
-    forward speed (when given) varies linearly. The last state is ``b1`` itself.
+    α, h, β and the modal coordinates q_j follow cubic Hermite interpolation of their values and
+    rates at both ends; the forward speed (when given) varies linearly. The last state is ``b1``
+    itself. (``b0`` and ``b1`` have as many modal coordinates: the solver has checked ``b1``, and
+    ``b0`` is a state it accepted.)
     """
     out = []
     for k in range(1, n):
@@ -52,7 +54,11 @@ def hermite_states(b0: BodyState, b1: BodyState, interval: float, n: int) -> lis
             u0 = b0.u if b0.u is not None else b1.u
             u1 = b1.u if b1.u is not None else b0.u
             u = (1 - s) * u0 + s * u1
-        out.append(BodyState(a, ad, hh, hd, be, bd, u))
+        q, qd = (), ()
+        if b1.q:
+            pairs = [_hermite(b0.q[j], b0.q_dot[j], b1.q[j], b1.q_dot[j], interval, s) for j in range(len(b1.q))]
+            q, qd = tuple(p[0] for p in pairs), tuple(p[1] for p in pairs)
+        out.append(BodyState(a, ad, hh, hd, be, bd, u, q, qd))
     out.append(b1)
     return out
 
@@ -65,4 +71,5 @@ def extrapolated_start(b1: BodyState, interval: float) -> BodyState:
         b1.h - b1.h_dot * interval, b1.h_dot,
         b1.beta - b1.beta_dot * interval, b1.beta_dot,
         b1.u,
+        tuple(v - r * interval for v, r in zip(b1.q, b1.q_dot)), b1.q_dot,
     )

@@ -19,7 +19,9 @@ Forces (per span), with the upward normal n and the chord direction t of the bod
 normal force N = ∫ Δp dx; chordwise pressure force towards the LE X_p = ∫ Δp η_x dx (non-zero on a
 deflected flap); leading-edge suction F_s = πρcU²A_0² (Cs = 2πA_0², Ramesh et al. 2014).
 Cl = Cn cos α + (Cs + Cx_p) sin α, Cd = Cn sin α − (Cs + Cx_p) cos α;
-Cm = ∫ Δp (x_p − x) dx / (½ρU²c²) (nose-up), Ch = ∫_{x_b}^c Δp (x_b − x) dx / (½ρU²c²) (+β sense).
+Cm = ∫ Δp (x_p − x) dx / (½ρU²c²) (nose-up), Ch = ∫_{x_b}^c Δp (x_b − x) dx / (½ρU²c²) (+β sense);
+modal generalised forces C_Qj = ∫ Δp c φ_j(x/c) dx / (½ρU²c²) = ∫₀¹ ΔC_p φ_j d(x/c)
+(:func:`generalised_forces`), the same normalisation as Ch.
 
 Closed forms for the rigid flat plate (Ramesh et al. 2014; docs/formulation.md), with the A_1-rate coefficient of
 the moment configurable (11/64 from the pressure integral; the classic codes print 3/16); the
@@ -44,7 +46,7 @@ from .summation import pairwise_sum
 from .jit import njit
 
 __all__ = ["LoadCoefficients", "pressure_loads", "closed_form_loads", "pressure_coefficients",
-           "closed_form_coefficients", "resolve"]
+           "closed_form_coefficients", "resolve", "pressure_elements", "coefficients_of", "generalised_forces"]
 
 
 @dataclass(frozen=True)
@@ -67,23 +69,31 @@ def resolve(cn, cs, cxp, cm, ch, ca, sa):
 
 
 @njit(cache=True)
-def pressure_coefficients(gamma_sin_m, circ_m, w_q, sin_q, xc_q, a, a_dot, gamma_le_dot, v_t_q, eta_x_q, weight_q,
-                          ca, sa, chord, u_ref, pivot):
-    """:func:`pressure_loads` on the grid's arrays (``gamma_sin``, ``circ``, ``weight_q``, ``sin_q``,
-    ``xc_q``), compiled; returns the tuple of :func:`resolve`."""
+def pressure_elements(gamma_sin_m, circ_m, w_q, sin_q, a, a_dot, gamma_le_dot, v_t_q, eta_x_q, chord, u_ref):
+    """(Δp/ρ) dx at each quadrature point: the pressure jump (positive pushing the aerofoil along
+    its upward normal) times the point's share of the chord, per unit density."""
     c, u = chord, u_ref
     gs_m = gamma_sin_m @ a
     pd_m = circ_m @ a_dot
     n = gs_m.shape[0]
     wdp = np.empty(n)
-    wdp_x = np.empty(n)
-    wdp_m = np.empty(n)
-    wdp_h = np.empty(n)
     for i in range(n):  # (explicit loops: the arithmetic of the array expressions, compiled faster)
         gamma_sin = 2.0 * u * gs_m[i]                          # γ sin θ
         phi_dot = c * u * pd_m[i] + gamma_le_dot               # ∂Φ/∂t
         dp_sin = math.sqrt(1.0 + eta_x_q[i] * eta_x_q[i]) * v_t_q[i] * gamma_sin + phi_dot * sin_q[i]  # (Δp/ρ) sin θ
         wdp[i] = w_q[i] * dp_sin * (0.5 * c)                   # (Δp/ρ) dx at each point
+    return wdp
+
+
+@njit(cache=True)
+def coefficients_of(wdp, eta_x_q, xc_q, weight_q, a, ca, sa, chord, u_ref, pivot):
+    """The tuple of :func:`resolve` from the pressure elements ``wdp`` (:func:`pressure_elements`)."""
+    c, u = chord, u_ref
+    n = wdp.shape[0]
+    wdp_x = np.empty(n)
+    wdp_m = np.empty(n)
+    wdp_h = np.empty(n)
+    for i in range(n):
         wdp_x[i] = wdp[i] * eta_x_q[i]
         wdp_m[i] = wdp[i] * (pivot - xc_q[i])
         wdp_h[i] = wdp[i] * weight_q[i]
@@ -94,6 +104,30 @@ def pressure_coefficients(gamma_sin_m, circ_m, w_q, sin_q, xc_q, a, a_dot, gamma
     ch = pairwise_sum(wdp_h) / (q * c)
     cs = 2.0 * math.pi * a[0] * a[0]
     return resolve(cn, cs, cxp, cm, ch, ca, sa)
+
+
+@njit(cache=True)
+def generalised_forces(wdp, modal_w, chord, u_ref):
+    """C_Qj = ∫ ΔC_p φ_j d(x/c) for each row φ_j of ``modal_w`` (shape (n_modes, n_q), the shapes
+    at the quadrature points), normalised as Ch: Σ (Δp/ρ) dx φ_j / (½U² c). No rows, no forces."""
+    q = 0.5 * u_ref * u_ref
+    m, n = modal_w.shape[0], wdp.shape[0]
+    out = np.empty(m)
+    row = np.empty(n)
+    for j in range(m):
+        for i in range(n):
+            row[i] = wdp[i] * modal_w[j, i]
+        out[j] = pairwise_sum(row) / (q * chord)
+    return out
+
+
+@njit(cache=True)
+def pressure_coefficients(gamma_sin_m, circ_m, w_q, sin_q, xc_q, a, a_dot, gamma_le_dot, v_t_q, eta_x_q, weight_q,
+                          ca, sa, chord, u_ref, pivot):
+    """:func:`pressure_loads` on the grid's arrays (``gamma_sin``, ``circ``, ``weight_q``, ``sin_q``,
+    ``xc_q``), compiled; returns the tuple of :func:`resolve`."""
+    wdp = pressure_elements(gamma_sin_m, circ_m, w_q, sin_q, a, a_dot, gamma_le_dot, v_t_q, eta_x_q, chord, u_ref)
+    return coefficients_of(wdp, eta_x_q, xc_q, weight_q, a, ca, sa, chord, u_ref, pivot)
 
 
 @njit(cache=True)

@@ -4,16 +4,19 @@
 free vortices, the recent Fourier coefficients, counters); ``step(body, dt)`` advances it and returns
 the loads. The contract of ``step`` (numbered, as the rest of the package relies on it):
 
-1. ``body`` is the body's kinematic state (α, α̇, h, ḣ, β, β̇, optional forward speed) at the **end**
+1. ``body`` is the body's kinematic state (α, α̇, h, ḣ, β, β̇, optional forward speed, the modal
+   coordinates q and rates q̇ of ``config.modes``) at the **end**
    of the step, time ``solver.time + dt`` (the staggered-coupling convention: the structure predicts,
    the aerofoil answers with the loads at t + dt).
 2. If ``dt`` exceeds the configured ``config.dt``, the step is split into n = ⌈dt / config.dt⌉ equal
    sub-steps; the kinematics between the previous state and ``body`` follow cubic Hermite
-   interpolation of values and rates. Loads are returned for the end of the last sub-step.
+   interpolation of values and rates (α, h, β and each q_j). Loads are returned for the end of the
+   last sub-step.
 3. Bad input (a field that is not a real number or not finite, dt ≤ 0 or non-finite, |α| >
    ``alpha_limit``, |β| > ``beta_limit``, also at an interpolated sub-step, a rate or forward speed
    that moves the aerofoil faster than ``SPEED_LIMIT`` × ``u_ref`` (|ḣ|, |α̇| c, |β̇| c, u), or more
-   than ``MAX_SUBSTEPS`` sub-steps) raises ``ValueError`` naming the field and value. A failure of
+   than ``MAX_SUBSTEPS`` sub-steps, q or q̇ not of one entry per mode) raises ``ValueError`` naming
+   the field and value. A failure of
    any kind (also non-finite loads, ``FloatingPointError``) leaves the solver's state exactly as it
    was. The inputs are copied to plain floats: the solver keeps no reference to the caller's objects.
 6. A step shorter than ``MIN_STEP_FRACTION`` × ``config.dt`` (with what earlier such steps left) is
@@ -50,7 +53,7 @@ import numpy as np
 from .camber import camber_from_spec
 from .chord import ChordGrid
 from .config import SolverConfig
-from .deformation import Flap, Rigid
+from .deformation import Rigid, deformation_for
 from . import substep
 from .kernels import as_f64 as _f64
 from .kinematics import extrapolated_start, hermite_states, to_inertial
@@ -120,7 +123,8 @@ class AeroSolver:
         self.config = config
         scheme = config.scheme
         self.camber = camber_from_spec(config.foil)
-        self.deformation = Flap(config.hinge) if config.hinge is not None else Rigid()
+        self.deformation = deformation_for(config.hinge, config.modes, config.pivot)
+        self.n_modes = config.n_modes
         breaks = tuple(self.deformation.breaks) + tuple(self.camber.breaks)
         self.grid = ChordGrid(config.n_nodes, config.n_fourier, breaks, split=scheme.split_at_hinge)
         c = config.chord
@@ -134,9 +138,11 @@ class AeroSolver:
         self._eta_af_panel = c * self.camber.eta(g.xc_panel)
         self._slope_af_q = self.camber.slope(g.xc_q)
         self._weight_q = self.deformation.force_weight(g.xc_q)
+        self._modal_w = np.require(self.deformation.mode_weights(g.xc_q), np.float64, ("C", "W"))  # (n_modes, n_q)
         self._core4 = (config.core_radius * c) ** 4
         self._panel_core4 = np.full(config.n_nodes - 1, self._core4)
-        self._closed_form = (not scheme.pressure_loads) and self.camber.is_flat and config.hinge is None
+        self._closed_form = ((not scheme.pressure_loads) and self.camber.is_flat and config.hinge is None
+                             and not config.modes)
         self._params = tuple(_substep_params(config, self._core4, self._closed_form))  # a plain tuple: see substep
         self._grid_arrays = tuple(_f64(m) for m in (
             g.project, g.project_nodes, g.interp, g.panel_circ, g.gamma_sin, g.circ, g.weight_q, g.sin_q, g.xc_q))
@@ -148,13 +154,14 @@ class AeroSolver:
         if type(self.deformation) is Rigid:
             n_n, n_q, n_p = len(g.xc), len(g.xc_q), len(g.xc_panel)
             self._rigid = (np.zeros(n_n), np.zeros(n_n), np.zeros(n_q), np.zeros(n_q), np.zeros(n_q), np.zeros(n_p))
+        self._deform_at = self.deformation.on_grid(g.xc, g.xc_q, g.xc_panel)
         self.reset()
 
     # ------------------------------------------------------------------ public state access
     def reset(self, initial: BodyState | None = None) -> None:
         """Back to time 0 with no wake; ``initial`` (optional) is the body state at time 0."""
         if initial is not None:
-            initial.validate(self.config.alpha_limit, self.config.beta_limit)
+            initial.validate(self.config.alpha_limit, self.config.beta_limit, n_modes=self.n_modes)
         self._st = _State.initial(self.config.n_fourier + 1, initial)
 
     @property
@@ -195,7 +202,7 @@ class AeroSolver:
     def camber_line(self) -> tuple[np.ndarray, np.ndarray]:
         """Inertial (X, Z) of the deformed camber line at the chord nodes, LE first."""
         st = self._st
-        body = st.body or BodyState()
+        body = st.body or _rest(self.n_modes)
         eta = self._eta_af_nodes + self.config.chord * self.deformation.shape(self.grid.xc, body)[0]
         return to_inertial(self._x_rel_nodes, eta, body.alpha, st.x_pivot, body.h)
 
@@ -219,7 +226,8 @@ class AeroSolver:
                    "gamma_removed": st.gamma_removed, "lev_active": st.lev_active, "pending": st.pending,
                    "has_pending_body": st.pending_body is not None,
                    "last_loads": None if st.last_loads is None else st.last_loads.as_dict()}
-        arrays = {"body": _body_array(st.body), "pending_body": _body_array(st.pending_body),
+        m = self.n_modes
+        arrays = {"body": _body_array(st.body, m), "pending_body": _body_array(st.pending_body, m),
                   "a_now": st.a_now, "a_prev": st.a_prev, "a_prev2": st.a_prev2,
                   **{f"wake_{k}": v for k, v in st.wake.arrays().items()}}
         return pack(self.config.as_dict(), scalars, arrays)
@@ -234,14 +242,14 @@ class AeroSolver:
             wake = Wake.from_arrays({k[5:]: v for k, v in arr.items() if k.startswith("wake_")})
             loads = s["last_loads"]
             st = _State(time=float(s["time"]), step=int(s["step"]), x_pivot=float(s["x_pivot"]),
-                        body=_body_from(arr["body"]) if s["has_body"] else None,
+                        body=_body_from(arr["body"], self.n_modes) if s["has_body"] else None,
                         dt_prev=float(s["dt_prev"]), dt_prev2=float(s["dt_prev2"]), n_hist=int(s["n_hist"]),
                         a_now=arr["a_now"], a_prev=arr["a_prev"], a_prev2=arr["a_prev2"],
                         gamma_le=float(s["gamma_le"]), gamma_le_prev=float(s["gamma_le_prev"]),
                         gamma_le_prev2=float(s["gamma_le_prev2"]), gamma_removed=float(s["gamma_removed"]),
                         lev_active=bool(s["lev_active"]), wake=wake, pending=float(s["pending"]),
-                        pending_body=_body_from(arr["pending_body"]) if s["has_pending_body"] else None,
-                        last_loads=None if loads is None else Loads(**loads))
+                        pending_body=_body_from(arr["pending_body"], self.n_modes) if s["has_pending_body"] else None,
+                        last_loads=None if loads is None else _loads_from(loads))
         except (KeyError, TypeError, ValueError) as exc:
             raise ValueError(f"set_state: not a state of this solver ({exc})") from None
         m = self.config.n_fourier + 1
@@ -264,7 +272,7 @@ class AeroSolver:
     def quasi_steady(self, body: BodyState) -> np.ndarray:
         """A_0…A_M of the body's motion alone, without free vortices: thin-aerofoil theory of the
         current camber line (e.g. a steady flap: A_0 = α + β(1 − θ_h/π) to first order)."""
-        body.validate(self.config.alpha_limit, self.config.beta_limit)
+        body.validate(self.config.alpha_limit, self.config.beta_limit, n_modes=self.n_modes)
         u = body.u if body.u is not None else self.config.u_ref
         return self.grid.project @ self._kinematic_downwash(body, u)[2] / self.config.u_ref
 
@@ -277,7 +285,7 @@ class AeroSolver:
         dt = real_number("step: dt", dt)
         if not (math.isfinite(dt) and dt > 0.0):
             raise ValueError(f"step: dt = {dt!r}: must be finite and > 0")
-        body.validate(cfg.alpha_limit, cfg.beta_limit, SPEED_LIMIT * cfg.u_ref, cfg.chord)
+        body.validate(cfg.alpha_limit, cfg.beta_limit, SPEED_LIMIT * cfg.u_ref, cfg.chord, self.n_modes)
         st = self._st
         span = st.pending + dt  # what this step integrates: with any short steps before it
         if span < MIN_STEP_FRACTION * cfg.dt:
@@ -293,7 +301,7 @@ class AeroSolver:
             bodies = hermite_states(start, body, span, n)
             for k, b in enumerate(bodies[:-1], start=1):
                 try:
-                    b.validate(cfg.alpha_limit, cfg.beta_limit)
+                    b.validate(cfg.alpha_limit, cfg.beta_limit, n_modes=self.n_modes)
                 except ValueError as exc:
                     raise ValueError(f"step: interpolated sub-step {k}/{n}: {exc}") from None
         h = span / n
@@ -331,10 +339,7 @@ class AeroSolver:
         ca, sa = math.cos(alpha), math.sin(alpha)
         deform = self._rigid
         if deform is None:
-            shape = self.deformation.shape
-            eta_d_n, _, rate_d_n = (_f64(v) for v in shape(g.xc, body))
-            eta_d_q, slope_d_q, rate_d_q = (_f64(v) for v in shape(g.xc_q, body))
-            deform = (eta_d_n, rate_d_n, eta_d_q, slope_d_q, rate_d_q, _f64(shape(g.xc_panel, body)[0]))
+            deform = tuple(_f64(v) for v in self._deform_at(body))
         wake = st.wake
         wake_arrays = (wake.x, wake.z, wake.gamma, wake.kind, wake.birth, wake.vx, wake.vz)
         body_args = (alpha, ca, sa, ad, h, hd, uf1, x_piv)
@@ -351,7 +356,7 @@ class AeroSolver:
             before = (self._x_rel_nodes, self._eta_af_nodes, 1.0, 0.0, 0.0, 0.0)  # not used
         r = substep.step(self._params, self._grid_arrays, self._geometry, wake_arrays, body_args, deform, hist, dt,
                          t1, want_loads, check_sides, before, self._x_rel_nodes, cfg.fast_summation,
-                         cfg.core_radius * c, self._panel_core4)
+                         cfg.core_radius * c, self._panel_core4, self._modal_w)
         self._check(r.status, r.det, t1)
         loads = st.last_loads
         if want_loads:
@@ -360,8 +365,9 @@ class AeroSolver:
             loads = Loads(time=t1, step=st.step + 1, cl=cl, cd=cd, cm=cm, ch=ch, cn=cn, cs=cs, lesp=float(r.a[0]),
                           gamma_bound=float(bound_circulation(r.a, c, U)), n_tev=r.n_tev, n_lev=r.n_lev,
                           lift=cl * qc, drag=cd * qc, moment=cm * qc * c, hinge_moment=ch * qc * c,
-                          gamma_tev=float(r.gamma_tev), gamma_lev=float(r.gamma_lev), lev_shed=bool(r.shed))
-            if not all(math.isfinite(v) for v in (cl, cd, cm, ch, cn, cs)):
+                          gamma_tev=float(r.gamma_tev), gamma_lev=float(r.gamma_lev), lev_shed=bool(r.shed),
+                          q_force=tuple(r.q_force.tolist()) if self.n_modes else ())
+            if not all(math.isfinite(v) for v in (cl, cd, cm, ch, cn, cs, *loads.q_force)):
                 raise FloatingPointError(f"step: the loads are not finite at t = {t1!r} (cl = {cl!r}, cd = {cd!r})")
         gamma_removed = st.gamma_removed
         if cfg.wake.active:
@@ -405,15 +411,32 @@ def _substep_params(cfg: SolverConfig, core4: float, closed_form: bool) -> subst
         merge_tol=float(wm["merge_tol"]))
 
 
-def _body_array(b: BodyState | None) -> np.ndarray:
-    """A body state as 7 floats (NaN for a missing state or speed)."""
+def _body_array(b: BodyState | None, n_modes: int = 0) -> np.ndarray:
+    """A body state as 7 + 2 n_modes floats: α, α̇, h, ḣ, β, β̇, u, then q and q̇ (NaN for a missing
+    state or speed)."""
     if b is None:
-        return np.full(7, math.nan)
-    return np.array([b.alpha, b.alpha_dot, b.h, b.h_dot, b.beta, b.beta_dot, math.nan if b.u is None else b.u])
+        return np.full(7 + 2 * n_modes, math.nan)
+    return np.array([b.alpha, b.alpha_dot, b.h, b.h_dot, b.beta, b.beta_dot, math.nan if b.u is None else b.u,
+                     *b.q, *b.q_dot])
 
 
-def _body_from(v: np.ndarray) -> BodyState:
-    return BodyState(*(float(x) for x in v[:6]), u=None if math.isnan(v[6]) else float(v[6]))
+def _body_from(v: np.ndarray, n_modes: int = 0) -> BodyState:
+    if v.shape != (7 + 2 * n_modes,):
+        raise ValueError(f"a body state of {v.shape[0]} values, not {7 + 2 * n_modes}")
+    q = tuple(float(x) for x in v[7:7 + n_modes])
+    q_dot = tuple(float(x) for x in v[7 + n_modes:])
+    return BodyState(*(float(x) for x in v[:6]), u=None if math.isnan(v[6]) else float(v[6]), q=q, q_dot=q_dot)
+
+
+def _rest(n_modes: int) -> BodyState:
+    """The body at rest, with ``n_modes`` modal coordinates at zero."""
+    return BodyState(q=(0.0,) * n_modes, q_dot=(0.0,) * n_modes)
+
+
+def _loads_from(d: dict) -> Loads:
+    d = dict(d)
+    d["q_force"] = tuple(float(v) for v in d.get("q_force", ()))
+    return Loads(**d)
 
 
 def _jsonable(d):

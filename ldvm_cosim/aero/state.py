@@ -8,6 +8,9 @@ chord c = 1, reference speed U = 1, time in c/U):
 * ``beta`` flap deflection about the hinge [rad], positive trailing-edge **down**; ``beta_dot``.
 * ``u`` forward speed of the foil [length / time unit]; ``None`` means the configured ``u_ref``.
   The foil moves in −x; the flow comes from the left.
+* ``q``, ``q_dot`` modal coordinates of a flexible camber line and their rates [dimensionless,
+  1 / time unit]: η_def = c Σ q_j φ_j(x/c), positive up (``SolverConfig.modes``); empty tuples
+  for a rigid camber line.
 
 Loads are coefficients over ½ρU²c (forces) and ½ρU²c² (moments), with U = ``u_ref``:
 
@@ -17,7 +20,11 @@ Loads are coefficients over ½ρU²c (forces) and ½ρU²c² (moments), with U =
 * ``ch`` hinge moment about the hinge, positive in the +β sense (trailing edge down);
 * ``lesp`` the leading-edge suction parameter A0; ``gamma_bound`` the bound circulation
   (clockwise positive, so positive with positive lift) [length²/time];
-* ``lift``, ``drag`` [force/span, N/m when the inputs are SI], ``moment``, ``hinge_moment`` [N·m/m].
+* ``lift``, ``drag`` [force/span, N/m when the inputs are SI], ``moment``, ``hinge_moment`` [N·m/m];
+* ``q_force`` the modal generalised-force coefficients C_Qj = ∫₀¹ ΔC_p φ_j d(x/c) (ΔC_p positive
+  pushing the camber line up, so C_Qj does positive work when q_j grows), over ½ρU²c² like ``ch``
+  (the force is Q_j = ½ρU²c² C_Qj, conjugate to q_j): a flap-shaped mode φ = min(0, x_b/c − x/c)
+  gives ``ch``. Empty without modes.
 """
 
 from __future__ import annotations
@@ -55,6 +62,18 @@ def real_number(name: str, value) -> float:
         raise ValueError(f"{name} = {value!r}: not a real number ({type(value).__name__})") from None
 
 
+def _real_tuple(name: str, values) -> tuple:
+    """``values`` (a sequence of real numbers, or one 1-D array) as a tuple of plain floats;
+    ``ValueError`` naming ``name[j]`` for an entry that is not a real number."""
+    if isinstance(values, (str, bytes, dict)) or getattr(values, "ndim", 1) != 1:
+        raise ValueError(f"{name} = {values!r}: must be a sequence of real numbers")
+    try:
+        items = list(values)
+    except TypeError:
+        raise ValueError(f"{name} = {values!r}: must be a sequence of real numbers") from None
+    return tuple(real_number(f"{name}[{j}]", v) for j, v in enumerate(items))
+
+
 @dataclass(frozen=True)
 class BodyState:
     """Kinematic state of the rigid body and its flap at one instant (see module docstring).
@@ -72,10 +91,15 @@ class BodyState:
     beta: float = 0.0
     beta_dot: float = 0.0
     u: float | None = None
+    q: tuple = ()
+    q_dot: tuple = ()
 
     def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
+            if f.name in ("q", "q_dot"):
+                object.__setattr__(self, f.name, _real_tuple(f"BodyState.{f.name}", value))
+                continue
             if value is None and f.name == "u":
                 continue
             object.__setattr__(self, f.name, real_number(f"BodyState.{f.name}", value))
@@ -89,17 +113,26 @@ class BodyState:
         return BodyState(**values)
 
     def validate(self, alpha_limit: float, beta_limit: float, speed_limit: float = math.inf,
-                 chord: float = 1.0) -> None:
+                 chord: float = 1.0, n_modes: int | None = None) -> None:
         """Raise ``ValueError`` naming the field and value if this state is not acceptable.
 
         Every field must be a finite real number; |alpha| <= alpha_limit and |beta| <= beta_limit
         [rad]; the forward speed, when given, must be positive. The speeds the motion gives the
         aerofoil, |h_dot|, |alpha_dot|·chord, |beta_dot|·chord and u, must not exceed
-        ``speed_limit`` [length / time unit].
+        ``speed_limit`` [length / time unit]. ``q`` and ``q_dot`` must have ``n_modes`` entries
+        (when given) and every entry must be finite.
         """
+        for name in ("q", "q_dot"):
+            values = getattr(self, name)
+            if n_modes is not None and len(values) != n_modes:
+                raise ValueError(f"BodyState.{name} = {values!r}: has {len(values)} entries, the solver has "
+                                 f"{n_modes} mode{'s' if n_modes != 1 else ''}")
+            for j, v in enumerate(values):
+                if not math.isfinite(v):
+                    raise ValueError(f"BodyState.{name}[{j}] = {v!r}: must be finite")
         for f in fields(self):
             value = getattr(self, f.name)
-            if value is None and f.name == "u":
+            if (value is None and f.name == "u") or f.name in ("q", "q_dot"):
                 continue
             if not math.isfinite(value):
                 raise ValueError(f"BodyState.{f.name} = {value!r}: must be finite")
@@ -146,6 +179,7 @@ class Loads:
     gamma_tev: float = 0.0      # strength of the TEV shed in this step
     gamma_lev: float = 0.0      # strength of the LEV shed in this step (0 if none)
     lev_shed: bool = False      # True if an LEV was shed in this step
+    q_force: tuple = ()         # C_Qj, the modal generalised forces (empty without modes)
 
     def as_dict(self) -> dict:
         return asdict(self)

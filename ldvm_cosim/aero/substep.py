@@ -44,7 +44,7 @@ import numpy as np
 from .fastsum import fmm_self_induced_velocity
 from .kernels import induce, induced_velocity, runs_parallel
 from .lesp import kelvin_tev, kelvin_tev_lev
-from .loads import closed_form_coefficients, pressure_coefficients
+from .loads import closed_form_coefficients, coefficients_of, generalised_forces, pressure_elements
 from .penetration import mirror_crossed
 from .summation import pairwise_sum
 from .wake_management import fade, manage
@@ -86,19 +86,19 @@ Shedding = namedtuple("Shedding", ["status", "det", "a", "gamma_tev", "gamma_lev
 #: Γ_TEV, Γ_LEV, shed, Γ_LE after the step, the load coefficients (cn, cs, cx_pressure, cl, cd, cm,
 #: ch), the camber line's X, Z and η at the nodes, ∂η/∂x at the quadrature points, the panel
 #: vortices (x, z, Γ), the circulation each free vortex induces with, and the convection velocities
-#: (empty unless computed here).
+#: (empty unless computed here), and the modal generalised forces C_Qj (empty without modes or loads).
 Solved = namedtuple("Solved", ["status", "det", "wake", "a", "gamma_tev", "gamma_lev", "shed", "gamma_le", "coef",
                                "x_nodes", "z_nodes", "eta_nodes", "eta_x_q", "panel_x", "panel_z", "panel_gamma",
-                               "gamma_inducing", "vx", "vz"])
+                               "gamma_inducing", "vx", "vz", "q_force"])
 
 #: What :func:`convect` returns: the moved wake, the Fourier history for the rates (A_n now and one
 #: step earlier, shifted by a merge), and the circulation removed from the far wake.
 Convected = namedtuple("Convected", ["wake", "a_hist0", "a_hist1", "removed"])
 
 #: One whole sub-step (:func:`advance`, :func:`step`): as :data:`Solved` and :data:`Convected`, and
-#: the numbers of TEVs and LEVs after shedding, before the far-wake management.
+#: the numbers of TEVs and LEVs after shedding, before the far-wake management, and C_Qj.
 SubStep = namedtuple("SubStep", ["status", "det", "wake", "a", "a_hist0", "a_hist1", "removed", "gamma_tev",
-                                 "gamma_lev", "shed", "gamma_le", "coef", "eta_nodes", "n_tev", "n_lev"])
+                                 "gamma_lev", "shed", "gamma_le", "coef", "eta_nodes", "n_tev", "n_lev", "q_force"])
 
 
 # ---------------------------------------------------------------------------------------- helpers
@@ -458,9 +458,10 @@ def _with_new_vortices(wake, sh, t1):
 
 
 @njit(cache=True)
-def _load_coefficients(p, grid, geom, kin, body, hist, sh, dt):
-    """Γ_LE after the step and the load coefficients (cn, cs, cx_pressure, cl, cd, cm, ch): the
-    rates dA_n/dt and dΓ_LE/dt (BDF1/BDF2), then the pressure integral (or the closed forms)."""
+def _load_coefficients(p, grid, geom, kin, body, hist, sh, dt, modal_w):
+    """The load coefficients (cn, cs, cx_pressure, cl, cd, cm, ch) and the modal generalised forces
+    C_Qj (one per row of ``modal_w``, the mode shapes at the quadrature points): the rates dA_n/dt
+    and dΓ_LE/dt (BDF1/BDF2), then the pressure integral (or the closed forms, no modes)."""
     c, U = p.chord, p.u_ref
     alpha, ca, sa, ad, h, hd, uf1, x_piv = body
     a_prev, a_prev2, dt_prev, n_hist, gamma_le0, gamma_le_prev, gamma_removed, lev_active = hist
@@ -477,13 +478,14 @@ def _load_coefficients(p, grid, geom, kin, body, hist, sh, dt):
     u_q = grid[2] @ u_total
     if p.closed_form:
         return closed_form_coefficients(grid[4], grid[6], grid[8], a, a_dot, gle_dot, uf1 * ca + hd * sa, u_q,
-                                        ca, sa, c, U, p.pivot, p.cm_a1_coeff)
+                                        ca, sa, c, U, p.pivot, p.cm_a1_coeff), np.zeros(0)
     n_q = kin.eta_q.shape[0]
     v_t = np.empty(n_q)
     for i in range(n_q):
         v_t[i] = kin.tangential - ad * kin.eta_q[i] + u_q[i]
-    return pressure_coefficients(grid[4], grid[5], grid[6], grid[7], grid[8], a, a_dot, gle_dot, v_t, kin.eta_x_q,
-                                 geom[7], ca, sa, c, U, p.pivot)
+    wdp = pressure_elements(grid[4], grid[5], grid[6], grid[7], a, a_dot, gle_dot, v_t, kin.eta_x_q, c, U)
+    coef = coefficients_of(wdp, kin.eta_x_q, grid[8], geom[7], a, ca, sa, c, U, p.pivot)
+    return coef, generalised_forces(wdp, modal_w, c, U)
 
 
 @njit(cache=True)
@@ -499,7 +501,7 @@ def _bound_sheet(p, grid, geom, deform, body, a):
 
 
 @njit(cache=True)
-def _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, pow4):
+def _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, pow4, modal_w):
     """Kinematics, Kelvin/LESP, shedding, loads and (serial direct pass) the convection velocities
     of one sub-step; returns :data:`Solved`.
 
@@ -511,15 +513,17 @@ def _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_vel
     ``hist`` (a_prev, a_prev2, dt_prev, n_hist, Γ_LE, Γ_LE,prev, Γ_removed, lev_active);
     ``with_velocities``: whether to compute the free vortices' convection velocities here (the
     serial direct pass) or leave them to the caller (empty vx, vz: fast summation, or the parallel
-    pass, which is called from Python only; see :mod:`~ldvm_cosim.aero.kernels`).
+    pass, which is called from Python only; see :mod:`~ldvm_cosim.aero.kernels`); ``modal_w`` the
+    mode shapes φ_j at the quadrature points, shape (n_modes, n_q) (no rows without modes).
     """
     kin = _kinematics(p, geom, deform, body)
     sh = _kelvin_lesp(p, grid, geom, deform, wake, kin, body, hist, dt, pow4)
     new = _with_new_vortices(wake, sh, t1)
     gamma_le = hist[4] + sh.gamma_lev
     coef = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    q_force = np.zeros(0)
     if want_loads and sh.status == OK:
-        coef = _load_coefficients(p, grid, geom, kin, body, hist, sh, dt)
+        coef, q_force = _load_coefficients(p, grid, geom, kin, body, hist, sh, dt, modal_w)
     xp, zp, gp = _bound_sheet(p, grid, geom, deform, body, sh.a)
     m = wake[0].shape[0]
     n = new.x.shape[0]
@@ -532,7 +536,7 @@ def _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_vel
         sx, sz, sg, sc = convection_sources(new.x, new.z, g_ind, xp, zp, gp, p.core4, geom[8])
         vx, vz = induce(new.x, new.z, sx, sz, sg, sc)
     return Solved(sh.status, sh.det, new, sh.a, sh.gamma_tev, sh.gamma_lev, sh.shed, gamma_le, coef,
-                  kin.x_nodes, kin.z_nodes, kin.eta_nodes, kin.eta_x_q, xp, zp, gp, g_ind, vx, vz)
+                  kin.x_nodes, kin.z_nodes, kin.eta_nodes, kin.eta_x_q, xp, zp, gp, g_ind, vx, vz, q_force)
 
 
 @njit(cache=True)
@@ -609,9 +613,10 @@ def _counts(kind):
 # Called from Python. ``pt`` is the run's Params as a plain tuple: numba types a plain tuple in C
 # when a call is dispatched, a namedtuple in Python (several times slower per call).
 @njit(cache=True)
-def solve(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, pow4):
+def solve(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, pow4, modal_w):
     """:func:`_solve` (the caller convects: fast summation, or the parallel direct pass)."""
-    return _solve(Params(*pt), grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, pow4)
+    return _solve(Params(*pt), grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, pow4,
+                  modal_w)
 
 
 @njit(cache=True)
@@ -623,29 +628,31 @@ def convect(pt, grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, ch
 
 
 @njit(cache=True)
-def advance(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sides, before, x_rel_nodes, pow4):
+def advance(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sides, before, x_rel_nodes, pow4,
+            modal_w):
     """One whole sub-step in one call when the convection velocities come from the serial direct
     pass: :func:`_solve` then :func:`_convect` (``before`` as there; ``hist`` as in :func:`_solve`).
     Returns :data:`SubStep`; when its ``status`` is not ``OK`` the wake is returned unmoved and
     nothing else is meaningful."""
     p = Params(*pt)
-    s = _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, True, pow4)
+    s = _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, True, pow4, modal_w)
     n_tev, n_lev = _counts(s.wake.kind)
     if s.status != OK:
         return SubStep(s.status, s.det, s.wake, s.a, s.a, s.a, 0.0, s.gamma_tev, s.gamma_lev, s.shed, s.gamma_le,
-                       s.coef, s.eta_nodes, n_tev, n_lev)
+                       s.coef, s.eta_nodes, n_tev, n_lev, s.q_force)
     alpha, ca, sa, ad, h, hd, uf1, x_piv = body
     after = (x_rel_nodes, s.eta_nodes, ca, sa, x_piv, h)
     cv = _convect(p, grid, s.wake, s.vx, s.vz, dt, hist[2], wake[0].shape[0], wake[0], wake[1], before, after,
                   check_sides, s.x_nodes, s.z_nodes, ca, sa, s.eta_x_q, s.a, hist[0], pow4)
     return SubStep(s.status, s.det, cv.wake, s.a, cv.a_hist0, cv.a_hist1, cv.removed, s.gamma_tev, s.gamma_lev,
-                   s.shed, s.gamma_le, s.coef, s.eta_nodes, n_tev, n_lev)
+                   s.shed, s.gamma_le, s.coef, s.eta_nodes, n_tev, n_lev, s.q_force)
 
 
 def step(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sides, before, x_rel_nodes,
-         fast_summation, core, panel_core4):
+         fast_summation, core, panel_core4, modal_w):
     """One sub-step, whatever the wake's size; returns :data:`SubStep` (see :func:`advance`).
 
+    ``modal_w``: the mode shapes at the quadrature points, (n_modes, n_q), for C_Qj.
     Small and medium wakes: :func:`advance`, one compiled call. Large wakes: :func:`solve`, then the
     convection velocities from Python (the FMM above ``fast_summation`` vortices, with ``core`` the
     wake's core radius, else the parallel direct pass), then :func:`convect`.
@@ -654,12 +661,12 @@ def step(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sid
     fs = fast_summation
     if (fs is None or m_max <= fs) and not runs_parallel(m_max, m_max + panel_core4.shape[0]):
         return advance(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sides, before,
-                       x_rel_nodes, POW4)
-    s = solve(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, False, POW4)
+                       x_rel_nodes, POW4, modal_w)
+    s = solve(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, False, POW4, modal_w)
     n_tev, n_lev = _counts(s.wake.kind)
     if s.status != OK:
         return SubStep(s.status, s.det, s.wake, s.a, s.a, s.a, 0.0, s.gamma_tev, s.gamma_lev, s.shed, s.gamma_le,
-                       s.coef, s.eta_nodes, n_tev, n_lev)
+                       s.coef, s.eta_nodes, n_tev, n_lev, s.q_force)
     new = s.wake
     if fs is not None and new.x.shape[0] > fs:  # the FMM, then the bound sheet directly
         vx, vz = fmm_self_induced_velocity(new.x, new.z, s.gamma_inducing, core)
@@ -674,7 +681,7 @@ def step(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sid
     cv = convect(pt, grid, new, vx, vz, dt, hist[2], wake[0].shape[0], wake[0], wake[1], before, after, check_sides,
                  s.x_nodes, s.z_nodes, ca, sa, s.eta_x_q, s.a, hist[0], POW4)
     return SubStep(s.status, s.det, cv.wake, s.a, cv.a_hist0, cv.a_hist1, cv.removed, s.gamma_tev, s.gamma_lev,
-                   s.shed, s.gamma_le, s.coef, s.eta_nodes, n_tev, n_lev)
+                   s.shed, s.gamma_le, s.coef, s.eta_nodes, n_tev, n_lev, s.q_force)
 
 
 def cache_is_warm() -> bool:
