@@ -5,10 +5,13 @@
   steady thin-aerofoil theory with a flap.
 * :mod:`.wagner` — Wagner's and Küssner's indicial functions, exact and approximate.
 * :mod:`.garrick` — Garrick's thrust, power and efficiency of oscillating plates.
+* :mod:`.deformation` — Theodorsen's general result: the lift of any harmonic deformation of the
+  camber line (modal camber).
 
 Conventions are the project's (docs/formulation.md §1) unless a name says otherwise; see each module's docstring.
 """
 
+from .deformation import DeformationLift, deformation_lift, mode_lift
 from .garrick import GarrickPlunge, garrick_plunge, harmonic_lesp, mean_input_power, mean_thrust
 from .theodorsen import (
     AeroOperators,
@@ -34,6 +37,7 @@ from .wagner import (
 
 __all__ = [
     "AeroOperators",
+    "DeformationLift",
     "GarrickPlunge",
     "HarmonicLoads",
     "KUSSNER_SEARS",
@@ -41,6 +45,7 @@ __all__ = [
     "TFunctions",
     "WAGNER_JONES",
     "aero_matrix",
+    "deformation_lift",
     "exponential_indicial",
     "exponential_lift_deficiency",
     "garrick_plunge",
@@ -49,6 +54,7 @@ __all__ = [
     "kussner",
     "mean_input_power",
     "mean_thrust",
+    "mode_lift",
     "sears_function",
     "steady_thin_aerofoil",
     "t_functions",
