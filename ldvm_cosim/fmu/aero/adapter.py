@@ -14,7 +14,8 @@ Life cycle (FMI 2.0 co-simulation):
   and a recorder is opened if ``record_path`` is set. A bad parameter is logged there and makes
   every ``do_step`` fail with the same message (FMI 2.0 gives ``exitInitializationMode`` no way to
   fail from Python without destroying the instance, see ``interface/README.md``);
-* ``do_step(t, h)`` — the inputs are the body state at t + h (the END of the step); the solver
+* ``do_step(t, h)`` — the inputs are the body state at t + h (the END of the step), with the
+  first ``n_modes`` modal coordinates ``q_j`` and rates ``q_dot_j``; the solver
   sub-steps if h > dt; the outputs become the loads at t + h. Outputs are zero until the first step
   (documented choice: no load has been computed yet; the solver starts from rest with no wake).
   A step the solver refuses (bad input, dt ≤ 0) or fails (any exception) leaves the solver exactly
@@ -32,7 +33,7 @@ from ..adapter_base import DISCARD, ERROR, OK, STEPPING, TERMINATED, WARNING, Ad
 from ..adapter_base import describe as _describe
 from ..fmustate import FmuState
 from .parameters import recording_options, solver_config
-from .variables import VARIABLES
+from .variables import MAX_MODES, MODE_INPUTS, MODE_OUTPUTS, MODE_RATE_INPUTS, VARIABLES
 
 __all__ = ["AeroAdapter", "OK", "WARNING", "DISCARD", "ERROR"]
 
@@ -62,10 +63,22 @@ class AeroAdapter(AdapterBase):
         self.recorder = None
         self.broken: str | None = None
         self._stepper = None
+        self._n_modes = 0
 
     def body_state(self) -> BodyState:
         v = self.values
-        return BodyState(v[0], v[1], v[2], v[3], v[4], v[5])
+        n = self._modes_in_use()
+        return BodyState(v[0], v[1], v[2], v[3], v[4], v[5], None, tuple(v[i] for i in MODE_INPUTS[:n]),
+                         tuple(v[i] for i in MODE_RATE_INPUTS[:n]))
+
+    def _modes_in_use(self) -> int:
+        """How many mode slots the solver uses (before it exists: what the parameter says, bounded)."""
+        if self.solver is not None:
+            return self._n_modes
+        try:
+            return min(max(int(self.parameters()["n_modes"]), 0), MAX_MODES)
+        except (TypeError, ValueError):
+            return 0
 
     # ------------------------------------------------------------------ life cycle
     def exit_initialisation(self) -> bool:
@@ -93,6 +106,7 @@ class AeroAdapter(AdapterBase):
             self._fail(ERROR, f"exitInitializationMode: {self.config_error}; every doStep will fail")
             return False
         self.solver = solver
+        self._n_modes = solver.n_modes
         self._stepper = solver.step
         if recording.path:
             self._open_recorder(recording)
@@ -134,11 +148,21 @@ class AeroAdapter(AdapterBase):
         values = self.values
         solver = self.solver
         count = solver.step_count
+        n = self._n_modes
         try:
-            loads = step(BodyState(values[0], values[1], values[2], values[3], values[4], values[5]), step_size)
+            if n:
+                body = BodyState(values[0], values[1], values[2], values[3], values[4], values[5], None,
+                                 tuple(values[i] for i in MODE_INPUTS[:n]),
+                                 tuple(values[i] for i in MODE_RATE_INPUTS[:n]))
+            else:
+                body = BodyState(values[0], values[1], values[2], values[3], values[4], values[5])
+            loads = step(body, step_size)
         except Exception as exc:
             return self._step_failed(exc, current_time, step_size, count)
         values[_OUT_SLICE] = _READ_LOADS(loads)
+        if n:
+            for i, f in zip(MODE_OUTPUTS, loads.q_force):
+                values[i] = f
         if values[_LAST_ERROR]:
             values[_LAST_ERROR] = ""
         self.time = current_time + step_size
@@ -150,6 +174,8 @@ class AeroAdapter(AdapterBase):
     def _step_failed(self, exc, current_time, step_size, count_before) -> bool:
         state = self.body_state()
         inputs = ", ".join(f"{n}={getattr(state, n)!r}" for n in _NAME_OF[:6])
+        if state.q:
+            inputs += f", q={state.q!r}, q_dot={state.q_dot!r}"
         where = f"doStep(t={current_time!r}, h={step_size!r}) failed"
         if self.solver.step_count != count_before:
             # the solver advanced but the step did not complete (the recorder failed after it)
@@ -203,6 +229,7 @@ class AeroAdapter(AdapterBase):
                                     "the recording is closed")
             self._close_recorder()
         self.solver = solver if state.solver_blob is not None else None
+        self._n_modes = self.solver.n_modes if self.solver is not None else 0
         if self.recorder is not None:
             self._stepper = self.recorder.step
         else:

@@ -6,6 +6,10 @@ FMI variables cannot be ``None``, so the optional settings of :class:`SolverConf
 * ``lev_shedding = false`` — ``lesp_crit = None`` (never shed an LEV), whatever ``lesp_crit`` says;
 * ``wake_remove_beyond <= 0`` / ``wake_merge_beyond <= 0`` — that wake management is off (``None``).
 
+* ``n_modes``, ``mode_1`` … — ``SolverConfig.modes``: the first ``n_modes`` shape names, each
+  ``"polynomial N"``, ``"chebyshev N"`` or ``"beam N SUPPORT"`` (words separated by spaces, commas
+  or colons), read by :func:`mode_spec`.
+
 Every other parameter maps one to one onto the field of the same name. ``SolverConfig`` validates
 itself and raises ``ValueError`` naming the field; :func:`solver_config` re-words it with the FMU
 parameter's name.
@@ -17,7 +21,28 @@ from dataclasses import dataclass
 
 from ...aero.config import SolverConfig, WakeManagement
 
-__all__ = ["solver_config", "RecordingOptions", "recording_options"]
+from .variables import MAX_MODES
+
+__all__ = ["solver_config", "RecordingOptions", "recording_options", "mode_spec"]
+
+
+def mode_spec(text: str, name: str = "mode") -> dict:
+    """A built-in mode's name (``"chebyshev 2"``, ``"beam 1 clamped_le"``) as the dict that
+    ``SolverConfig.modes`` takes; ``ValueError`` naming the parameter ``name`` otherwise."""
+    words = str(text).replace(",", " ").replace(":", " ").split()
+    if len(words) not in (2, 3) or not words[1].lstrip("+").isdigit():
+        raise ValueError(f"parameter {name} = {text!r}: give 'polynomial N', 'chebyshev N' or 'beam N SUPPORT'")
+    spec = {"kind": words[0].lower(), "n": int(words[1])}
+    if len(words) == 3:
+        spec["support"] = words[2].lower()
+    return spec
+
+
+def _modes(p: dict) -> tuple:
+    n = int(p.get("n_modes", 0))
+    if not 0 <= n <= MAX_MODES:
+        raise ValueError(f"parameter n_modes = {n}: must be 0 … {MAX_MODES}")
+    return tuple(mode_spec(p[f"mode_{j}"], f"mode_{j}") for j in range(1, n + 1))
 
 
 def _optional_distance(value: float) -> float | None:
@@ -51,6 +76,7 @@ def solver_config(p: dict) -> SolverConfig:
             wake=wake,
             alpha_limit=float(p["alpha_limit"]),
             beta_limit=float(p["beta_limit"]),
+            modes=_modes(p),
         )
     except ValueError as exc:
         text = str(exc)
@@ -58,7 +84,10 @@ def solver_config(p: dict) -> SolverConfig:
                              ("WakeManagement.merge_beyond", "wake_merge_beyond"),
                              ("WakeManagement.merge_tolerance", "wake_merge_tolerance")):
             text = text.replace(prefix, f"parameter {name} ({prefix})")
-        if text.startswith("SolverConfig."):
+        if text.startswith("SolverConfig.modes["):  # SolverConfig.modes[j] -> the parameter mode_{j+1}
+            j = int(text[len("SolverConfig.modes["):].split("]", 1)[0])
+            text = f"parameter mode_{j + 1}" + text.split("]", 1)[1]
+        elif text.startswith("SolverConfig."):
             text = "parameter " + text[len("SolverConfig."):]
         raise ValueError(f"invalid FMU parameters: {text}") from None
     except (OSError, LookupError) as exc:  # e.g. a foil coordinate file that cannot be read

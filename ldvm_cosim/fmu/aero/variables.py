@@ -13,7 +13,14 @@ unit (FMI 2.0 has none for them).
 
 Signs (docs/formulation.md §1): α positive nose-up; h positive up (the heave of the pivot); β positive trailing
 edge down; lift ⟂ freestream positive up; drag positive downstream (thrust = −drag); Cm about the
-pivot positive nose-up; Ch about the hinge positive in the +β sense.
+pivot positive nose-up; Ch about the hinge positive in the +β sense; the modal coordinates q_j
+give the camber deformation η = chord · Σ q_j φ_j(x/c), positive up, and q_force_j the generalised
+force coefficients C_Qj = ∫ ΔC_p φ_j d(x/c) (positive doing work as q_j grows).
+
+Modal camber: the table is static (pythonfmu declares every variable when the FMU is built), so it
+holds :data:`MAX_MODES` slots of inputs ``q_j``, ``q_dot_j``, outputs ``q_force_j`` and parameters
+``mode_j`` (a built-in shape name); the parameter ``n_modes`` says how many slots are used (the
+first ``n_modes``); the inputs of unused slots are ignored and their outputs stay 0.
 """
 
 from __future__ import annotations
@@ -31,7 +38,14 @@ __all__ = [
     "UNITS",
     "DISPLAY_UNITS",
     "vr_of",
+    "MAX_MODES",
+    "MODE_INPUTS",
+    "MODE_RATE_INPUTS",
+    "MODE_OUTPUTS",
 ]
+
+#: Mode slots in the static variable table (see the module docstring).
+MAX_MODES = 4
 
 
 @dataclass(frozen=True)
@@ -77,6 +91,7 @@ UNITS: dict[str, dict[str, int]] = {
     "N/m": {"kg": 1, "s": -2},             # force per unit span
     "N": {"kg": 1, "m": 1, "s": -2},       # moment per unit span, N·m/m
     "m2/s": {"m": 2, "s": -1},             # circulation
+    "1/s": {"s": -1},                      # modal coordinate rates
 }
 # unit -> {display unit: factor} (display value = factor · value)
 DISPLAY_UNITS: dict[str, dict[str, float]] = {
@@ -169,12 +184,29 @@ VARIABLES: tuple[FmuVariable, ...] = (
     _par("record_path", "String", "", "MCAP file to record every step and wake snapshots to; '' = no recording"),
     _par("snapshot_every", "Integer", 10, "Wake snapshot every this many solver steps in the recording; 0 = only "
          "at the end"),
+    # -- modal camber (appended; MAX_MODES slots) ---------------------------------------------------
+    _par("n_modes", "Integer", 0, f"Number of camber modes used (0 … {MAX_MODES}): the first n_modes slots of "
+         "mode_j, q_j, q_dot_j and q_force_j; 0 = rigid camber line"),
+    *(_par(f"mode_{j}", "String", "", f"Shape of camber mode {j} (used when n_modes >= {j}): 'polynomial N' "
+           "((x/c)^N), 'chebyshev N' (T_N(2x/c - 1)), or 'beam N SUPPORT' (N-th Euler-Bernoulli uniform-beam "
+           "mode, SUPPORT clamped_le, clamped_pivot or free_free; max |phi| = 1)") for j in range(1, MAX_MODES + 1)),
+    *(_in(f"q_{j}", "1", None, f"Modal coordinate q_{j} at the end of the communication step: camber "
+          f"deformation chord * q_{j} * phi_{j}(x/c), positive up (ignored unless n_modes >= {j})")
+      for j in range(1, MAX_MODES + 1)),
+    *(_in(f"q_dot_{j}", "1/s", None, f"Rate of the modal coordinate q_{j} at the end of the communication step")
+      for j in range(1, MAX_MODES + 1)),
+    *(_out(f"q_force_{j}", None, f"Generalised force coefficient of mode {j}, C_Q{j} = integral of Delta Cp "
+           f"phi_{j} d(x/c) (the modal force over 0.5 rho u_ref^2 chord^2, conjugate to q_{j}; 0 unless "
+           f"n_modes >= {j})", unit="1") for j in range(1, MAX_MODES + 1)),
 )
 
 _VR = {v.name: i for i, v in enumerate(VARIABLES)}
 BY_NAME: dict[str, FmuVariable] = {v.name: v for v in VARIABLES}
 INPUT_NAMES = tuple(v.name for v in VARIABLES if v.causality == "input")
 OUTPUT_NAMES = tuple(v.name for v in VARIABLES if v.causality == "output")
+MODE_INPUTS = tuple(_VR[f"q_{j}"] for j in range(1, MAX_MODES + 1))
+MODE_RATE_INPUTS = tuple(_VR[f"q_dot_{j}"] for j in range(1, MAX_MODES + 1))
+MODE_OUTPUTS = tuple(_VR[f"q_force_{j}"] for j in range(1, MAX_MODES + 1))
 PARAMETER_NAMES = tuple(v.name for v in VARIABLES if v.causality == "parameter")
 
 
