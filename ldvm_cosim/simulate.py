@@ -20,7 +20,7 @@ from .timeseries import TimeSeries
 __all__ = ["History", "simulate", "INPUT_FIELDS", "LOAD_FIELDS"]
 
 INPUT_FIELDS = ("alpha", "alpha_dot", "h", "h_dot", "beta", "beta_dot")
-LOAD_FIELDS = tuple(f for f in Loads.field_names() if f not in ("time", "step", "q_force"))  # q_force: a tuple
+LOAD_FIELDS = tuple(f for f in Loads.field_names() if f not in ("time", "step"))
 
 
 @dataclass

@@ -182,8 +182,15 @@ class Loads:
     q_force: tuple = ()         # C_Qj, the modal generalised forces (empty without modes)
 
     def as_dict(self) -> dict:
-        return asdict(self)
+        """The fields by name; without modes ``q_force`` is left out (every value a plain number, the
+        dictionary of a rigid foil's loads as before modes existed)."""
+        d = asdict(self)
+        if not self.q_force:
+            del d["q_force"]
+        return d
 
     @classmethod
     def field_names(cls) -> tuple[str, ...]:
-        return tuple(f.name for f in fields(cls))
+        """The scalar fields (every field but ``q_force``, a tuple: the columns of a history and
+        of a recording's step table)."""
+        return tuple(f.name for f in fields(cls) if f.name != "q_force")
