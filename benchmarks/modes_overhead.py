@@ -1,9 +1,12 @@
 """What modal camber costs a step: the ratio of a step's time with modes to a rigid foil's, same wake.
 
-Two solvers take the same heaving and pitching motion (one with two camber modes moving by 1e-4,
-so that both wakes have the same number of vortices at every step), stepped in alternation so
-that the machine's noise falls on both alike; the per-step times are summed over the steps after
-``--warm`` and their ratio printed. ``python benchmarks/modes_overhead.py [--steps N] [--warm W]``.
+Two solvers take the same heaving and pitching motion, one with two camber modes moving by 1e-4
+(so both wakes hold the same number of vortices). At each wake size a block of ``--block`` steps is
+timed again and again from the same saved state (``set_state``), the solvers in alternation, by the
+process's CPU time (time while another process has the core is not counted), and the fastest
+repetition of each is kept (the machine is shared and noisy). A second rigid solver is timed the
+same way as a control: its ratio to the first is the measurement's own scatter.
+``python benchmarks/modes_overhead.py [--sizes 100 300 1000] [--reps 15]``.
 """
 
 from __future__ import annotations
@@ -14,8 +17,12 @@ import time
 
 from ldvm_cosim import AeroSolver, BodyState, SolverConfig
 
+DT = 0.015
+MODES = ({"kind": "chebyshev", "n": 2}, {"kind": "beam", "n": 1, "support": "clamped_le"})
+
 
 def body(t: float, modal: bool) -> BodyState:
+    """The motion at time t (with the two modal coordinates when ``modal``)."""
     a, ad = 0.05 * math.sin(t), 0.05 * math.cos(t)
     h, hd = 0.1 * math.sin(t + 0.5), 0.1 * math.cos(t + 0.5)
     if not modal:
@@ -25,47 +32,47 @@ def body(t: float, modal: bool) -> BodyState:
     return BodyState(a, ad, h, hd, q=q, q_dot=qd)
 
 
-def measure(steps: int = 1200, warm: int = 100, dt: float = 0.015) -> dict:
-    """Summed step times [s] of the rigid and the modal solver after ``warm`` steps, and their ratio,
-    also by wake size (windows of 300 steps)."""
-    rigid = AeroSolver(SolverConfig(dt=dt))
-    modal = AeroSolver(SolverConfig(dt=dt, modes=({"kind": "chebyshev", "n": 2},
-                                                  {"kind": "beam", "n": 1, "support": "clamped_le"})))
-    tr = tm = 0.0
-    windows = []
-    wr = wm = 0.0
-    for k in range(1, steps + 1):
-        t = k * dt
-        b_r, b_m = body(t, False), body(t, True)
-        order = (0, 1) if k % 2 else (1, 0)
-        for which in order:
-            t0 = time.perf_counter()
-            if which == 0:
-                rigid.step(b_r, dt)
-            else:
-                modal.step(b_m, dt)
-            elapsed = time.perf_counter() - t0
-            if k > warm:
-                if which == 0:
-                    tr += elapsed
-                    wr += elapsed
-                else:
-                    tm += elapsed
-                    wm += elapsed
-        if k > warm and (k - warm) % 300 == 0:
-            windows.append((len(rigid.wake.x), wm / wr))
-            wr = wm = 0.0
-    assert len(rigid.wake.x) == len(modal.wake.x)
-    return {"rigid": tr, "modal": tm, "ratio": tm / tr, "windows": windows, "steps": steps - warm}
+def _block(solver, blob, modal, k0, n):
+    solver.set_state(blob)
+    states = [body((k0 + i) * DT, modal) for i in range(1, n + 1)]  # made outside the timing
+    t0 = time.process_time()
+    for b in states:
+        solver.step(b, DT)
+    return (time.process_time() - t0) / n
+
+
+def measure(sizes=(100, 300, 1000), block: int = 40, reps: int = 15):
+    """(free vortices, rigid ms/step, modal ms/step, ratio modal/rigid, ratio of the control rigid
+    solver to the rigid one) at each wake size."""
+    solvers = [(AeroSolver(SolverConfig(dt=DT)), False), (AeroSolver(SolverConfig(dt=DT, modes=MODES)), True),
+               (AeroSolver(SolverConfig(dt=DT)), False)]
+    out = []
+    k = 0
+    for size in sizes:
+        while k < size:
+            k += 1
+            for s, m in solvers:
+                s.step(body(k * DT, m), DT)
+        assert len({len(s.wake.x) for s, _ in solvers}) == 1
+        blobs = [s.get_state() for s, _ in solvers]
+        best = [math.inf] * 3
+        for rep in range(reps):
+            order = (0, 1, 2) if rep % 2 == 0 else (2, 1, 0)
+            for which in order:
+                s, m = solvers[which]
+                best[which] = min(best[which], _block(s, blobs[which], m, k, block))
+        for (s, _), blob in zip(solvers, blobs):
+            s.set_state(blob)
+        out.append((len(solvers[0][0].wake.x), best[0] * 1e3, best[1] * 1e3, best[1] / best[0], best[2] / best[0]))
+    return out
 
 
 if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--steps", type=int, default=1200)
-    ap.add_argument("--warm", type=int, default=100)
+    ap.add_argument("--sizes", type=int, nargs="+", default=[100, 300, 1000])
+    ap.add_argument("--block", type=int, default=40)
+    ap.add_argument("--reps", type=int, default=15)
     args = ap.parse_args()
-    r = measure(args.steps, args.warm)
-    print(f"{r['steps']} steps: rigid {r['rigid'] / r['steps'] * 1e3:.3f} ms/step, two modes "
-          f"{r['modal'] / r['steps'] * 1e3:.3f} ms/step, ratio {r['ratio']:.3f}")
-    for n, ratio in r["windows"]:
-        print(f"  window ending with {n} free vortices: ratio {ratio:.3f}")
+    for n, r, m, ratio, control in measure(args.sizes, args.block, args.reps):
+        print(f"{n:5d} free vortices: rigid {r:.3f} ms/step, two modes {m:.3f} ms/step, ratio {ratio:.3f} "
+              f"(control: rigid/rigid {control:.3f})")

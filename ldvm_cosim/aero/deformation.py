@@ -131,21 +131,28 @@ class Modes(Deformation):
     def mode_weights(self, xc):
         return np.ascontiguousarray(self._tables(np.asarray(xc, dtype=float))[0])
 
+    def table(self, xc_nodes, xc_q, xc_panel) -> np.ndarray:
+        """φ_j on the nodes, the quadrature points and the panels, then φ_j' on the quadrature
+        points: one row a mode. [q; q̇] times it gives η/c and ∂η/∂x (row 0) and (∂η/∂t)/c (row 1);
+        the solver hands it to the compiled sub-step, which does that product."""
+        return np.ascontiguousarray(np.concatenate(
+            [self._tables(np.concatenate([xc_nodes, xc_q, xc_panel]))[0],
+             self._tables(np.asarray(xc_q, dtype=float))[1]], axis=1))
+
     def on_grid(self, xc_nodes, xc_q, xc_panel):
-        n_n, n_q = len(xc_nodes), len(xc_q)
-        phi_all = np.ascontiguousarray(self._tables(np.concatenate([xc_nodes, xc_q, xc_panel]))[0])
-        dphi_q = np.ascontiguousarray(self._tables(np.asarray(xc_q, dtype=float))[1])
+        n_n, n_q, n_p = len(xc_nodes), len(xc_q), len(xc_panel)
+        table = self.table(xc_nodes, xc_q, xc_panel)
         m = self.n_modes
-        i_q, i_p = n_n, n_n + n_q
+        i_q, i_p, i_s = n_n, n_n + n_q, n_n + n_q + n_p
+        dot = np.dot
 
         def deform(body):
             qq = np.empty((2, m))
             qq[0] = body.q
             qq[1] = body.q_dot
-            both = qq @ phi_all            # rows: η/c and (∂η/∂t)/c on all three grids
-            eta, rate = both[0], both[1]
-            slope_q = qq[0] @ dphi_q
-            return eta[:i_q], rate[:i_q], eta[i_q:i_p], slope_q, rate[i_q:i_p], eta[i_p:]
+            out = dot(qq, table)
+            eta, rate = out[0], out[1]
+            return eta[:i_q], rate[:i_q], eta[i_q:i_p], eta[i_s:], rate[i_q:i_p], eta[i_p:i_s]
 
         return deform
 

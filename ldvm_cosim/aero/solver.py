@@ -53,7 +53,7 @@ import numpy as np
 from .camber import camber_from_spec
 from .chord import ChordGrid
 from .config import SolverConfig
-from .deformation import Rigid, deformation_for
+from .deformation import Modes, Rigid, deformation_for
 from . import substep
 from .kernels import as_f64 as _f64
 from .kinematics import extrapolated_start, hermite_states, to_inertial
@@ -155,6 +155,14 @@ class AeroSolver:
             n_n, n_q, n_p = len(g.xc), len(g.xc_q), len(g.xc_panel)
             self._rigid = (np.zeros(n_n), np.zeros(n_n), np.zeros(n_q), np.zeros(n_q), np.zeros(n_q), np.zeros(n_p))
         self._deform_at = self.deformation.on_grid(g.xc, g.xc_q, g.xc_panel)
+        # modal camber alone: the sub-step computes its deformation from one table (Modes.table)
+        n_all = len(g.xc) + 2 * len(g.xc_q) + len(g.xc_panel)
+        self._modal_table = np.zeros((0, n_all))
+        self._no_q = np.zeros((2, 0))
+        if type(self.deformation) is Modes:
+            self._modal_table = np.require(self.deformation.table(g.xc, g.xc_q, g.xc_panel), np.float64, ("C", "W"))
+            n_n, n_q, n_p = len(g.xc), len(g.xc_q), len(g.xc_panel)
+            self._rigid = (np.zeros(n_n), np.zeros(n_n), np.zeros(n_q), np.zeros(n_q), np.zeros(n_q), np.zeros(n_p))
         self.reset()
 
     # ------------------------------------------------------------------ public state access
@@ -338,8 +346,11 @@ class AeroSolver:
         alpha, ad, h, hd = float(body.alpha), float(body.alpha_dot), float(body.h), float(body.h_dot)
         ca, sa = math.cos(alpha), math.sin(alpha)
         deform = self._rigid
+        qq = self._no_q
         if deform is None:
             deform = tuple(_f64(v) for v in self._deform_at(body))
+        elif self.n_modes:  # modal camber alone: computed in the sub-step from q, q̇
+            qq = np.array((body.q, body.q_dot))
         wake = st.wake
         wake_arrays = (wake.x, wake.z, wake.gamma, wake.kind, wake.birth, wake.vx, wake.vz)
         body_args = (alpha, ca, sa, ad, h, hd, uf1, x_piv)
@@ -350,13 +361,13 @@ class AeroSolver:
             b0 = st.body
             eta0 = st.eta_nodes
             if eta0 is None:
-                eta0 = self._eta_af_nodes + c * _f64(self.deformation.shape(g.xc, b0)[0])
+                eta0 = self._eta_af_nodes + c * _f64(self._deform_at(b0)[0])  # (tabulated for modes)
             before = (self._x_rel_nodes, eta0, math.cos(b0.alpha), math.sin(b0.alpha), st.x_pivot, float(b0.h))
         else:
             before = (self._x_rel_nodes, self._eta_af_nodes, 1.0, 0.0, 0.0, 0.0)  # not used
         r = substep.step(self._params, self._grid_arrays, self._geometry, wake_arrays, body_args, deform, hist, dt,
                          t1, want_loads, check_sides, before, self._x_rel_nodes, cfg.fast_summation,
-                         cfg.core_radius * c, self._panel_core4, self._modal_w)
+                         cfg.core_radius * c, self._panel_core4, (self._modal_w, self._modal_table, qq))
         self._check(r.status, r.det, t1)
         loads = st.last_loads
         if want_loads:

@@ -501,7 +501,42 @@ def _bound_sheet(p, grid, geom, deform, body, a):
 
 
 @njit(cache=True)
-def _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, pow4, modal_w):
+def _modal_deform(table, qq, n_n, n_q, n_p):
+    """The six ``deform`` arrays of modal camber: ``table`` holds φ_j at the nodes, the quadrature
+    points and the panels, then φ_j' at the quadrature points (one row a mode); ``qq`` = [q; q̇]."""
+    m = table.shape[0]
+    eta_n, rate_n = np.empty(n_n), np.empty(n_n)
+    eta_q, slope_q, rate_q = np.empty(n_q), np.empty(n_q), np.empty(n_q)
+    eta_p = np.empty(n_p)
+    for i in range(n_n):
+        e = 0.0
+        r = 0.0
+        for j in range(m):
+            e += qq[0, j] * table[j, i]
+            r += qq[1, j] * table[j, i]
+        eta_n[i] = e
+        rate_n[i] = r
+    for i in range(n_q):
+        e = 0.0
+        r = 0.0
+        sl = 0.0
+        for j in range(m):
+            e += qq[0, j] * table[j, n_n + i]
+            r += qq[1, j] * table[j, n_n + i]
+            sl += qq[0, j] * table[j, n_n + n_q + n_p + i]
+        eta_q[i] = e
+        rate_q[i] = r
+        slope_q[i] = sl
+    for i in range(n_p):
+        e = 0.0
+        for j in range(m):
+            e += qq[0, j] * table[j, n_n + n_q + i]
+        eta_p[i] = e
+    return eta_n, rate_n, eta_q, slope_q, rate_q, eta_p
+
+
+@njit(cache=True)
+def _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, pow4, modal):
     """Kinematics, Kelvin/LESP, shedding, loads and (serial direct pass) the convection velocities
     of one sub-step; returns :data:`Solved`.
 
@@ -513,9 +548,15 @@ def _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_vel
     ``hist`` (a_prev, a_prev2, dt_prev, n_hist, Γ_LE, Γ_LE,prev, Γ_removed, lev_active);
     ``with_velocities``: whether to compute the free vortices' convection velocities here (the
     serial direct pass) or leave them to the caller (empty vx, vz: fast summation, or the parallel
-    pass, which is called from Python only; see :mod:`~ldvm_cosim.aero.kernels`); ``modal_w`` the
-    mode shapes φ_j at the quadrature points, shape (n_modes, n_q) (no rows without modes).
+    pass, which is called from Python only; see :mod:`~ldvm_cosim.aero.kernels`); ``modal``
+    (weights, table, qq): the mode shapes φ_j at the quadrature points for C_Qj, shape (n_modes, n_q)
+    (no rows without modes), and, when the deformation is modal camber alone, the table of the
+    shapes and [q; q̇] from which ``deform`` is computed here (:func:`_modal_deform`; no rows
+    otherwise: ``deform`` is used as given).
     """
+    modal_w, table, qq = modal
+    if table.shape[0] > 0:
+        deform = _modal_deform(table, qq, geom[0].shape[0], geom[1].shape[0], geom[2].shape[0])
     kin = _kinematics(p, geom, deform, body)
     sh = _kelvin_lesp(p, grid, geom, deform, wake, kin, body, hist, dt, pow4)
     new = _with_new_vortices(wake, sh, t1)
@@ -613,10 +654,10 @@ def _counts(kind):
 # Called from Python. ``pt`` is the run's Params as a plain tuple: numba types a plain tuple in C
 # when a call is dispatched, a namedtuple in Python (several times slower per call).
 @njit(cache=True)
-def solve(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, pow4, modal_w):
+def solve(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, pow4, modal):
     """:func:`_solve` (the caller convects: fast summation, or the parallel direct pass)."""
     return _solve(Params(*pt), grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, pow4,
-                  modal_w)
+                  modal)
 
 
 @njit(cache=True)
@@ -629,13 +670,13 @@ def convect(pt, grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, ch
 
 @njit(cache=True)
 def advance(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sides, before, x_rel_nodes, pow4,
-            modal_w):
+            modal):
     """One whole sub-step in one call when the convection velocities come from the serial direct
     pass: :func:`_solve` then :func:`_convect` (``before`` as there; ``hist`` as in :func:`_solve`).
     Returns :data:`SubStep`; when its ``status`` is not ``OK`` the wake is returned unmoved and
     nothing else is meaningful."""
     p = Params(*pt)
-    s = _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, True, pow4, modal_w)
+    s = _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, True, pow4, modal)
     n_tev, n_lev = _counts(s.wake.kind)
     if s.status != OK:
         return SubStep(s.status, s.det, s.wake, s.a, s.a, s.a, 0.0, s.gamma_tev, s.gamma_lev, s.shed, s.gamma_le,
@@ -649,10 +690,10 @@ def advance(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_
 
 
 def step(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sides, before, x_rel_nodes,
-         fast_summation, core, panel_core4, modal_w):
+         fast_summation, core, panel_core4, modal):
     """One sub-step, whatever the wake's size; returns :data:`SubStep` (see :func:`advance`).
 
-    ``modal_w``: the mode shapes at the quadrature points, (n_modes, n_q), for C_Qj.
+    ``modal``: as in :func:`_solve` (C_Qj's weights; the modal table and [q; q̇]).
     Small and medium wakes: :func:`advance`, one compiled call. Large wakes: :func:`solve`, then the
     convection velocities from Python (the FMM above ``fast_summation`` vortices, with ``core`` the
     wake's core radius, else the parallel direct pass), then :func:`convect`.
@@ -661,8 +702,8 @@ def step(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sid
     fs = fast_summation
     if (fs is None or m_max <= fs) and not runs_parallel(m_max, m_max + panel_core4.shape[0]):
         return advance(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sides, before,
-                       x_rel_nodes, POW4, modal_w)
-    s = solve(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, False, POW4, modal_w)
+                       x_rel_nodes, POW4, modal)
+    s = solve(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, False, POW4, modal)
     n_tev, n_lev = _counts(s.wake.kind)
     if s.status != OK:
         return SubStep(s.status, s.det, s.wake, s.a, s.a, s.a, 0.0, s.gamma_tev, s.gamma_lev, s.shed, s.gamma_le,
