@@ -286,3 +286,20 @@ def test_a_callables_slope_by_finite_differences_and_a_tables_spline():
     assert np.max(np.abs(c.slopes(x) - 2 * np.cos(2 * x))) < 1e-8
     t = Table(tuple(x), tuple(np.sin(2 * x)))
     assert np.max(np.abs(t.slopes(x) - 2 * np.cos(2 * x))) < 1e-5
+
+
+def test_modes_keep_one_specialisation_of_the_compiled_step():
+    """Rigid, flap, modes (one and three), flap and modes, sub-steps: the solver hands numba one set of
+    types, so each compiled entry point has one specialisation."""
+    from ldvm_cosim.aero import substep
+
+    one = ({"kind": "chebyshev", "n": 2},)
+    three = one + ({"kind": "polynomial", "n": 1}, {"kind": "beam", "n": 2, "support": "free_free"})
+    for cfg in (SolverConfig(), SolverConfig(hinge=0.7), SolverConfig(modes=one), SolverConfig(modes=three),
+                SolverConfig(hinge=0.7, modes=three)):
+        s = AeroSolver(cfg)
+        m = cfg.n_modes
+        for k in range(1, 5):
+            s.step(BodyState(alpha=0.01, beta=0.01 if cfg.hinge else 0.0, q=(0.001 * k,) * m, q_dot=(0.1,) * m),
+                   0.03 if k % 2 else DT)
+    assert len(substep.advance.signatures) == 1, substep.advance.signatures

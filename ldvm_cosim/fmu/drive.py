@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .aero.variables import INPUT_NAMES
+from .aero.variables import INPUT_NAMES, MODE_INPUT_NAMES
 
 __all__ = ["end_of_step_inputs", "start_of_step_inputs", "SlaveSession", "communication_times"]
 
@@ -32,9 +32,9 @@ def communication_times(start: float, step: float, n: int) -> np.ndarray:
 
 def _table(times, rows_time, columns):
     names = [n for n in columns]
-    unknown = [n for n in names if n not in INPUT_NAMES]
+    unknown = [n for n in names if n not in INPUT_NAMES + MODE_INPUT_NAMES]
     if unknown:
-        raise ValueError(f"not inputs of the FMU: {unknown} (inputs are {list(INPUT_NAMES)})")
+        raise ValueError(f"not inputs of the FMU: {unknown} (inputs are {list(INPUT_NAMES + MODE_INPUT_NAMES)})")
     table = np.zeros(len(rows_time), dtype=[("time", np.float64)] + [(n, np.float64) for n in names])
     table["time"] = rows_time
     return table, names

@@ -40,6 +40,7 @@ __all__ = [
     "vr_of",
     "MAX_MODES",
     "MODE_INPUTS",
+    "MODE_INPUT_NAMES",
     "MODE_RATE_INPUTS",
     "MODE_OUTPUTS",
 ]
@@ -202,7 +203,10 @@ VARIABLES: tuple[FmuVariable, ...] = (
 
 _VR = {v.name: i for i, v in enumerate(VARIABLES)}
 BY_NAME: dict[str, FmuVariable] = {v.name: v for v in VARIABLES}
-INPUT_NAMES = tuple(v.name for v in VARIABLES if v.causality == "input")
+#: The rigid body's inputs (α, α̇, h, ḣ, β, β̇: the typical section's outputs); the modal inputs
+#: q_j, q_dot_j are :data:`MODE_INPUT_NAMES`.
+INPUT_NAMES = tuple(v.name for v in VARIABLES if v.causality == "input" and not v.name.startswith("q_"))
+MODE_INPUT_NAMES = tuple(v.name for v in VARIABLES if v.causality == "input" and v.name.startswith("q_"))
 OUTPUT_NAMES = tuple(v.name for v in VARIABLES if v.causality == "output")
 MODE_INPUTS = tuple(_VR[f"q_{j}"] for j in range(1, MAX_MODES + 1))
 MODE_RATE_INPUTS = tuple(_VR[f"q_dot_{j}"] for j in range(1, MAX_MODES + 1))
