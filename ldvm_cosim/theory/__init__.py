@@ -7,10 +7,13 @@
 * :mod:`.garrick` — Garrick's thrust, power and efficiency of oscillating plates.
 * :mod:`.sears` — Sears' function, the lift in a sinusoidal gust, referred to the mid-chord or
   the leading edge.
+* :mod:`.deformation` — Theodorsen's general result: the lift of any harmonic deformation of the
+  camber line (modal camber).
 
 Conventions are the project's (docs/formulation.md §1) unless a name says otherwise; see each module's docstring.
 """
 
+from .deformation import DeformationLift, deformation_lift, mode_lift
 from .garrick import GarrickPlunge, garrick_plunge, harmonic_lesp, mean_input_power, mean_thrust
 from .sears import gust_lift_coefficient, sears_le
 from .theodorsen import (
@@ -37,6 +40,7 @@ from .wagner import (
 
 __all__ = [
     "AeroOperators",
+    "DeformationLift",
     "GarrickPlunge",
     "HarmonicLoads",
     "KUSSNER_SEARS",
@@ -44,6 +48,7 @@ __all__ = [
     "TFunctions",
     "WAGNER_JONES",
     "aero_matrix",
+    "deformation_lift",
     "exponential_indicial",
     "exponential_lift_deficiency",
     "garrick_plunge",
@@ -53,6 +58,7 @@ __all__ = [
     "kussner",
     "mean_input_power",
     "mean_thrust",
+    "mode_lift",
     "sears_function",
     "sears_le",
     "steady_thin_aerofoil",
