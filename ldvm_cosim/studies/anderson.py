@@ -27,14 +27,38 @@ LDVM_STYLE = {"max_aoa": dict(color="tab:blue"), "pitch_amplitude": dict(color="
 
 
 def eta_2016(table: ResultsTable) -> np.ndarray:
-    """η with the 2016 study's power integral (+Cm α̇): CT / (CP_heave − CP_pitch + CP_flap)."""
+    """η with the 2016 study's power integral (+Cm α̇).
+
+    Parameters
+    ----------
+    table : ResultsTable
+        The sweep results (columns ``ct``, ``cp_heave``, ``cp_pitch``, ``cp_flap``).
+
+    Returns
+    -------
+    ndarray
+        CT / (CP_heave − CP_pitch + CP_flap), per row (inf or NaN where that power is 0).
+    """
     cp = table["cp_heave"] - table["cp_pitch"] + table["cp_flap"]
     with np.errstate(divide="ignore", invalid="ignore"):
         return table["ct"] / cp
 
 
 def good_runs(table: ResultsTable) -> tuple[ResultsTable, int]:
-    """The finished runs without load spikes, and how many were left out."""
+    """The finished runs without load spikes, and how many were left out.
+
+    Parameters
+    ----------
+    table : ResultsTable
+        The sweep results.
+
+    Returns
+    -------
+    good : ResultsTable
+        The rows with status ``ok`` and ``load_spike`` <= :data:`ldvm_cosim.sweep.SPIKE_LIMIT`.
+    n_spiked : int
+        The number of finished runs left out for a load spike.
+    """
     ok = table.where(status="ok")
     bad = ok["load_spike"] > SPIKE_LIMIT
     return ok.where(~bad), int(bad.sum())
@@ -42,7 +66,28 @@ def good_runs(table: ResultsTable) -> tuple[ResultsTable, int]:
 
 def runs_of(table: ResultsTable, case: AndersonCase, reading: str, lesp_crit, h0: float | None = None,
             foil: str | None = None) -> ResultsTable:
-    """The rows of one case (at ``h0``, default the case's), reading and LESP_crit, sorted by St."""
+    """The rows of one case, reading and LESP_crit, sorted by St.
+
+    Parameters
+    ----------
+    table : ResultsTable
+        The sweep results.
+    case : AndersonCase
+        The case.
+    reading : str
+        How α0 is read (``max_aoa`` or ``pitch_amplitude``).
+    lesp_crit : float or None
+        The LEV setting (None: LEV shedding off).
+    h0 : float, optional
+        h0/c of the runs; the case's by default.
+    foil : str, optional
+        The foil, when the table has a ``solver.foil`` column (None selects the rows without one).
+
+    Returns
+    -------
+    ResultsTable
+        The selected rows, sorted by ``motion.strouhal``.
+    """
     sel = table.where(**{"motion.h0": case.h0 if h0 is None else h0, "motion.alpha0_deg": case.alpha0_deg,
                          "motion.psi_deg": case.psi_deg, "motion.reading": reading,
                          "solver.lesp_crit": lesp_crit})
@@ -53,6 +98,25 @@ def runs_of(table: ResultsTable, case: AndersonCase, reading: str, lesp_crit, h0
 
 @dataclass(frozen=True)
 class HeadlineRow:
+    """η at one case's headline St: LDVM, the 2016 power, linear theory and the experiment.
+
+    Attributes
+    ----------
+    case : AndersonCase
+        The case.
+    st : float
+        The headline Strouhal number.
+    eta_exp : float
+        The experiment's η there.
+    eta : dict
+        (reading, lesp_crit) -> η.
+    eta_2016 : dict
+        (reading, lesp_crit) -> η with the +Cm α̇ power.
+    n_lev : dict
+        (reading, lesp_crit) -> number of LEVs shed.
+    linear : dict
+        reading -> linear-theory η.
+    """
     case: AndersonCase
     st: float
     eta_exp: float
@@ -63,7 +127,22 @@ class HeadlineRow:
 
 
 def headline_rows(table: ResultsTable, ref: ReferenceData | None = None, cases=CASES) -> list[HeadlineRow]:
-    """η at each case's headline St, for every (reading, LESP_crit) in the table, with the experiment."""
+    """η at each case's headline St, for every (reading, LESP_crit) in the table, with the experiment.
+
+    Parameters
+    ----------
+    table : ResultsTable
+        The sweep results.
+    ref : ReferenceData, optional
+        The digitisation; :func:`load_reference` by default.
+    cases : sequence of AndersonCase, optional
+        The cases.
+
+    Returns
+    -------
+    list of HeadlineRow
+        One row per case.
+    """
     ref = ref or load_reference()
     good, _ = good_runs(table)
     out = []
@@ -83,8 +162,20 @@ def headline_rows(table: ResultsTable, ref: ReferenceData | None = None, cases=C
 
 
 def lesp_scores(rows: list[HeadlineRow], cases=("case2", "case3", "case4")) -> dict:
-    """Per (reading, LESP_crit): the largest and the mean |η − η_exp| over the named cases' headline
-    points (the three α0 = 15° cases by default)."""
+    """Per (reading, LESP_crit): the largest and the mean |η − η_exp| over the named cases' headline points.
+
+    Parameters
+    ----------
+    rows : list of HeadlineRow
+        The headline rows.
+    cases : tuple of str, optional
+        The cases' names (the three α0 = 15° cases by default).
+
+    Returns
+    -------
+    dict
+        (reading, lesp_crit) -> {"max": float, "mean": float}, for the keys present at every named case.
+    """
     keys = set()
     for r in rows:
         keys |= set(r.eta)
@@ -97,10 +188,27 @@ def lesp_scores(rows: list[HeadlineRow], cases=("case2", "case3", "case4")) -> d
 
 
 def best_lesp(scores: dict, reading: str = "max_aoa", shedding: list[HeadlineRow] | None = None):
-    """The LESP_crit with the smallest mean error under ``reading`` (None: LEV off). Given the
-    headline rows as ``shedding``, only values that shed LEVs at one of the α0 = 15° points at least
-    are candidates. Ties go to the lower value."""
+    """The LESP_crit with the smallest mean error under ``reading`` (None: LEV off).
+
+    Given the headline rows as ``shedding``, only values that shed LEVs at one of the α0 = 15° points
+    at least are candidates. Ties go to the lower value.
+
+    Parameters
+    ----------
+    scores : dict
+        The result of :func:`lesp_scores`.
+    reading : str, optional
+        How α0 is read.
+    shedding : list of HeadlineRow, optional
+        The headline rows, to keep only the values that shed LEVs.
+
+    Returns
+    -------
+    float or None
+        The best LESP_crit.
+    """
     def sheds(lc):
+        """Whether LESP_crit ``lc`` sheds LEVs at one of the α0 = 15° headline points at least."""
         return any(r.n_lev.get((reading, lc), 0) > 0 for r in shedding if r.case.name != "case1")
 
     cands = {k[1]: v for k, v in scores.items()
@@ -109,7 +217,22 @@ def best_lesp(scores: dict, reading: str = "max_aoa", shedding: list[HeadlineRow
 
 
 def max_angle_of_attack(case: AndersonCase, st: float, reading: str) -> float:
-    """Amplitude [deg] of the harmonic angle of attack θ0 sin(ωt + ψ) − arctan(πSt) cos ωt."""
+    """Amplitude [deg] of the harmonic angle of attack θ0 sin(ωt + ψ) − arctan(πSt) cos ωt.
+
+    Parameters
+    ----------
+    case : AndersonCase
+        The case.
+    st : float
+        The Strouhal number.
+    reading : str
+        How α0 is read (see :func:`ldvm_cosim.motion.anderson`).
+
+    Returns
+    -------
+    float
+        |θ0 e^{iψ} − i arctan(πSt)| [deg].
+    """
     from ..motion import anderson as _anderson
 
     kin = _anderson(case.h0, math.radians(case.alpha0_deg), math.radians(case.psi_deg), st, reading=reading)
@@ -126,8 +249,34 @@ def _ldvm_series(ax, runs: ResultsTable, column: str, label: str, **style):
 
 def case_figure(table: ResultsTable, case: AndersonCase, path, lesp_values=(None,), ref: ReferenceData | None = None,
                 readings=("max_aoa", "pitch_amplitude"), h0: float | None = None):
-    """CT, CP and η against St for one case: experiment, the paper's inviscid model and linear
-    theory, this project's linear theory (both readings) and the LDVM (both readings, each LESP_crit)."""
+    """CT, CP and η against St for one case.
+
+    The experiment, the paper's inviscid model and linear theory, this project's linear theory (both
+    readings) and the LDVM (both readings, each LESP_crit). Linear-theory η outside [−0.2, 1.2] is left
+    out (through feathering CP → 0 and η diverges).
+
+    Parameters
+    ----------
+    table : ResultsTable
+        The sweep results.
+    case : AndersonCase
+        The case.
+    path : str or Path
+        The figure file to write.
+    lesp_values : sequence, optional
+        LEV settings drawn (None: LEV off).
+    ref : ReferenceData, optional
+        The digitisation; :func:`load_reference` by default.
+    readings : sequence of str, optional
+        The α0 readings drawn.
+    h0 : float, optional
+        h0/c of the runs; the case's by default.
+
+    Returns
+    -------
+    Path
+        The written figure.
+    """
     ref = ref or load_reference()
     good, _ = good_runs(table)
     plt = pyplot()
@@ -189,8 +338,27 @@ def _fit_ylim(ax, ref: ReferenceData, case: AndersonCase, quantity: str) -> None
 
 def label_check(case: AndersonCase, h0_values=(0.25, 0.75), ref: ReferenceData | None = None,
                 st_max: float | None = None) -> dict:
-    """Mean relative deviation of this project's linear theory (α0 as the maximum angle of attack)
-    from the paper's linear-theory points, for each candidate h0/c, over St ≤ ``st_max`` (all if None)."""
+    """Mean relative deviation of this project's linear theory from the paper's linear-theory points.
+
+    α0 is read as the maximum angle of attack. Points where no pitch amplitude gives α0 (the 75° case
+    at high St) are skipped.
+
+    Parameters
+    ----------
+    case : AndersonCase
+        The case.
+    h0_values : sequence of float, optional
+        The candidate h0/c.
+    ref : ReferenceData, optional
+        The digitisation; :func:`load_reference` by default.
+    st_max : float, optional
+        Only points with St <= ``st_max`` (all if None).
+
+    Returns
+    -------
+    dict
+        h0/c -> mean relative deviation over CT, CP and η (NaN without points).
+    """
     ref = ref or load_reference()
     out = {}
     for h0 in h0_values:
@@ -210,8 +378,29 @@ def label_check(case: AndersonCase, h0_values=(0.25, 0.75), ref: ReferenceData |
 
 
 def label_figure(table: ResultsTable, case: AndersonCase, path, ref: ReferenceData | None = None, h0_values=(0.25, 0.75)):
-    """The first case under both h0/c labels: linear theory and LDVM (LEV off, max. AoA reading)
-    against the paper's linear theory, inviscid model and experiment."""
+    """The first case under both h0/c labels.
+
+    Linear theory and LDVM (LEV off, max. AoA reading) against the paper's linear theory, inviscid model
+    and experiment.
+
+    Parameters
+    ----------
+    table : ResultsTable
+        The sweep results.
+    case : AndersonCase
+        The case.
+    path : str or Path
+        The figure file to write.
+    ref : ReferenceData, optional
+        The digitisation; :func:`load_reference` by default.
+    h0_values : sequence of float, optional
+        The candidate h0/c.
+
+    Returns
+    -------
+    Path
+        The written figure.
+    """
     ref = ref or load_reference()
     good, _ = good_runs(table)
     plt = pyplot()
@@ -243,8 +432,22 @@ def label_figure(table: ResultsTable, case: AndersonCase, path, ref: ReferenceDa
 
 
 def foil_identity(flat: ResultsTable, naca: ResultsTable) -> dict:
-    """Pair the NACA 0012 runs with the flat-plate runs of equal parameters; the largest differences
-    in CT, CP, η, separately for runs with and without LEV shedding (runs with load spikes left out)."""
+    """Pair the NACA 0012 runs with the flat-plate runs of equal parameters; the largest differences.
+
+    The differences in CT, CP, η are taken separately for runs with and without LEV shedding (runs with
+    load spikes left out).
+
+    Parameters
+    ----------
+    flat, naca : ResultsTable
+        The flat-plate and the NACA 0012 sweep results.
+
+    Returns
+    -------
+    dict
+        ``"without LEVs"`` and ``"with LEVs"`` -> {"n", "ct", "cp", "eta", "identical"}: pairs, largest
+        absolute differences, and pairs identical in all three.
+    """
     keys = ("motion.h0", "motion.alpha0_deg", "motion.psi_deg", "motion.strouhal", "motion.reading", "solver.lesp_crit")
     flat, naca = good_runs(flat)[0], good_runs(naca)[0]
     fl = {tuple(r.get(k) for k in keys): r for r in flat.rows()}
@@ -265,7 +468,24 @@ def foil_identity(flat: ResultsTable, naca: ResultsTable) -> dict:
 
 
 def markdown_table(header: list[str], rows: list[list]) -> str:
+    """A Markdown table.
+
+    Floats are written with 3 decimals (1 significant-digit scientific below 5e-4); None and NaN as "—".
+
+    Parameters
+    ----------
+    header : list of str
+        The column names.
+    rows : list of list
+        The cells.
+
+    Returns
+    -------
+    str
+        The table's lines.
+    """
     def cell(v):
+        """One cell's text."""
         if v is None:
             return "—"
         if isinstance(v, float):

@@ -36,7 +36,26 @@ __all__ = ["PeriodicAnalysis", "periodic_analysis", "count_cycles"]
 
 @dataclass(frozen=True)
 class PeriodicAnalysis:
-    """The cycle analysis over the automatically chosen cycles, with the periodicity check."""
+    """The cycle analysis over the automatically chosen cycles, with the periodicity check.
+
+    Attributes
+    ----------
+    analysis : CycleAnalysis
+        The cycle analysis (:func:`ldvm_cosim.analysis.cycle_analysis`) over the averaged cycles.
+    cycles : tuple of int
+        (first, last) averaged, 1-based inclusive.
+    n_complete : int
+        The number of complete cycles in the record.
+    change : float
+        max(|ΔCT|, |ΔCP|) / |CP| between the last two cycles: the periodicity measure (NaN with fewer
+        than two cycles).
+    spread : float
+        Max deviation of the averaged cycles' CT, CP from their mean, over |CP|.
+    periodic : bool
+        ``change <= tol``.
+    tol : float
+        The periodicity tolerance, relative to |CP|.
+    """
 
     analysis: CycleAnalysis
     cycles: tuple[int, int]
@@ -48,18 +67,29 @@ class PeriodicAnalysis:
 
     @property
     def ct(self) -> float:
+        """Mean thrust coefficient CT = −mean Cd over the averaged cycles."""
         return self.analysis.ct
 
     @property
     def cp(self) -> float:
+        """Mean power coefficient CP over the averaged cycles (over ½ρU³c)."""
         return self.analysis.cp
 
     @property
     def eta(self) -> float:
+        """Propulsive efficiency η = CT/CP."""
         return self.analysis.eta
 
     def as_row(self) -> dict:
-        """Flat dict for a results table."""
+        """Flat dict for a results table.
+
+        Returns
+        -------
+        dict
+            ``ct``, ``cp``, ``eta``, ``cp_heave``, ``cp_pitch``, ``cp_flap``, ``first_cycle``,
+            ``last_cycle``, ``n_cycles``, ``cycle_change``, ``cycle_spread``, ``periodic``,
+            ``ct_stderr``, ``cp_stderr``, ``eta_stderr``.
+        """
         a = self.analysis
         return {"ct": a.ct, "cp": a.cp, "eta": a.eta, "cp_heave": a.cp_heave, "cp_pitch": a.cp_pitch,
                 "cp_flap": a.cp_flap, "first_cycle": self.cycles[0], "last_cycle": self.cycles[1],
@@ -69,17 +99,65 @@ class PeriodicAnalysis:
 
 
 def count_cycles(hist, period: float, t_start: float = 0.0) -> int:
-    """Number of complete cycles of ``period`` in the record."""
+    """Number of complete cycles of ``period`` in the record.
+
+    Parameters
+    ----------
+    hist : mapping
+        The history; its ``t`` column [c/U] is used.
+    period : float
+        The period of the motion [c/U].
+    t_start : float, optional
+        Time the first cycle starts [c/U].
+
+    Returns
+    -------
+    int
+        ⌊(t_end − t_start)/period⌋, with a round-off margin of 1e-9 cycles.
+    """
     t_end = float(np.asarray(hist["t"])[-1])
     return int(math.floor((t_end - t_start) / period + 1e-9))
 
 
 def periodic_analysis(hist, period: float, skip: int = 1, tol: float = 0.01, cycles: tuple[int, int] | None = None,
                       chord: float = 1.0, u_ref: float = 1.0, t_start: float = 0.0) -> PeriodicAnalysis:
-    """Cycle-averaged CT, CP, η over automatically chosen cycles (see the module docstring).
+    """Cycle-averaged CT, CP, η over automatically chosen cycles.
 
-    ``skip`` cycles are always dropped (at least one cycle is kept); ``cycles=(first, last)`` fixes
-    the window instead (the periodicity measures are still reported). ``tol`` is relative to |CP|.
+    The choice of cycles is the one of the module docstring: ``skip`` cycles are always dropped (at
+    least one cycle is kept) and, if the run is periodic, further cycles from the start while they
+    differ from the last one by more than ``tol``; a run that is not periodic is averaged over every
+    cycle after ``skip``. ``cycles=(first, last)`` fixes the window instead (the periodicity measures
+    are still reported).
+
+    Parameters
+    ----------
+    hist : mapping
+        The history (columns as for :func:`ldvm_cosim.analysis.cycle_analysis`).
+    period : float
+        The period of the motion [c/U].
+    skip : int, optional
+        Cycles always dropped from the start (the first carries the starting vortex).
+    tol : float, optional
+        Periodicity tolerance, relative to |CP| of the last cycle.
+    cycles : tuple of int, optional
+        (first, last), 1-based inclusive: a fixed window.
+    chord : float, optional
+        c [length].
+    u_ref : float, optional
+        U [length/time].
+    t_start : float, optional
+        Time the first cycle starts [c/U].
+
+    Returns
+    -------
+    PeriodicAnalysis
+        The analysis over the chosen cycles and the periodicity measures.
+
+    Raises
+    ------
+    ValueError
+        If ``skip`` is not an integer >= 0, ``tol`` is not a finite positive number, or the record is
+        shorter than one period.
     """
     if not (isinstance(skip, int) and skip >= 0):
         raise ValueError(f"periodic_analysis: skip = {skip!r}: must be an integer >= 0")

@@ -29,7 +29,21 @@ __all__ = ["FlapCase", "FLAP_CASES", "flap_runs", "GainRow", "gain_rows", "eta_v
 
 @dataclass(frozen=True)
 class FlapCase:
-    """The rigid kinematics of a flap study case (an Anderson case at its headline St)."""
+    """The rigid kinematics of a flap study case (an Anderson case at its headline St).
+
+    Attributes
+    ----------
+    name : str
+        The case's name.
+    h0 : float
+        Heave amplitude h0/c.
+    alpha0_deg : float
+        α0, read as the maximum angle of attack [deg].
+    psi_deg : float
+        Phase of the pitch ahead of the heave [deg].
+    strouhal : float
+        The Strouhal number St = 2 f h0 / U.
+    """
 
     name: str
     h0: float
@@ -39,6 +53,7 @@ class FlapCase:
 
     @property
     def title(self) -> str:
+        """A figure title: h0/c, α0 and ψ [deg], St."""
         return f"h0/c = {self.h0:g}, α0 = {self.alpha0_deg:g}°, ψ = {self.psi_deg:g}°, St = {self.strouhal:g}"
 
 
@@ -46,12 +61,41 @@ FLAP_CASES = (FlapCase("case2", 0.25, 15.0, 90.0, 0.254), FlapCase("case3", 0.75
 
 
 def lev_settings(table: ResultsTable) -> list:
-    """The LESP_crit values in the table, LEV off (None) first."""
+    """The LESP_crit values in the table, LEV off (None) first.
+
+    Parameters
+    ----------
+    table : ResultsTable
+        The sweep results.
+
+    Returns
+    -------
+    list
+        The values sorted ascending, None first ([None] without a ``solver.lesp_crit`` column).
+    """
     vals = table.unique("solver.lesp_crit") if "solver.lesp_crit" in table else [None]
     return sorted(vals, key=lambda v: (v is not None, v or 0.0))
 
 
 def flap_runs(table: ResultsTable, case: FlapCase, lesp_crit=None, hinge: float | None = None) -> ResultsTable:
+    """The rows of one study case at a LEV setting (and hinge).
+
+    Parameters
+    ----------
+    table : ResultsTable
+        The sweep results.
+    case : FlapCase
+        The case (selected by h0 and St).
+    lesp_crit : float or None, optional
+        The LEV setting (None: LEV off).
+    hinge : float, optional
+        The hinge x_b [c]; every hinge if None.
+
+    Returns
+    -------
+    ResultsTable
+        The selected rows.
+    """
     sel = table.where(**{"motion.h0": case.h0, "motion.strouhal": case.strouhal, "solver.lesp_crit": lesp_crit})
     if hinge is not None:
         sel = sel.where(**{"solver.hinge": hinge})
@@ -60,6 +104,23 @@ def flap_runs(table: ResultsTable, case: FlapCase, lesp_crit=None, hinge: float 
 
 @dataclass(frozen=True)
 class GainRow:
+    """The rigid foil's η and the best and the worst flap motions of one (case, LEV setting, hinge).
+
+    Attributes
+    ----------
+    case : FlapCase
+        The case.
+    lesp_crit : float or None
+        The LEV setting (None: LEV off).
+    hinge : float
+        x_b [c].
+    eta_rigid : float
+        η of the β0 = 0 runs (NaN if none).
+    best, worst : tuple
+        (β0 [deg], φ [deg], η, CT, CP) of the highest and the lowest η.
+    n : int
+        The number of runs.
+    """
     case: FlapCase
     lesp_crit: float | None
     hinge: float
@@ -70,11 +131,26 @@ class GainRow:
 
 
 def _rigid(runs: ResultsTable) -> float:
+    """Mean η of the rigid-foil (β0 = 0) rows, NaN if there are none."""
     r = runs.where(**{"motion.beta_amp_deg": 0.0})
     return float(np.mean(r["eta"])) if len(r) else math.nan
 
 
 def gain_rows(table: ResultsTable, cases=FLAP_CASES) -> list[GainRow]:
+    """Per (case, LEV, hinge): rigid η, the best and the worst (β0, φ) and their η.
+
+    Parameters
+    ----------
+    table : ResultsTable
+        The sweep results (runs with load spikes are left out).
+    cases : sequence of FlapCase, optional
+        The study cases.
+
+    Returns
+    -------
+    list of GainRow
+        One row per (case, LEV setting, hinge) that has runs.
+    """
     good, _ = good_runs(table)
     out = []
     for case in cases:
@@ -87,6 +163,7 @@ def gain_rows(table: ResultsTable, cases=FLAP_CASES) -> list[GainRow]:
                 ib, iw = int(np.nanargmax(eta)), int(np.nanargmin(eta))
 
                 def pick(i):
+                    """(β0 [deg], φ [deg], η, CT, CP) of row ``i``."""
                     return (float(runs["motion.beta_amp_deg"][i]), float(runs["motion.beta_phase_deg"][i]),
                             float(eta[i]), float(runs["ct"][i]), float(runs["cp"][i]))
 
@@ -95,11 +172,29 @@ def gain_rows(table: ResultsTable, cases=FLAP_CASES) -> list[GainRow]:
 
 
 def _lev_title(lc) -> str:
+    """The LEV setting for a title: "LEV off" for None, else "LESP_crit <value>"."""
     return "LEV off" if lc is None else f"LESP_crit {lc:g}"
 
 
 def eta_vs_beta_figure(table: ResultsTable, case: FlapCase, path) -> Path:
-    """η against β0 for each flap phase φ; rows: LEV settings, columns: hinges."""
+    """η against β0 for each flap phase φ; rows: LEV settings, columns: hinges.
+
+    The rigid foil's η is drawn dashed.
+
+    Parameters
+    ----------
+    table : ResultsTable
+        The sweep results.
+    case : FlapCase
+        The study case.
+    path : str or Path
+        The figure file to write.
+
+    Returns
+    -------
+    Path
+        The written figure.
+    """
     good, _ = good_runs(table)
     sel = flap_runs(good, case)
     levs = lev_settings(good)
@@ -132,7 +227,24 @@ def eta_vs_beta_figure(table: ResultsTable, case: FlapCase, path) -> Path:
 
 
 def eta_map_figure(table: ResultsTable, case: FlapCase, path) -> Path:
-    """Maps of η over (β0, φ); rows: LEV settings, columns: hinges; one colour scale per row."""
+    """Maps of η over (β0, φ); rows: LEV settings, columns: hinges; one colour scale per row.
+
+    The best point is starred; the white line is the rigid foil's η; a blank cell is a run left out.
+
+    Parameters
+    ----------
+    table : ResultsTable
+        The sweep results.
+    case : FlapCase
+        The study case.
+    path : str or Path
+        The figure file to write.
+
+    Returns
+    -------
+    Path
+        The written figure.
+    """
     good, _ = good_runs(table)
     levs = lev_settings(good)
     hinges = good.unique("solver.hinge")
@@ -176,12 +288,42 @@ def eta_map_figure(table: ResultsTable, case: FlapCase, path) -> Path:
 
 def wake_pictures(table: ResultsTable, out_dir, lesp_crit="auto", cycles: int = 4, steps_per_cycle: int | None = None,
                   snapshot_every: int = 20, x_window: float = 10.0, recordings_dir=None) -> tuple[Path, list]:
-    """Re-run, with the recorder, the best and the worst flap case of each study case (LEV setting
-    ``lesp_crit``; "auto": the LEV-on setting if the table has one) and draw their last snapshots.
+    """Re-run the best and the worst flap case of each study case with the recorder; draw their wakes.
 
-    The re-run uses the run's own time step (``dt`` column) unless ``steps_per_cycle`` is given. The
-    MCAP recordings go to ``recordings_dir`` (kept; view with ``ldvm-cosim view``) or, by default, to a
-    temporary directory. Returns the figure's path and the chosen rows.
+    Each re-run draws its last snapshot. The re-run uses the run's own time step (``dt`` column)
+    unless ``steps_per_cycle`` is given. The MCAP recordings go to ``recordings_dir`` (kept; view with
+    ``ldvm-cosim view``) or, by default, to a temporary directory.
+
+    Parameters
+    ----------
+    table : ResultsTable
+        The sweep results (with the ``case`` column).
+    out_dir : str or Path
+        Where ``flap_wakes.png`` is written.
+    lesp_crit : float, None or "auto", optional
+        The LEV setting; "auto": the LEV-on setting if the table has one.
+    cycles : int, optional
+        Cycles of the motion to run.
+    steps_per_cycle : int, optional
+        Steps per cycle, overriding the run's dt.
+    snapshot_every : int, optional
+        Steps between wake snapshots.
+    x_window : float, optional
+        Chords behind the leading edge to show.
+    recordings_dir : str or Path, optional
+        Where the recordings are kept.
+
+    Returns
+    -------
+    path : Path
+        The figure's path.
+    chosen : list of tuple
+        (case name, "best" or "worst", results row) of each re-run.
+
+    Raises
+    ------
+    ValueError
+        If a chosen row has no ``case`` column (a table from an older ldvm-cosim).
     """
     import tempfile
 
@@ -227,7 +369,13 @@ def wake_pictures(table: ResultsTable, out_dir, lesp_crit="auto", cycles: int = 
 
 
 def _case_from_row(row: dict) -> dict:
-    """The point's resolved case (nested sections) from its results row."""
+    """The point's resolved case (nested sections) from its results row.
+
+    Raises
+    ------
+    ValueError
+        If the row has no ``case`` column (a table from an older ldvm-cosim).
+    """
     import json
 
     if not row.get("case"):

@@ -28,7 +28,21 @@ __all__ = ["LinearPropulsion", "anderson_linear", "heave_pitch_linear", "energy_
 
 @dataclass(frozen=True)
 class LinearPropulsion:
-    """Mean CT, CP (= heave + pitch parts), η, and the 2016 study's power and efficiency."""
+    """Mean CT, CP (= heave + pitch parts), η, and the 2016 study's power and efficiency.
+
+    Attributes
+    ----------
+    ct : float
+        Mean thrust coefficient (over ½ρU²c).
+    cp : float
+        Mean input power coefficient CP = CP_heave + CP_pitch (over ½ρU³c).
+    cp_heave, cp_pitch : float
+        The heave and pitch parts of CP; the pitch part is −Cm α̇ (nose-up-positive moment).
+    theta0 : float
+        Pitch amplitude [rad].
+    k : float
+        Reduced frequency k = ωc/2U.
+    """
 
     ct: float
     cp: float
@@ -39,19 +53,45 @@ class LinearPropulsion:
 
     @property
     def eta(self) -> float:
+        """Efficiency η = CT/CP (NaN when CP = 0)."""
         return self.ct / self.cp if self.cp != 0 else math.nan
 
     @property
     def cp_2016(self) -> float:
+        """The 2016 flap study's power, CP_heave − CP_pitch (pitch term's sign reversed, +Cm α̇)."""
         return self.cp_heave - self.cp_pitch
 
     @property
     def eta_2016(self) -> float:
+        """The 2016 study's efficiency CT/cp_2016 (NaN when cp_2016 = 0)."""
         return self.ct / self.cp_2016 if self.cp_2016 != 0 else math.nan
 
 
 def heave_pitch_linear(k: float, h0: float, theta0: float, psi: float, pivot: float = 1.0 / 3.0) -> LinearPropulsion:
-    """Linear theory of h = h0 sin ωt [chords], θ = θ0 sin(ωt + ψ) [rad] at reduced frequency k."""
+    """Linear theory of a heaving and pitching plate at reduced frequency k.
+
+    The motion is h = h0 sin ωt, θ = θ0 sin(ωt + ψ) about ``pivot``. CT is
+    :func:`ldvm_cosim.theory.garrick.mean_thrust`; CP_heave = −½ Re[Cl · conj(2ik ĥ)] and
+    CP_pitch = −½ Re[Cm · conj(2ik θ̂)] from Theodorsen's loads.
+
+    Parameters
+    ----------
+    k : float
+        Reduced frequency k = ωc/2U.
+    h0 : float
+        Heave amplitude [chords].
+    theta0 : float
+        Pitch amplitude [rad].
+    psi : float
+        Phase ψ by which the pitch leads the heave [rad].
+    pivot : float, optional
+        Pitch axis x_p [chords from the leading edge].
+
+    Returns
+    -------
+    LinearPropulsion
+        CT, CP and its parts.
+    """
     phase_h, phase_a = -math.pi / 2, psi - math.pi / 2
     ct = mean_thrust(k, theta0, h0, phase_a, phase_h, pivot=pivot)
     loads = harmonic_loads(k, theta0, h0, 0.0, phase_a, phase_h, 0.0, pivot=pivot)
@@ -63,7 +103,28 @@ def heave_pitch_linear(k: float, h0: float, theta0: float, psi: float, pivot: fl
 
 def anderson_linear(h0: float, alpha0_deg: float, psi_deg: float, strouhal: float, reading: str = "max_aoa",
                     pivot: float = 1.0 / 3.0) -> LinearPropulsion:
-    """Linear theory of an Anderson case (α0 read as ``reading``, see :func:`ldvm_cosim.motion.anderson`)."""
+    """Linear theory of an Anderson case.
+
+    Parameters
+    ----------
+    h0 : float
+        Heave amplitude [chords].
+    alpha0_deg : float
+        The case's α0 [deg], read as ``reading`` (see :func:`ldvm_cosim.motion.anderson`).
+    psi_deg : float
+        Phase of the pitch ahead of the heave [deg].
+    strouhal : float
+        Strouhal number St = 2 f h0 / U.
+    reading : str, optional
+        How α0 is read (see :func:`ldvm_cosim.motion.anderson`).
+    pivot : float, optional
+        Pitch axis [chords from the leading edge].
+
+    Returns
+    -------
+    LinearPropulsion
+        The result of :func:`heave_pitch_linear` for the case's kinematics.
+    """
     kin = anderson(h0, math.radians(alpha0_deg), math.radians(psi_deg), strouhal, reading=reading)
     return heave_pitch_linear(kin.omega / 2.0, kin.h0, kin.theta0, kin.psi, pivot)
 
@@ -72,7 +133,27 @@ def energy_check(k_values, h0: float = 0.5, theta_deg=(0, 10, 20, 30, 40), psi_d
                  pivot: float = 1.0 / 3.0) -> dict:
     """min of (CP − CT)/CP over a grid of motions for the project's power and for the 2016 sign.
 
-    A negative value means a motion that makes more thrust power than it is given: impossible."""
+    A negative value means a motion that makes more thrust power than it is given: impossible. The
+    margin CP − CT is taken over the size of the power (the larger of |CP_heave|, |CP_pitch|, so that a
+    CP ≈ 0 does not blow it up).
+
+    Parameters
+    ----------
+    k_values : iterable of float
+        Reduced frequencies k = ωc/2U.
+    h0 : float, optional
+        Heave amplitude [chords].
+    theta_deg, psi_deg : sequence of float, optional
+        Pitch amplitudes and phases [deg].
+    pivot : float, optional
+        Pitch axis [chords from the leading edge].
+
+    Returns
+    -------
+    dict
+        ``min_margin``: {"project": float, "2016": float}, the smallest margin of each power;
+        ``at``: for each, (k, θ0 [deg], ψ [deg], CT, CP) of the motion where it is reached.
+    """
     worst = {"project": math.inf, "2016": math.inf}
     where = {"project": None, "2016": None}
     for k in k_values:

@@ -22,6 +22,7 @@ STUDY_STYLE = {"figure.dpi": 110, "savefig.dpi": 110, "font.size": 9, "axes.titl
 
 
 def LEV_LABEL(lesp_crit) -> str:  # noqa: N802 - reads as a label table
+    """Legend label of a LEV setting: ``"LEV off"`` for None, else ``"LESP_crit <value>"``."""
     return "LEV off" if lesp_crit is None else f"LESP_crit {lesp_crit:g}"
 
 
@@ -88,7 +89,20 @@ def error_bars(ax, x, table, column: str, color=None, alpha: float = 1.0):
 
 
 def save(fig, path: str | Path) -> Path:
-    """Write ``fig`` as PNG and close it."""
+    """Write ``fig`` as PNG and close it.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    path : str or Path
+        The file to write (its folder is made).
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, bbox_inches="tight")

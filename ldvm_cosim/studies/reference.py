@@ -27,8 +27,25 @@ QUANTITIES = ("CT", "CP", "eta")
 
 @dataclass(frozen=True)
 class AndersonCase:
-    """One kinematic case: h0/c (as run, and as labelled in the data), α0 and ψ [deg], pivot c/3,
-    and the headline Strouhal number at which the experiment's efficiency is compared."""
+    """One kinematic case of Anderson et al. (1998).
+
+    The pivot is c/3 for every case.
+
+    Attributes
+    ----------
+    name : str
+        The case's name.
+    h0 : float
+        Heave amplitude h0/c, as run.
+    alpha0_deg : float
+        α0 [deg].
+    psi_deg : float
+        ψ, the phase of the pitch ahead of the heave [deg].
+    headline_st : float
+        The headline Strouhal number, at which the experiment's efficiency is compared.
+    h0_label : float or None
+        h0/c as labelled in the data, if different from ``h0``.
+    """
 
     name: str
     h0: float
@@ -39,15 +56,23 @@ class AndersonCase:
 
     @property
     def label_h0(self) -> float:
+        """h0/c as labelled in the data (``h0_label``, else ``h0``)."""
         return self.h0 if self.h0_label is None else self.h0_label
 
     @property
     def title(self) -> str:
+        """A figure title: h0/c (with its data label if different), α0 and ψ [deg]."""
         note = f" (labelled {self.h0_label:g} in the data)" if self.h0_label not in (None, self.h0) else ""
         return f"h0/c = {self.h0:g}{note}, α0 = {self.alpha0_deg:g}°, ψ = {self.psi_deg:g}°"
 
     def key(self) -> tuple[float, float, float]:
-        """(h0_c, alpha0_deg, psi_deg) of the data file."""
+        """(h0_c, alpha0_deg, psi_deg) of the data file.
+
+        Returns
+        -------
+        tuple of float
+            The key of the case's rows in the digitisation (h0 as labelled there).
+        """
         return (self.label_h0, self.alpha0_deg, self.psi_deg)
 
 
@@ -60,12 +85,40 @@ CASES = (
 
 
 class ReferenceData:
-    """The digitised points: ``curve(case, "eta", "experiment") -> (St, value)`` sorted by St."""
+    """The digitised points: ``curve(case, "eta", "experiment") -> (St, value)`` sorted by St.
+
+    Parameters
+    ----------
+    rows : list of dict
+        One dict per point: ``h0_c``, ``alpha0_deg``, ``psi_deg``, ``quantity``, ``source``, ``St``,
+        ``value``.
+    """
 
     def __init__(self, rows: list[dict]):
         self.rows = rows
 
     def curve(self, case: AndersonCase | tuple, quantity: str, source: str) -> tuple[np.ndarray, np.ndarray]:
+        """One digitised curve, sorted by St.
+
+        Parameters
+        ----------
+        case : AndersonCase or tuple of float
+            The case, or its key (h0_c, alpha0_deg, psi_deg).
+        quantity : str
+            One of :data:`QUANTITIES` (``CT``, ``CP``, ``eta``).
+        source : str
+            One of :data:`SOURCES` (``experiment``, ``inviscid_numerical``, ``linear_theory``).
+
+        Returns
+        -------
+        st, value : ndarray
+            The Strouhal numbers and the values.
+
+        Raises
+        ------
+        ValueError
+            If ``quantity`` or ``source`` is unknown, or the data has no such points.
+        """
         if quantity not in QUANTITIES:
             raise ValueError(f"reference: quantity = {quantity!r}: must be one of {QUANTITIES}")
         if source not in SOURCES:
@@ -80,7 +133,22 @@ class ReferenceData:
         return np.array(st), np.array(v)
 
     def at(self, case: AndersonCase, quantity: str, source: str, st: float) -> float:
-        """Linear interpolation of a digitised curve at ``st`` (NaN outside its range)."""
+        """Linear interpolation of a digitised curve at ``st`` (NaN outside its range).
+
+        Parameters
+        ----------
+        case : AndersonCase
+            The case.
+        quantity, source : str
+            As for :meth:`curve`.
+        st : float
+            The Strouhal number.
+
+        Returns
+        -------
+        float
+            The interpolated value, NaN outside the curve's St range (with a 1e-9 margin).
+        """
         x, y = self.curve(case, quantity, source)
         if st < x[0] - 1e-9 or st > x[-1] + 1e-9:
             return math.nan
@@ -88,7 +156,13 @@ class ReferenceData:
 
 
 def load_reference() -> ReferenceData:
-    """Read the shipped digitisation of Anderson et al. (1998)."""
+    """Read the shipped digitisation of Anderson et al. (1998).
+
+    Returns
+    -------
+    ReferenceData
+        The points of ``ldvm_cosim/data/anderson1998_digitized.csv``.
+    """
     text = (files("ldvm_cosim") / "data" / "anderson1998_digitized.csv").read_text()
     rows = []
     for r in csv.DictReader(text.splitlines()):

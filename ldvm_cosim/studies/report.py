@@ -24,19 +24,45 @@ __all__ = ["anderson_report", "flap_report", "sweep_wall_time", "st_range_scores
 
 
 def _lc(lc) -> str:
+    """A LESP_crit for the text: "off" for None, else the value."""
     return "off" if lc is None else f"{lc:g}"
 
 
 def sweep_wall_time(table: ResultsTable) -> float:
-    """Wall time of the sweep that produced ``table`` [s]: first start to last end of its runs."""
+    """Wall time of the sweep that produced ``table`` [s]: first start to last end of its runs.
+
+    Parameters
+    ----------
+    table : ResultsTable
+        The sweep results (columns ``t_start``, ``t_end`` [s]).
+
+    Returns
+    -------
+    float
+        max ``t_end`` − min ``t_start`` [s]; NaN for an empty table or one without times.
+    """
     if "t_start" not in table or not len(table):
         return math.nan
     return float(np.nanmax(table["t_end"]) - np.nanmin(table["t_start"]))
 
 
 def st_range_scores(table: ResultsTable, ref=None, cases=CASES[1:]) -> dict:
-    """Per (reading, LESP_crit): mean |η − η_exp| over the sweep's St values inside the experiment's
-    range, over ``cases`` (the three α0 = 15° cases by default)."""
+    """Per (reading, LESP_crit): mean |η − η_exp| over the sweep's St inside the experiment's range.
+
+    Parameters
+    ----------
+    table : ResultsTable
+        The St sweep's results.
+    ref : ReferenceData, optional
+        The digitisation; :func:`load_reference` by default.
+    cases : sequence of AndersonCase, optional
+        The cases (the three α0 = 15° cases by default).
+
+    Returns
+    -------
+    dict
+        (reading, lesp_crit) -> (mean error, number of points).
+    """
     ref = ref or load_reference()
     good, _ = good_runs(table)
     out = {}
@@ -59,6 +85,33 @@ def st_range_scores(table: ResultsTable, ref=None, cases=CASES[1:]) -> dict:
 def anderson_report(sweep: ResultsTable, headline: ResultsTable, out, naca: ResultsTable | None = None,
                     convergence: ResultsTable | None = None, te: ResultsTable | None = None,
                     te_headline: ResultsTable | None = None) -> str:
+    """The Markdown report of the Anderson et al. (1998) recreation; its figures are written into ``out``.
+
+    The sections: the h0/c label of the first case, the efficiency at the headline points, the choice of
+    reading and LESP_crit, the Strouhal width (given ``te_headline``), CT, CP, η against St per case,
+    the sign of the pitch power, the NACA 0012 against the flat plate (given ``naca``), and the time
+    step and number of cycles (given ``convergence``).
+
+    Parameters
+    ----------
+    sweep : ResultsTable
+        The St sweep.
+    headline : ResultsTable
+        The runs at the headline points.
+    out : str or Path
+        The folder of the figures.
+    naca : ResultsTable, optional
+        The headline points with the NACA 0012 and with the flat plate in one sweep.
+    convergence : ResultsTable, optional
+        The time-step and cycle-count study.
+    te, te_headline : ResultsTable, optional
+        The St sweep and the headline points on the trailing-edge Strouhal basis.
+
+    Returns
+    -------
+    str
+        The Markdown text.
+    """
     out = Path(out)
     ref = load_reference()
     rows = headline_rows(headline, ref)
@@ -167,6 +220,7 @@ def anderson_report(sweep: ResultsTable, headline: ResultsTable, out, naca: Resu
         noise = foil_identity(headline, rep)
 
         def line(label, d, g):
+            """One row of the NACA 0012 table: the comparison, the group and its differences."""
             return [label, g, d[g]["n"], d[g]["identical"], d[g]["ct"], d[g]["cp"], d[g]["eta"]]
 
         text += ["## NACA 0012 against the flat plate", "",
@@ -200,6 +254,7 @@ def _strouhal_basis_section(headline, te_headline, te, sweep, out: Path, ref) ->
              "excursion, heave and pitch together (pivot c/3), and f is solved for; α0 is the maximum angle "
              "of attack. CT, CP and η at the headline points, LEV shedding off:", ""]
     def trio(d):
+        """CT / CP / η of a headline point, "—" for None."""
         return "—" if d is None else f"{d['ct']:.3f} / {d['cp']:.3f} / {d['eta']:.3f}"
 
     rows = []
@@ -230,6 +285,7 @@ def _strouhal_basis_section(headline, te_headline, te, sweep, out: Path, ref) ->
 
 
 def _anderson_convergence(conv: ResultsTable) -> str:
+    """The table of η at the headline points against steps per cycle and number of cycles."""
     good, _ = good_runs(conv)
     rows = []
     for case in CASES:
@@ -248,7 +304,28 @@ def _anderson_convergence(conv: ResultsTable) -> str:
 
 
 def flap_report(flap, out, convergence: ResultsTable | None = None, wakes: bool = True, recordings=None) -> str:
-    """``flap``: a results table, or ``{name: table}`` for several sweeps of the same grid (merged)."""
+    """The Markdown report of the flap study; its figures are written into ``out``.
+
+    η = CT/CP with the flap's hinge power in CP; the rigid foil is β0 = 0.
+
+    Parameters
+    ----------
+    flap : ResultsTable or dict
+        A results table, or ``{name: table}`` for several sweeps of the same grid (merged).
+    out : str or Path
+        The folder of the figures.
+    convergence : ResultsTable, optional
+        The time-step, cycle and wake-removal study.
+    wakes : bool, optional
+        Re-run the best and the worst flap motion with the recorder and draw their wakes.
+    recordings : str or Path, optional
+        Where those recordings are kept (a temporary folder by default).
+
+    Returns
+    -------
+    str
+        The Markdown text.
+    """
     out = Path(out)
     tables = flap if isinstance(flap, dict) else {"flap": flap}
     flap = ResultsTable.from_rows([r for t in tables.values() for r in t.rows()])
@@ -297,10 +374,12 @@ SETTINGS = {(60, 4, 10.0): "production: 60 steps/cycle (dt ≤ 0.04), 4 cycles, 
 
 
 def _setting(r: dict):
+    """(steps per cycle, cycles, wake removal distance) of a convergence run."""
     return (int(r["run.steps_per_cycle"]), int(r["run.cycles"]), r.get("solver.wake.remove_beyond"))
 
 
 def _flap_convergence(conv: ResultsTable) -> str:
+    """The table of each convergence setting's η minus the production setting's, over the same points."""
     good, _ = good_runs(conv)
     keys = ("motion.h0", "motion.beta_amp_deg", "motion.beta_phase_deg", "solver.hinge", "solver.lesp_crit")
     by = {}

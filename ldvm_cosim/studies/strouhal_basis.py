@@ -25,8 +25,22 @@ __all__ = ["headline_point", "basis_rows", "basis_figure"]
 
 
 def headline_point(table: ResultsTable, case: AndersonCase, lesp_crit=None) -> dict | None:
-    """CT, CP, η of the run at the case's headline St (α0 = max. angle of attack, ``lesp_crit``), or
-    None if the table has no good run there."""
+    """CT, CP, η of the run at the case's headline St.
+
+    Parameters
+    ----------
+    table : ResultsTable
+        The sweep results.
+    case : AndersonCase
+        The case.
+    lesp_crit : float or None, optional
+        The LEV setting of the run (None: LEV shedding off); α0 is the max. angle of attack.
+
+    Returns
+    -------
+    dict or None
+        ``ct``, ``cp``, ``eta`` and ``n_lev`` of the run, or None if the table has no good run there.
+    """
     good, _ = good_runs(table)
     sel = runs_of(good, case, "max_aoa", lesp_crit).where(**{"motion.strouhal": case.headline_st})
     if not len(sel):
@@ -36,6 +50,7 @@ def headline_point(table: ResultsTable, case: AndersonCase, lesp_crit=None) -> d
 
 
 def _theta0_deg(case: AndersonCase, basis: str, pivot: float = 1 / 3) -> float:
+    """The pitch amplitude θ0 [deg] of a case at its headline St on the Strouhal ``basis``."""
     kin = anderson(case.h0, math.radians(case.alpha0_deg), math.radians(case.psi_deg), case.headline_st,
                    strouhal_basis=basis, pivot=pivot)
     return math.degrees(kin.theta0)
@@ -43,8 +58,27 @@ def _theta0_deg(case: AndersonCase, basis: str, pivot: float = 1 / 3) -> float:
 
 def basis_rows(heave: ResultsTable, te: ResultsTable, lesp_crit=None, ref: ReferenceData | None = None,
                cases=CASES[1:]) -> list[dict]:
-    """Per case at its headline St: θ0 and (CT, CP, η) on both bases, the experiment's and the paper's
-    inviscid model's, LEV shedding at ``lesp_crit``."""
+    """Per case at its headline St: θ0 and (CT, CP, η) on both bases, and the reference values.
+
+    Parameters
+    ----------
+    heave, te : ResultsTable
+        The sweep results on the heave basis (A = 2 h0) and on the trailing-edge basis.
+    lesp_crit : float or None, optional
+        The LEV shedding setting of the runs (None: off).
+    ref : ReferenceData, optional
+        The digitisation; :func:`load_reference` by default.
+    cases : sequence of AndersonCase, optional
+        The cases (by default all but the first).
+
+    Returns
+    -------
+    list of dict
+        Per case: ``case``, ``st``, ``experiment`` and ``inviscid_numerical`` (dicts of ``ct``,
+        ``cp``, ``eta``: the experiment's and the paper's inviscid model's), ``heave`` and
+        ``trailing_edge`` (:func:`headline_point` of each basis), ``theta0_heave`` and
+        ``theta0_trailing_edge`` [deg].
+    """
     ref = ref or load_reference()
     out = []
     for case in cases:
@@ -60,8 +94,29 @@ def basis_rows(heave: ResultsTable, te: ResultsTable, lesp_crit=None, ref: Refer
 
 def basis_figure(heave: ResultsTable, te: ResultsTable, path, lesp_values=(None,), ref: ReferenceData | None = None,
                  cases=CASES[1:]):
-    """CT, CP, η against St (rows: cases; columns: quantities): experiment, the paper's inviscid model,
-    and the LDVM (α0 = max. angle of attack) on the heave and on the trailing-edge basis."""
+    """CT, CP, η against St on the two Strouhal bases (rows: cases; columns: quantities).
+
+    The experiment, the paper's inviscid model, and the LDVM (α0 = max. angle of attack) on the heave
+    and on the trailing-edge basis.
+
+    Parameters
+    ----------
+    heave, te : ResultsTable
+        The sweep results on the heave and on the trailing-edge basis.
+    path : str or Path
+        The figure file to write.
+    lesp_values : sequence, optional
+        LEV settings drawn (the first solid, the others dashed).
+    ref : ReferenceData, optional
+        The digitisation; :func:`load_reference` by default.
+    cases : sequence of AndersonCase, optional
+        The cases (by default all but the first).
+
+    Returns
+    -------
+    Path
+        The written figure.
+    """
     ref = ref or load_reference()
     gh, _ = good_runs(heave)
     gt, _ = good_runs(te)

@@ -18,7 +18,26 @@ __all__ = ["record_case", "draw_snapshot", "wake_figure"]
 
 
 def record_case(config, motion, n_steps: int, path: str | Path, snapshot_every: int = 50) -> Path:
-    """Simulate ``motion`` for ``n_steps`` with a recorder writing wake snapshots to ``path``."""
+    """Simulate ``motion`` for ``n_steps`` with a recorder writing wake snapshots to ``path``.
+
+    Parameters
+    ----------
+    config : SolverConfig
+        The solver's configuration.
+    motion : callable or Motion
+        The prescribed motion (as for :func:`ldvm_cosim.simulate.simulate`).
+    n_steps : int
+        Number of steps.
+    path : str or Path
+        The MCAP file to write (its folder is made).
+    snapshot_every : int, optional
+        Steps between wake snapshots.
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     from ..recording import Recorder
     from ..simulate import simulate
     from ..aero.solver import AeroSolver
@@ -33,8 +52,26 @@ def record_case(config, motion, n_steps: int, path: str | Path, snapshot_every: 
 
 def draw_snapshot(ax, snap, x_window: float = 12.0, gamma_scale: float | None = None, title: str = "",
                   z_limit: float | None = None) -> None:
-    """Draw snapshot ``snap`` (a :class:`ldvm_cosim.recording.WakeSnapshot`) on ``ax``: the foil and
-    the vortices within ``x_window`` chords behind the leading edge."""
+    """Draw a wake snapshot on ``ax``: the foil and the vortices behind the leading edge.
+
+    The x axis is measured from the snapshot's leading edge (fluid frame). Vortices with Γ > 0
+    (clockwise) are red, others blue, sized by |Γ|/``gamma_scale``; LEVs are triangles, TEVs dots.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes to draw on.
+    snap : ldvm_cosim.recording.WakeSnapshot
+        The snapshot.
+    x_window : float, optional
+        Chords behind the leading edge to show (from 1 chord ahead of it).
+    gamma_scale : float, optional
+        The |Γ| of the largest marker [length²/time]; the snapshot's max |Γ| by default.
+    title : str, optional
+        The axes' title.
+    z_limit : float, optional
+        The z range ±z_limit [c]; automatic by default.
+    """
     x0 = float(snap.camber_x[0])
     sel = (snap.x > x0 - 1.0) & (snap.x < x0 + x_window)
     x, z, g, kind = snap.x[sel], snap.z[sel], snap.gamma[sel], snap.kind[sel]
@@ -60,7 +97,24 @@ def draw_snapshot(ax, snap, x_window: float = 12.0, gamma_scale: float | None = 
 
 
 def wake_figure(recordings: list[tuple[str, Path]], path: str | Path, x_window: float = 12.0) -> Path:
-    """One panel per ``(title, recording)``, each showing its last snapshot; one colour scale."""
+    """One panel per ``(title, recording)``, each showing its last snapshot; one colour scale.
+
+    Every panel has the same z range (so that they line up) and equal axes.
+
+    Parameters
+    ----------
+    recordings : list of (str, Path)
+        The panels' titles and MCAP recordings.
+    path : str or Path
+        The figure file to write.
+    x_window : float, optional
+        Chords behind the leading edge to show.
+
+    Returns
+    -------
+    Path
+        The written figure.
+    """
     from ..recording import read_recording
 
     plt = pyplot()
