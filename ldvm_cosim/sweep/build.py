@@ -26,6 +26,12 @@ def _analysis_options(d: dict) -> dict:
     -------
     dict
         ``cycles`` (None for automatic, else a 1-based inclusive pair), ``skip`` and ``tol``.
+
+    Raises
+    ------
+    ValueError
+        If ``cycles`` is neither "auto" nor a pair of integers, ``skip`` is not an integer >= 0, or
+        ``tol`` is not a number > 0.
     """
     cycles = d.get("cycles", "auto")
     if cycles != "auto":
@@ -64,6 +70,12 @@ def _replica_options(replicas, perturbation, motion: dict) -> dict:
     -------
     dict
         ``replicas`` and ``perturbation``.
+
+    Raises
+    ------
+    ValueError
+        If a perturbation is given without replicas, ``replicas`` is not an integer >= 1, the
+        perturbation is not in (0, 1e-3] rad, or the motion kind has no pitch amplitude to perturb.
     """
     if replicas is None:
         if perturbation is not None:
@@ -85,11 +97,30 @@ def build_case(case: dict):
     """The point's :class:`ldvm_cosim.case.Case` and its analysis options.
 
     ``case`` holds the case-file sections (``solver``, ``motion``, ``run``) plus the sweep-only
-    ``[analysis]``, ``[run] steps_per_cycle`` (dt = period / steps_per_cycle, the count raised
-    so that dt <= ``[run] max_dt`` when that is given) and ``[run] replicas`` / ``perturbation``
+    ``[analysis]``, ``[run] steps_per_cycle`` (dt = period / steps_per_cycle, the count raised so that
+    dt <= ``[run] max_dt`` when that is given) and ``[run] replicas`` / ``perturbation``
     (:mod:`.replicas`; checked here, returned as the options ``replicas`` (None without) and
-    ``perturbation``; the case built is the unperturbed one); the case-file part goes through
+    ``perturbation``; the case built is the unperturbed one). The case-file part goes through
     :func:`ldvm_cosim.case.parse_case`, so it is checked exactly as a case file is.
+
+    Parameters
+    ----------
+    case : dict
+        The point's resolved case (nested sections, plain data); not modified.
+
+    Returns
+    -------
+    parsed : Case
+        The runnable case (dt and the number of steps set from ``steps_per_cycle`` if given).
+    options : dict
+        ``cycles``, ``skip``, ``tol`` (the cycle analysis's), ``replicas`` and ``perturbation``.
+
+    Raises
+    ------
+    ValueError
+        For a bad key or value: those of :func:`ldvm_cosim.case.parse_case`, ``max_dt`` without
+        ``steps_per_cycle``, ``steps_per_cycle`` not an integer >= 4 or without ``[run] cycles``, a
+        ``max_dt`` that is not > 0, or a motion that is not periodic (the analysis averages cycles).
     """
     import tomli_w
 

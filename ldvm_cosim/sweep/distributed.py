@@ -20,6 +20,13 @@ __all__ = ["run_dask", "local_cluster"]
 
 
 def _require_distributed():
+    """Check that dask.distributed can be imported.
+
+    Raises
+    ------
+    ValueError
+        If it cannot, with the install hint.
+    """
     try:
         import distributed  # noqa: F401
     except ImportError:
@@ -28,7 +35,23 @@ def _require_distributed():
 
 
 def local_cluster(workers: int | None = None):
-    """A LocalCluster of ``workers`` processes (default: all cores), one thread each."""
+    """A LocalCluster of ``workers`` processes (default: all cores), one thread each.
+
+    Parameters
+    ----------
+    workers : int, optional
+        The number of worker processes; every available core by default.
+
+    Returns
+    -------
+    dask.distributed.LocalCluster
+        The cluster (no dashboard; the workers' environment keeps numba and BLAS to one thread).
+
+    Raises
+    ------
+    ValueError
+        If dask.distributed is not installed.
+    """
     _require_distributed()
     from dask.distributed import LocalCluster
 
@@ -38,7 +61,30 @@ def local_cluster(workers: int | None = None):
 
 
 def run_dask(cases: list[dict], keys: list[str], on_result, scheduler: str, workers: int | None = None) -> None:
-    """Evaluate ``cases`` on the cluster at ``scheduler`` (an address, or "local")."""
+    """Evaluate ``cases`` on the cluster at ``scheduler`` (an address, or "local").
+
+    Each case is one task keyed by its point's hash; results are passed to ``on_result`` as they
+    complete. If anything goes wrong (or the caller is interrupted), the outstanding tasks are
+    cancelled. The connect timeout is dask's own setting (``distributed.comm.timeouts.connect``).
+
+    Parameters
+    ----------
+    cases : list of dict
+        The points' resolved cases.
+    keys : list of str
+        Their hashes (:func:`ldvm_cosim.sweep.spec.case_key`).
+    on_result : callable
+        Called with each results row.
+    scheduler : str
+        The scheduler's address (``tcp://host:8786``) or "local" for a :func:`local_cluster`.
+    workers : int, optional
+        Processes of the local cluster.
+
+    Raises
+    ------
+    ValueError
+        If dask.distributed is not installed or the scheduler cannot be reached.
+    """
     _require_distributed()
     from dask.distributed import Client, as_completed
 

@@ -55,6 +55,7 @@ SPIKE_LIMIT = 20.0
 
 
 def _flat_scalars(case: dict, prefix: str = "") -> dict:
+    """The scalars of a nested case as ``section.name`` columns (lists as their text)."""
     out = {}
     for k, v in case.items():
         if isinstance(v, dict):
@@ -75,7 +76,13 @@ _code_hash = None
 
 
 def solver_sources() -> list[str]:
-    """The files (relative to the package folder) whose code decides a run's numbers."""
+    """The files (relative to the package folder) whose code decides a run's numbers.
+
+    Returns
+    -------
+    list of str
+        Every module of ``aero/`` and the driver sources (motions, driver, cycle analysis, replicas).
+    """
     from pathlib import Path
 
     root = Path(__file__).resolve().parent.parent
@@ -84,8 +91,16 @@ def solver_sources() -> list[str]:
 
 
 def solver_code_hash() -> str:
-    """Hash (12 hex digits) of the solver's source files: rows with different values came from
-    different solver code (a resumed sweep may mix them; the reports say so)."""
+    """Hash (12 hex digits) of the solver's source files.
+
+    Rows with different values came from different solver code (a resumed sweep may mix them; the
+    reports say so). Computed once per process.
+
+    Returns
+    -------
+    str
+        The first 12 hex digits of the SHA-256 of the names and contents of :func:`solver_sources`.
+    """
     global _code_hash
     if _code_hash is None:
         import hashlib
@@ -102,8 +117,10 @@ def solver_code_hash() -> str:
 
 
 def _single_thread(threads: int | None) -> int:
-    """Keep numba to ``threads`` threads in this worker (two parallel runs on 2 cores slow each other);
-    returns the number of threads numba's parallel kernels will use."""
+    """Keep numba to ``threads`` threads in this worker (two parallel runs on 2 cores slow each other).
+
+    Returns the number of threads numba's parallel kernels will use.
+    """
     import numba
 
     if threads is not None:
@@ -112,9 +129,24 @@ def _single_thread(threads: int | None) -> int:
 
 
 def evaluate_point(case: dict, threads: int | None = 1) -> dict:
-    """Simulate one resolved case and return its results row (see the module docstring); a case
-    with ``[run] replicas`` runs its replicas here, one after the other, into one row
-    (:mod:`.replicas`)."""
+    """Simulate one resolved case and return its results row.
+
+    The columns are those of the module docstring. A case with ``[run] replicas`` runs its replicas
+    here, one after the other, into one row (:mod:`.replicas`). A failure inside the run is returned as
+    a row with ``status = "error"`` and the message, so that one bad point does not stop a sweep.
+
+    Parameters
+    ----------
+    case : dict
+        The point's resolved case (nested sections, plain data).
+    threads : int or None, optional
+        numba threads for the run (None leaves numba's setting).
+
+    Returns
+    -------
+    dict
+        The results row.
+    """
     if case.get("run", {}).get("replicas") is not None:
         from .replicas import evaluate_replicated
 

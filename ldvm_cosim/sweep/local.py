@@ -24,7 +24,13 @@ ONE_THREAD_ENV = {"NUMBA_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "OPENBLAS_NU
 
 
 def available_cores() -> int:
-    """Cores this process may run on."""
+    """Cores this process may run on.
+
+    Returns
+    -------
+    int
+        The size of the CPU affinity set (``os.cpu_count()`` where that is not available).
+    """
     try:
         return len(os.sched_getaffinity(0))
     except AttributeError:  # pragma: no cover - not Linux
@@ -33,6 +39,7 @@ def available_cores() -> int:
 
 @contextlib.contextmanager
 def _environment(values: dict):
+    """Set the environment variables ``values`` for the duration of the block, then restore them."""
     old = {k: os.environ.get(k) for k in values}
     os.environ.update(values)
     try:
@@ -46,6 +53,7 @@ def _environment(values: dict):
 
 
 def _init_worker() -> None:
+    """Worker start-up: one numba/BLAS/OpenMP thread and, with ``LDVM_COSIM_SWEEP_NICE``, a lower priority."""
     os.environ.update(ONE_THREAD_ENV)
     try:  # lower priority: the machine is shared
         os.nice(int(os.environ.get("LDVM_COSIM_SWEEP_NICE", "0")))
@@ -54,7 +62,26 @@ def _init_worker() -> None:
 
 
 def run_local(cases: list[dict], on_result, workers: int | None = None) -> None:
-    """Evaluate ``cases`` (resolved case dicts) in ``workers`` processes (default: all cores)."""
+    """Evaluate ``cases`` (resolved case dicts) in ``workers`` processes (default: all cores).
+
+    The workers are spawned with :data:`ONE_THREAD_ENV` (the children inherit the environment of the
+    moment they start). On any exception (SIGTERM included) the workers are ended and the runs in
+    progress are lost, not recorded.
+
+    Parameters
+    ----------
+    cases : list of dict
+        The points' resolved cases.
+    on_result : callable
+        Called with each results row as it finishes, in any order.
+    workers : int, optional
+        Worker processes (at most one per case); every available core by default.
+
+    Raises
+    ------
+    ValueError
+        If ``workers`` < 1.
+    """
     if not cases:
         return
     workers = available_cores() if workers is None else int(workers)
@@ -76,6 +103,7 @@ def run_local(cases: list[dict], on_result, workers: int | None = None) -> None:
 
 def _drive(pool, cases, on_result, workers) -> None:
     # keep a bounded number in flight, so that an interrupt does not leave hundreds queued
+    """Submit the cases keeping at most 2 × ``workers`` in flight (an interrupt leaves few queued) and pass on each result."""
     queue = iter(cases)
     pending = set()
     for case in queue:
@@ -113,6 +141,7 @@ def _terminate_as_exit():
         return
 
     def handler(signum, frame):
+        """Raise SystemExit(128 + signum)."""
         raise SystemExit(128 + signum)
 
     old = signal.signal(signal.SIGTERM, handler)

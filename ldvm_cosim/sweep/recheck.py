@@ -29,9 +29,20 @@ COMPARED_COLUMNS = (*RESULT_COLUMNS, "n_tev", "n_lev", "lev_steps", "max_abs_cl"
 
 @dataclass
 class RecheckReport:
-    """``points``: one dict per re-run point (``key``, ``equal``, ``max_rel_diff`` over
-    :data:`COMPARED_COLUMNS`, ``diffs`` {column: (table, now)} for the columns that differ);
-    ``table_codes``: the code hashes of the re-run rows; ``code``: the current solver's hash."""
+    """The outcome of a recheck: each re-run point compared with its stored row.
+
+    Attributes
+    ----------
+    table : str
+        The path of the results table.
+    points : list of dict
+        One dict per re-run point: ``key``, ``equal``, ``max_rel_diff`` over :data:`COMPARED_COLUMNS`,
+        ``diffs`` {column: (table, now)} for the columns that differ, ``status``, ``error``.
+    table_codes : list of str
+        The code hashes of the re-run rows.
+    code : str
+        The current solver's hash.
+    """
 
     table: str
     points: list[dict] = field(default_factory=list)
@@ -40,17 +51,27 @@ class RecheckReport:
 
     @property
     def n_equal(self) -> int:
+        """The number of points reproduced bit for bit."""
         return sum(p["equal"] for p in self.points)
 
     @property
     def all_equal(self) -> bool:
+        """Whether every point was reproduced bit for bit."""
         return self.n_equal == len(self.points)
 
     @property
     def max_rel_diff(self) -> float:
+        """The largest relative difference over all points (0 with none)."""
         return max((p["max_rel_diff"] for p in self.points), default=0.0)
 
     def summary(self) -> str:
+        """A text summary: the solver codes, how many points reproduce, and the worst column of each that differs.
+
+        Returns
+        -------
+        str
+            One line, plus one line per point that differs.
+        """
         codes = ", ".join(sorted(set(self.table_codes))) or "-"
         head = (f"{self.table}: {len(self.points)} points run again with solver code {self.code} "
                 f"(the rows were made by {codes}): ")
@@ -66,12 +87,21 @@ class RecheckReport:
         return "\n".join(lines)
 
     def as_dict(self) -> dict:
+        """The report as plain data (for JSON).
+
+        Returns
+        -------
+        dict
+            ``table``, ``code``, ``table_codes``, ``n_points``, ``n_equal``, ``all_equal``,
+            ``max_rel_diff``, ``points``.
+        """
         return {"table": self.table, "code": self.code, "table_codes": sorted(set(self.table_codes)),
                 "n_points": len(self.points), "n_equal": self.n_equal, "all_equal": self.all_equal,
                 "max_rel_diff": self.max_rel_diff, "points": self.points}
 
 
 def _rel(a, b) -> float:
+    """Relative difference |a − b| / max(|a|, |b|): 0 if equal, inf if only one is None or NaN."""
     if a == b:
         return 0.0
     if a is None or b is None or (isinstance(a, float) and math.isnan(a)) or (isinstance(b, float) and math.isnan(b)):
@@ -80,9 +110,35 @@ def _rel(a, b) -> float:
 
 
 def recheck(table_path: str | Path, n: int, workers: int | None = None, progress: bool = False) -> RecheckReport:
-    """Re-evaluate ``n`` ok rows of the table at ``table_path`` (local processes, one thread each)
-    and compare :data:`COMPARED_COLUMNS` with the stored values (bitwise, as the table stores
-    ``repr`` of each float); ``progress`` shows a progress bar."""
+    """Re-evaluate ``n`` ok rows of a results table and compare them with the stored values.
+
+    The rows are spread evenly over the table in key order (a reproducible choice) and run in local
+    processes, one thread each, exactly as the sweep ran them (a row of replicas: all its replicas,
+    combined again). :data:`COMPARED_COLUMNS` are compared bitwise, as the table stores ``repr`` of each
+    float. The table is not modified.
+
+    Parameters
+    ----------
+    table_path : str or Path
+        The results table.
+    n : int
+        Points to run again (at most the number of ok rows).
+    workers : int, optional
+        Worker processes.
+    progress : bool, optional
+        Show a progress bar.
+
+    Returns
+    -------
+    RecheckReport
+        The comparison, points sorted by key.
+
+    Raises
+    ------
+    ValueError
+        If ``n`` is not an integer >= 1, the table does not exist, is not a sweep results table (no
+        ``status`` or ``case`` column), or has no successful rows.
+    """
     from .replicas import run_cases
 
     if not (isinstance(n, int) and n >= 1):
@@ -107,6 +163,7 @@ def recheck(table_path: str | Path, n: int, workers: int | None = None, progress
         bar = tqdm(total=n, unit="run", desc=f"recheck {path.name}", dynamic_ncols=True)
 
     def compare(row: dict) -> None:
+        """Compare a fresh row with its stored row and add the point to the report."""
         old = stored[row["key"]]
         diffs = {c: (old.get(c), _as_stored(row.get(c))) for c in COMPARED_COLUMNS
                  if _rel(old.get(c), _as_stored(row.get(c))) != 0.0}

@@ -56,7 +56,18 @@ SPREAD_COLUMNS = ("n_replicas", *(f"{q}_spread" for q in _SPREAD), *(f"{q}_cycle
 
 
 def replica_count(case: dict) -> int | None:
-    """The point's ``[run] replicas`` (None: an ordinary single run)."""
+    """The point's ``[run] replicas`` (None: an ordinary single run).
+
+    Parameters
+    ----------
+    case : dict
+        The point's resolved case.
+
+    Returns
+    -------
+    int or None
+        The number of replicas, or None.
+    """
     return case.get("run", {}).get("replicas")
 
 
@@ -71,7 +82,13 @@ def replica_cases(case: dict) -> list[dict]:
     Returns
     -------
     list of dict
-        N plain cases (no replicas keys): replica k with the pitch amplitude raised by k·ε rad.
+        N plain cases (no replicas keys): replica k with the pitch amplitude raised by k·ε rad (a
+        ``_deg`` key by the same angle in degrees).
+
+    Raises
+    ------
+    ValueError
+        If the case has no ``[run] replicas``, or its replicas options are bad.
     """
     run = case.get("run", {})
     opts = _replica_options(run.get("replicas"), run.get("perturbation"), case.get("motion", {}))
@@ -96,6 +113,7 @@ def replica_cases(case: dict) -> list[dict]:
 
 
 def _values(rows: list[dict], name: str) -> np.ndarray:
+    """The column ``name`` of ``rows`` as a float array (NaN where missing)."""
     return np.array([math.nan if r.get(name) is None else float(r[name]) for r in rows], dtype=float)
 
 
@@ -158,7 +176,11 @@ def combine_replicas(case: dict, rows: list[dict]) -> dict:
 
 
 def _spread_columns(rows: list[dict]) -> dict:
-    """Standard error of the replica mean, n_replicas, spread and mean cycle standard error."""
+    """Standard error of the replica mean, n_replicas, spread and mean cycle standard error.
+
+    The spread is the standard deviation over the replicas (N − 1 degrees of freedom; NaN for N = 1),
+    the standard error spread / √N.
+    """
     n = len(rows)
     spread = {q: float(np.std(_values(rows, q), ddof=1)) if n > 1 else math.nan for q in _SPREAD}
     cols = {f"{q}_stderr": spread[q] / math.sqrt(n) for q in _SPREAD}
@@ -169,8 +191,22 @@ def _spread_columns(rows: list[dict]) -> dict:
 
 
 def evaluate_replicated(case: dict, threads: int | None = 1) -> dict:
-    """Run the point's replicas one after the other here and combine them (for a single caller;
-    a sweep spreads the replicas over its workers with :func:`run_cases`)."""
+    """Run the point's replicas one after the other here and combine them.
+
+    This is for a single caller; a sweep spreads the replicas over its workers with :func:`run_cases`.
+
+    Parameters
+    ----------
+    case : dict
+        The point's resolved case, with ``[run] replicas``.
+    threads : int or None, optional
+        numba threads for each run.
+
+    Returns
+    -------
+    dict
+        The combined row (:func:`combine_replicas`).
+    """
     from .evaluate import evaluate_point
 
     return combine_replicas(case, [evaluate_point(c, threads) for c in replica_cases(case)])
@@ -215,6 +251,7 @@ def run_cases(cases: list[dict], on_result, workers: int | None = None, schedule
             slots[key].append((i, k))
 
     def on_row(row: dict) -> None:
+        """Pass a run's row on: a plain point's at once, a replica's once all of its point's replicas are in."""
         if on_run is not None:
             on_run(row)
         for i, k in slots.get(row.get("key"), ()):

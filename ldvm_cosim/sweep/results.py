@@ -26,6 +26,7 @@ FIRST_COLUMNS = ("key", "status", "error")
 
 
 def parquet_available() -> bool:
+    """Whether pyarrow (with pyarrow.parquet) can be imported."""
     try:
         import pyarrow  # noqa: F401
         import pyarrow.parquet  # noqa: F401
@@ -35,16 +36,37 @@ def parquet_available() -> bool:
 
 
 def default_results_path(sweep_name: str, directory: str | Path = ".") -> Path:
-    """``<sweep>.results.parquet`` if pyarrow is installed, else ``<sweep>.results.csv``."""
+    """``<sweep>.results.parquet`` if pyarrow is installed, else ``<sweep>.results.csv``.
+
+    Parameters
+    ----------
+    sweep_name : str
+        The sweep's name.
+    directory : str or Path, optional
+        The folder of the table.
+
+    Returns
+    -------
+    Path
+        The table's path.
+    """
     suffix = ".parquet" if parquet_available() else ".csv"
     return Path(directory) / f"{sweep_name}.results{suffix}"
 
 
 def journal_path(path: Path) -> Path:
+    """The journal of a Parquet table during a sweep: ``<name>.journal.csv`` beside it."""
     return path.with_name(path.name + ".journal.csv")
 
 
 def _kind(path: Path) -> str:
+    """The table's format by its suffix: "csv" or "parquet" (``.parquet``, ``.pq``).
+
+    Raises
+    ------
+    ValueError
+        For any other suffix.
+    """
     suffix = path.suffix.lower()
     if suffix == ".csv":
         return "csv"
@@ -54,12 +76,15 @@ def _kind(path: Path) -> str:
 
 
 def _is_bool(v) -> bool:
+    """Whether ``v`` is a Python or numpy boolean."""
     return isinstance(v, (bool, np.bool_))
 
 
 def _column(values: list) -> np.ndarray:
-    """One column from Python values (None for missing): float64 (NaN for missing), bool, or object
-    (text, or booleans with gaps: None for missing)."""
+    """One column from Python values (None for missing).
+
+    float64 (NaN for missing), bool, or object (text, or booleans with gaps: None for missing).
+    """
     present = [v for v in values if v is not None]
     if present and all(_is_bool(v) for v in present):
         if len(present) == len(values):
@@ -75,7 +100,18 @@ def _column(values: list) -> np.ndarray:
 
 
 class ResultsTable:
-    """A tidy table of sweep results: ``table["eta"]`` is a numpy column; ``len(table)`` rows."""
+    """A tidy table of sweep results: ``table["eta"]`` is a numpy column; ``len(table)`` rows.
+
+    Parameters
+    ----------
+    columns : dict of str to ndarray, optional
+        The named columns (float64 for numbers with NaN for missing, bool, or object).
+
+    Raises
+    ------
+    ValueError
+        If the columns are of unequal lengths.
+    """
 
     def __init__(self, columns: dict[str, np.ndarray] | None = None):
         self.columns = dict(columns or {})
@@ -85,31 +121,67 @@ class ResultsTable:
 
     @classmethod
     def from_rows(cls, rows: list[dict]) -> "ResultsTable":
+        """A table from row dicts: the union of their columns (``key``, ``status``, ``error`` first).
+
+        Parameters
+        ----------
+        rows : list of dict
+            The rows (a missing cell is None).
+
+        Returns
+        -------
+        ResultsTable
+            The table.
+        """
         names = _union_names(rows)
         return cls({n: _column([r.get(n) for r in rows]) for n in names})
 
     def __len__(self) -> int:
+        """The number of rows."""
         return len(next(iter(self.columns.values()))) if self.columns else 0
 
     def __contains__(self, name) -> bool:
+        """Whether the table has a column ``name``."""
         return name in self.columns
 
     def __getitem__(self, name: str) -> np.ndarray:
+        """The column ``name``.
+
+        Raises
+        ------
+        KeyError
+            If there is no such column (the message lists the columns).
+        """
         try:
             return self.columns[name]
         except KeyError:
             raise KeyError(f"results table: no column {name!r}; columns: {sorted(self.columns)}") from None
 
     def names(self) -> list[str]:
+        """The column names, in order."""
         return list(self.columns)
 
     def rows(self) -> list[dict]:
+        """The rows as dicts of Python values (NaN read back as None)."""
         names = self.names()
         return [{n: _py(self.columns[n][i]) for n in names} for i in range(len(self))]
 
     def mask(self, **equal) -> np.ndarray:
-        """Rows where every ``column == value`` (``None`` matches a missing value; floats compare
-        within 1e-9 relative)."""
+        """Rows where every ``column == value``.
+
+        ``None`` matches a missing value; floats compare within 1e-9 relative; a ``__`` in a name stands for
+        the dot of ``section.name`` columns. A column the table lacks matches only ``None``.
+
+        Parameters
+        ----------
+        **equal
+            ``column=value`` filters.
+
+        Returns
+        -------
+        ndarray of bool
+            The selection.
+        """
         m = np.ones(len(self), dtype=bool)
         for name, value in equal.items():
             col = self.columns.get(name.replace("__", "."))
@@ -120,14 +192,40 @@ class ResultsTable:
         return m
 
     def where(self, mask=None, **equal) -> "ResultsTable":
-        """The rows selected by a boolean ``mask`` and/or ``column=value`` filters; in keyword
-        filters a ``__`` in the name stands for the dot of ``section.name`` columns."""
+        """The rows selected by a boolean ``mask`` and/or ``column=value`` filters.
+
+        In keyword filters a ``__`` in the name stands for the dot of ``section.name`` columns.
+
+        Parameters
+        ----------
+        mask : array_like of bool, optional
+            A row selection.
+        **equal
+            ``column=value`` filters, as for :meth:`mask`.
+
+        Returns
+        -------
+        ResultsTable
+            The selected rows.
+        """
         m = self.mask(**equal)
         if mask is not None:
             m &= np.asarray(mask, dtype=bool)
         return ResultsTable({n: c[m] for n, c in self.columns.items()})
 
     def unique(self, name: str) -> list:
+        """The distinct values of a column, sorted; None (missing) last.
+
+        Parameters
+        ----------
+        name : str
+            The column.
+
+        Returns
+        -------
+        list
+            The values.
+        """
         col = self[name]
         if col.dtype == float:
             vals = sorted({float(v) for v in col if not math.isnan(v)})
@@ -135,11 +233,34 @@ class ResultsTable:
         return sorted({_py(v) for v in col}, key=lambda v: (v is None, str(v)))
 
     def sort(self, *names: str) -> "ResultsTable":
+        """The rows sorted by the columns ``names`` (the first the primary key).
+
+        Returns
+        -------
+        ResultsTable
+            The sorted table.
+        """
         order = np.lexsort([self[n] for n in reversed(names)])
         return ResultsTable({n: c[order] for n, c in self.columns.items()})
 
     def write(self, path: str | Path) -> Path:
-        """Write the whole table (``.csv`` or ``.parquet``)."""
+        """Write the whole table (``.csv`` or ``.parquet``).
+
+        Parameters
+        ----------
+        path : str or Path
+            The file (its folder is made); written to a temporary file and then replaced.
+
+        Returns
+        -------
+        Path
+            ``path``.
+
+        Raises
+        ------
+        ValueError
+            If the suffix is neither ``.csv`` nor ``.parquet``.
+        """
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         if _kind(path) == "csv":
@@ -150,6 +271,7 @@ class ResultsTable:
 
 
 def _py(v):
+    """A cell as a Python value: numpy bools as bool, floats as float with NaN as None."""
     if isinstance(v, np.bool_):
         return bool(v)
     if isinstance(v, (float, np.floating)):
@@ -158,6 +280,7 @@ def _py(v):
 
 
 def _equal(col: np.ndarray, value) -> np.ndarray:
+    """Where ``col == value``: None matches missing values, floats within 1e-9 relative."""
     if value is None:
         if col.dtype == float:
             return np.isnan(col)
@@ -168,6 +291,7 @@ def _equal(col: np.ndarray, value) -> np.ndarray:
 
 
 def _union_names(rows: list[dict]) -> list[str]:
+    """The columns of ``rows`` in order of appearance, ``key``, ``status``, ``error`` first."""
     names = list(FIRST_COLUMNS)
     seen = set(names)
     for r in rows:
@@ -179,6 +303,7 @@ def _union_names(rows: list[dict]) -> list[str]:
 
 
 def _cell(v) -> str:
+    """A value's CSV text: empty for None and NaN, ``repr`` of floats (so that they read back exactly)."""
     if v is None:
         return ""
     if isinstance(v, (bool, np.bool_)):
@@ -191,6 +316,7 @@ def _cell(v) -> str:
 
 
 def _write_csv(path: Path, names: list[str], rows: list[dict]) -> None:
+    """Write a CSV table atomically (a temporary file, then replaced)."""
     tmp = path.with_name(path.name + ".tmp")
     with tmp.open("w", newline="") as fh:
         w = csv.writer(fh)
@@ -201,6 +327,7 @@ def _write_csv(path: Path, names: list[str], rows: list[dict]) -> None:
 
 
 def _float_or_none(text: str):
+    """The text as a float, or None if it is not a number."""
     try:
         return float(text)
     except ValueError:
@@ -208,8 +335,11 @@ def _float_or_none(text: str):
 
 
 def _read_csv_rows(path: Path) -> list[dict]:
-    """Rows of a CSV table, typed by column: all True/False → bool, all numbers → float, else text
-    (so that a text column of digits, e.g. foil "0012", stays text); an empty cell is missing."""
+    """Rows of a CSV table, typed by column.
+
+    All True/False → bool, all numbers → float, else text (so that a text column of digits, e.g. foil
+    "0012", stays text); an empty cell is missing. A row cut short (by a kill) is dropped.
+    """
     with path.open(newline="") as fh:
         reader = csv.reader(fh)
         try:
@@ -230,6 +360,7 @@ def _read_csv_rows(path: Path) -> list[dict]:
 
 
 def _write_parquet(path: Path, table: ResultsTable) -> None:
+    """Write a Parquet table atomically (object columns as booleans or text)."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
@@ -247,12 +378,14 @@ def _write_parquet(path: Path, table: ResultsTable) -> None:
 
 
 def _read_parquet_rows(path: Path) -> list[dict]:
+    """The rows of a Parquet table."""
     import pyarrow.parquet as pq
 
     return pq.read_table(path).to_pylist()
 
 
 def _read_rows(path: Path) -> list[dict]:
+    """The rows of a table, plus those of its journal for a Parquet table."""
     rows = []
     if path.exists():
         rows = _read_csv_rows(path) if _kind(path) == "csv" else _read_parquet_rows(path)
@@ -262,7 +395,27 @@ def _read_rows(path: Path) -> list[dict]:
 
 
 def read_results(path: str | Path) -> ResultsTable:
-    """Read a results table (``.csv`` or ``.parquet``, plus an unfinished sweep's journal)."""
+    """Read a results table (``.csv`` or ``.parquet``, plus an unfinished sweep's journal).
+
+    A later row of a key (a rerun) replaces an earlier one.
+
+    Parameters
+    ----------
+    path : str or Path
+        The table.
+
+    Returns
+    -------
+    ResultsTable
+        The table, one row per key.
+
+    Raises
+    ------
+    FileNotFoundError
+        If neither the table nor (for Parquet) its journal exists.
+    ValueError
+        If the suffix is unknown, or the table is Parquet and pyarrow is not installed.
+    """
     path = Path(path)
     if not path.exists() and not (path.suffix.lower() in (".parquet", ".pq") and journal_path(path).exists()):
         raise FileNotFoundError(f"results table {str(path)!r}: no such file")
@@ -282,8 +435,19 @@ def _latest(rows: list[dict]) -> list[dict]:
 class ResultsWriter:
     """Appends finished runs to a results table; see the module docstring.
 
-    ``done_keys`` are the keys already in the table with ``status == "ok"`` (failed runs are
-    retried on the next resume). Use as a context manager, or call :meth:`close`.
+    ``done_keys`` are the keys already in the table with ``status == "ok"`` (failed runs are retried on
+    the next resume). Use as a context manager, or call :meth:`close`. An existing CSV table is
+    normalised to one row per key on opening.
+
+    Parameters
+    ----------
+    path : str or Path
+        The table (``.csv`` or ``.parquet``; its folder is made).
+
+    Raises
+    ------
+    ValueError
+        If the suffix is unknown, or the table is Parquet and pyarrow is not installed.
     """
 
     def __init__(self, path: str | Path):
@@ -311,7 +475,13 @@ class ResultsWriter:
         self._names = names
 
     def add(self, row: dict) -> None:
-        """Record one finished run (flushed to disk at once)."""
+        """Record one finished run (flushed to disk at once).
+
+        Parameters
+        ----------
+        row : dict
+            The run's row; it replaces an earlier row of its key.
+        """
         self._rows = [r for r in self._rows if r.get("key") != row.get("key")] + [row]
         if row.get("status") == "ok":
             self.done_keys.add(row["key"])
@@ -322,9 +492,11 @@ class ResultsWriter:
         self._fh.flush()
 
     def table(self) -> ResultsTable:
+        """The table of every row so far."""
         return ResultsTable.from_rows(self._rows)
 
     def close(self) -> None:
+        """Close the journal and write the table whole (a Parquet table's journal is then removed)."""
         if self._fh is not None:
             self._fh.close()
             self._fh = None
@@ -337,8 +509,10 @@ class ResultsWriter:
                 journal_path(self.path).unlink()
 
     def __enter__(self):
+        """Return the writer."""
         return self
 
     def __exit__(self, *exc):
+        """Close the writer; exceptions propagate."""
         self.close()
         return False

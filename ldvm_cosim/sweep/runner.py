@@ -24,7 +24,27 @@ __all__ = ["SweepReport", "run_sweep"]
 
 @dataclass
 class SweepReport:
-    """What a sweep did: points in the file, already done before, run now, failed; wall time [s]."""
+    """What a sweep did: points in the file, already done before, run now, failed; wall time [s].
+
+    Attributes
+    ----------
+    total : int
+        Points in the sweep file.
+    skipped : int
+        Points already in the table.
+    ran : int
+        Points run now.
+    failed : int
+        Points run now whose row has a status other than ``ok``.
+    wall_s : float
+        Wall time of the call [s].
+    path : Path
+        The results table.
+    table : ResultsTable
+        The table after the run.
+    runner : str
+        The runner used (``local process`` or ``dask (<scheduler>)``).
+    """
 
     total: int
     skipped: int
@@ -36,6 +56,7 @@ class SweepReport:
     runner: str
 
     def summary(self) -> str:
+        """A one-line summary of the sweep."""
         return (f"{self.total} points: {self.skipped} already in {self.path}, {self.ran} run "
                 f"({self.failed} failed) in {self.wall_s:.1f} s with the {self.runner} runner")
 
@@ -44,9 +65,27 @@ def run_sweep(spec: SweepSpec, out: str | Path, workers: int | None = None, sche
               progress: bool = True, limit: int | None = None) -> SweepReport:
     """Run the points of ``spec`` not yet in the table ``out`` (``.csv`` or ``.parquet``).
 
-    ``workers`` local processes (default: all cores) or, with ``scheduler``, the dask cluster at that
-    address. ``limit`` runs at most that many of the missing points (a trial run). Finished rows are
-    on disk as soon as they end, so an interrupted sweep resumes where it stopped.
+    Finished rows are on disk as soon as they end, so an interrupted sweep resumes where it stopped.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The sweep.
+    out : str or Path
+        The results table (made if absent).
+    workers : int, optional
+        Local processes (default: all cores).
+    scheduler : str, optional
+        The address of a dask cluster, or "local" for a LocalCluster on this machine.
+    progress : bool, optional
+        Show a progress bar (one tick per run, replicas included).
+    limit : int, optional
+        Run at most that many of the missing points (a trial run).
+
+    Returns
+    -------
+    SweepReport
+        What was done, with the table.
     """
     out = Path(out)
     t0 = time.perf_counter()
@@ -63,6 +102,7 @@ def run_sweep(spec: SweepSpec, out: str | Path, workers: int | None = None, sche
             bar = tqdm(total=sum(p.n_runs for p in todo), unit="run", desc=spec.name, dynamic_ncols=True)
 
         def on_result(row: dict) -> None:
+            """Write a row and count it if it failed."""
             nonlocal failed
             writer.add(row)
             if row.get("status") != "ok":
@@ -71,6 +111,7 @@ def run_sweep(spec: SweepSpec, out: str | Path, workers: int | None = None, sche
                     bar.set_postfix(failed=failed)
 
         def on_run(row: dict) -> None:
+            """Advance the progress bar by one run."""
             if bar is not None:
                 bar.update(1)
 

@@ -59,8 +59,19 @@ _ANALYSIS_KEYS = {"cycles", "skip", "tol"}
 
 @dataclass(frozen=True)
 class SweepPoint:
-    """One case of the sweep: ``params`` the swept values (``{"motion.strouhal": 0.2, ...}``; a value
-    of ``None`` means unset), ``case`` the whole resolved case as nested sections, ``key`` its hash."""
+    """One case of the sweep.
+
+    Attributes
+    ----------
+    index : int
+        The point's position in the sweep (0-based).
+    params : dict
+        The swept values (``{"motion.strouhal": 0.2, ...}``; a value of ``None`` means unset).
+    case : dict
+        The whole resolved case as nested sections.
+    key : str
+        Its hash (:func:`case_key`).
+    """
 
     index: int
     params: dict
@@ -73,12 +84,31 @@ class SweepPoint:
         return int(self.case.get("run", {}).get("replicas") or 1)
 
     def label(self) -> str:
+        """The swept values as ``key = value, ...`` (``base case`` if none)."""
         return ", ".join(f"{k} = {v!r}" for k, v in self.params.items()) or "base case"
 
 
 @dataclass
 class SweepSpec:
-    """A parsed sweep file: the base case, the swept axes and the expanded points."""
+    """A parsed sweep file: the base case, the swept axes and the expanded points.
+
+    Attributes
+    ----------
+    base : dict
+        The base case (nested sections).
+    axes : dict
+        Grid key -> list of values (None: unset).
+    zipped : list of dict
+        {key: list} groups that vary together.
+    points : list of SweepPoint
+        The expanded points.
+    source : str
+        The file's text.
+    path : Path or None
+        The file.
+    name : str
+        The sweep's name (the file's stem).
+    """
 
     base: dict
     axes: dict                      # grid key -> list of values
@@ -89,10 +119,12 @@ class SweepSpec:
     name: str = "sweep"
 
     def __len__(self) -> int:
+        """The number of points."""
         return len(self.points)
 
     @property
     def swept_keys(self) -> list[str]:
+        """The swept keys: the grid's, then those of each zip group."""
         keys = list(self.axes)
         for group in self.zipped:
             keys.extend(group)
@@ -100,6 +132,7 @@ class SweepSpec:
 
 
 def _where(path: Path | None) -> str:
+    """The sweep file's name for an error message."""
     return f"sweep file {str(path)!r}" if path is not None else "sweep file"
 
 
@@ -116,6 +149,14 @@ def _flatten(table: dict, prefix: str = "") -> dict:
 
 
 def _check_values(where: str, key: str, values) -> list:
+    """Check a swept key and its value list; return the values with ``"none"`` as None.
+
+    Raises
+    ------
+    ValueError
+        If the values are not a non-empty list of finite numbers, strings or booleans, or the key is not
+        ``section.name`` with a case section.
+    """
     if not isinstance(values, list) or not values:
         raise ValueError(f"{where}: {key} = {values!r}: must be a non-empty list of values, e.g. [0.1, 0.2]")
     for v in values:
@@ -130,6 +171,13 @@ def _check_values(where: str, key: str, values) -> list:
 
 
 def _set(case: dict, key: str, value) -> None:
+    """Set ``key`` (``section.name``, nested) in ``case`` to ``value``; None removes it.
+
+    Raises
+    ------
+    ValueError
+        If a parent of the key is a value in the base case, not a table.
+    """
     *parents, leaf = key.split(".")
     node = case
     for p in parents:
@@ -159,7 +207,24 @@ def _canonical(obj):
 
 
 def case_key(case: dict) -> str:
-    """Hash (16 hex digits of SHA-256) of a resolved case: equal cases give equal keys."""
+    """Hash (16 hex digits of SHA-256) of a resolved case: equal cases give equal keys.
+
+    Parameters
+    ----------
+    case : dict
+        The resolved case (nested sections, plain data); numbers are hashed as floats, so 2 and 2.0
+        give the same key.
+
+    Returns
+    -------
+    str
+        The key.
+
+    Raises
+    ------
+    TypeError
+        If the case holds a value that is not a dict, list, string, number, boolean or None.
+    """
     text = json.dumps(_canonical(case), sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
@@ -167,8 +232,30 @@ def case_key(case: dict) -> str:
 def parse_sweep(text: str, path: Path | None = None, check: bool = True) -> SweepSpec:
     """Parse a sweep file's text into a :class:`SweepSpec` (see the module docstring).
 
-    With ``check`` every point is built into a case (solver configuration and motion) so that bad
-    keys or values are reported now, naming the point.
+    With ``check`` every point is built into a case (solver configuration and motion) so that bad keys
+    or values are reported now, naming the point.
+
+    Parameters
+    ----------
+    text : str
+        The file's text (TOML).
+    path : Path, optional
+        The file, for messages and the sweep's name.
+    check : bool, optional
+        Build every point.
+
+    Returns
+    -------
+    SweepSpec
+        The sweep.
+
+    Raises
+    ------
+    ValueError
+        If the text is not valid TOML, has a ``[recording]`` section (one recording per run) or unknown
+        sections or ``[analysis]`` keys, lacks ``[motion]`` or ``[sweep]``, a value list or zip group is
+        malformed, a key is swept twice, the grid is empty or has duplicate points, or (with ``check``)
+        a point does not build.
     """
     where = _where(path)
     try:
@@ -243,7 +330,27 @@ def parse_sweep(text: str, path: Path | None = None, check: bool = True) -> Swee
 
 
 def load_sweep(path: str | Path, check: bool = True) -> SweepSpec:
-    """Read and parse a sweep file (see :func:`parse_sweep`)."""
+    """Read and parse a sweep file (see :func:`parse_sweep`).
+
+    Parameters
+    ----------
+    path : str or Path
+        The sweep file.
+    check : bool, optional
+        Build every point.
+
+    Returns
+    -------
+    SweepSpec
+        The sweep.
+
+    Raises
+    ------
+    FileNotFoundError
+        If there is no such file.
+    ValueError
+        As :func:`parse_sweep`.
+    """
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"sweep file {str(path)!r}: no such file")
