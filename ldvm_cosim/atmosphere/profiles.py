@@ -30,6 +30,7 @@ class Gust:
     """Interface: ``gust(t) -> w`` at the leading edge (see the module docstring)."""
 
     def __call__(self, t: float) -> float:  # pragma: no cover - interface
+        """The gust velocity w [velocity unit of ``u_ref``, positive up] at the leading edge at time ``t``."""
         raise NotImplementedError
 
 
@@ -49,6 +50,7 @@ class SharpEdged(Gust):
     start: float = 0.0
 
     def __call__(self, t):
+        """w(t): ``amplitude`` for t >= ``start``, else 0."""
         return float(self.amplitude) if t >= self.start else 0.0
 
 
@@ -59,13 +61,18 @@ class OneMinusCosine(Gust):
     Parameters
     ----------
     amplitude : float
-        The peak velocity A, positive up.
+        The peak velocity A, positive up [velocity unit of ``u_ref``].
     length : float
         The gradient length H in chords (the distance from the gust's start to its peak).
     start : float
-        When the gust's start reaches the leading edge.
+        When the gust's start reaches the leading edge [time unit].
     chord, u_ref : float
         The solver's chord and reference speed (to turn the length into a time).
+
+    Raises
+    ------
+    ValueError
+        If ``length`` is not finite and > 0.
     """
 
     amplitude: float
@@ -75,6 +82,7 @@ class OneMinusCosine(Gust):
     u_ref: float = 1.0
 
     def __post_init__(self):
+        """Check that the gradient length is finite and > 0."""
         if not (math.isfinite(self.length) and self.length > 0):
             raise ValueError(f"gust length = {self.length!r}: must be finite and > 0 (chords)")
 
@@ -84,6 +92,7 @@ class OneMinusCosine(Gust):
         return 2.0 * self.length * self.chord / self.u_ref
 
     def __call__(self, t):
+        """w(t) = A/2 (1 − cos(π d/(H c))) with d = U (t − start) in [0, 2 H c], else 0."""
         d = self.u_ref * (t - self.start)
         span = self.length * self.chord
         if d < 0.0 or d > 2.0 * span:
@@ -115,14 +124,35 @@ class Harmonic(Gust):
     @classmethod
     def from_k(cls, k: float, amplitude: float, chord: float = 1.0, u_ref: float = 1.0, phase: float = 0.0,
                start: float = 0.0) -> "Harmonic":
-        """From the reduced frequency k = ω c / (2 U)."""
+        """From the reduced frequency k = ω c / (2 U).
+
+        Parameters
+        ----------
+        k : float
+            The reduced frequency.
+        amplitude : float
+            A, positive up.
+        chord, u_ref : float, optional
+            c and U (ω = 2 k U / c).
+        phase : float, optional
+            [rad].
+        start : float, optional
+            When the gust begins at the leading edge.
+
+        Returns
+        -------
+        Harmonic
+            The gust.
+        """
         return cls(amplitude, 2.0 * k * u_ref / chord, phase, start)
 
     @property
     def period(self) -> float:
+        """The period 2π/ω [time unit]."""
         return 2.0 * math.pi / self.omega
 
     def __call__(self, t):
+        """w(t) = A cos(ω (t − start) + phase) for t >= ``start``, else 0."""
         if t < self.start:
             return 0.0
         return float(self.amplitude) * math.cos(self.omega * (t - self.start) + self.phase)
@@ -135,6 +165,12 @@ class Tabulated(Gust):
     ----------
     time, velocity : array_like
         Strictly increasing times and the gust velocity there (at least two points).
+
+    Raises
+    ------
+    ValueError
+        If the arrays are not 1-D of the same length (at least 2), not finite, or the times do not
+        increase strictly.
     """
 
     def __init__(self, time, velocity):
@@ -150,7 +186,27 @@ class Tabulated(Gust):
 
     @classmethod
     def from_csv(cls, path, time_column: str = "time", velocity_column: str = "velocity") -> "Tabulated":
-        """A CSV file with a header naming the two columns (default ``time`` and ``velocity``)."""
+        """A CSV file with a header naming the two columns (default ``time`` and ``velocity``).
+
+        Parameters
+        ----------
+        path : str or Path
+            The CSV file.
+        time_column, velocity_column : str, optional
+            The names of the time and the velocity columns.
+
+        Returns
+        -------
+        Tabulated
+            The gust.
+
+        Raises
+        ------
+        FileNotFoundError
+            If there is no such file.
+        ValueError
+            If the file has no rows, lacks a column, or a cell is not a number (or as for the class).
+        """
         path = Path(path)
         if not path.is_file():
             raise FileNotFoundError(f"tabulated gust: path {str(path)!r}: no such file")
@@ -169,6 +225,7 @@ class Tabulated(Gust):
         return cls(t, w)
 
     def __call__(self, t):
+        """w(t), linear between the table's points, the end values held outside."""
         return float(np.interp(t, self.time, self.velocity))
 
 
@@ -183,6 +240,13 @@ _KEYS = {
 
 
 def _number(kind, key, value):
+    """A ``[gust]`` value as a float.
+
+    Raises
+    ------
+    ValueError
+        If it is not a finite number (booleans refused), naming the key.
+    """
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         raise ValueError(f"case [gust] ({kind}): {key} = {value!r}: expected a finite number")
     return float(value)
@@ -198,8 +262,29 @@ def gust_from_dict(d: dict, chord: float = 1.0, u_ref: float = 1.0, base: Path |
     * ``tabulated``: ``path`` (a CSV, relative to ``base``), ``time_column`` ("time"),
       ``velocity_column`` ("velocity").
 
-    Velocities in the unit of ``u_ref``, times in the solver's. Unknown or missing keys and
-    values of the wrong kind raise ``ValueError`` naming the parameter.
+    Velocities in the unit of ``u_ref``, times in the solver's.
+
+    Parameters
+    ----------
+    d : dict
+        The ``[gust]`` section (not modified).
+    chord, u_ref : float, optional
+        The solver's chord and reference speed.
+    base : Path, optional
+        The folder a relative ``path`` is taken from.
+
+    Returns
+    -------
+    Gust
+        The profile.
+
+    Raises
+    ------
+    ValueError
+        For unknown or missing keys and values of the wrong kind, naming the parameter (also: both or
+        neither of ``k`` and ``omega``, both ``phase`` and ``phase_deg``, a length, k or ω not > 0).
+    FileNotFoundError
+        If a tabulated gust's file does not exist.
     """
     d = dict(d)
     kind = d.pop("kind", None)

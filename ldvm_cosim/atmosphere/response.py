@@ -17,8 +17,11 @@ __all__ = ["GustedAerofoil", "gust_response"]
 
 
 class GustedAerofoil:
-    """``step(body, dt)`` = ``solver.step(body, dt, gust(solver.time + dt))``; every other attribute
-    is the solver's (state, time, config, ...).
+    """An aerofoil driven through a gust by a coupling master that calls ``step(body, dt)``.
+
+    ``step(body, dt)`` = ``solver.step(body, dt, gust(solver.time + dt))``: the gust reaching the
+    leading edge at the end of the step. Every other attribute is the solver's (state, time,
+    config, ...).
 
     Parameters
     ----------
@@ -33,15 +36,33 @@ class GustedAerofoil:
         self.gust = gust
 
     def step(self, body, dt):
+        """One solver step with the gust at the end of the step.
+
+        Parameters
+        ----------
+        body : BodyState
+            The body's state at the end of the step.
+        dt : float
+            The step [time unit].
+
+        Returns
+        -------
+        object
+            What ``AeroSolver.step`` returns.
+        """
         return self.solver.step(body, dt, gust=self.gust(self.solver.time + dt))
 
     def __getattr__(self, name):
+        """The solver's attribute ``name``."""
         return getattr(self.solver, name)
 
 
 def gust_response(params, speed_index: float, gust, *, dt: float = 0.015, duration: float = 20.0,
                   lesp_crit: float | None = None, progress: bool = False) -> tuple[dict, object]:
     """The response of the section ``params`` at U* = ``speed_index`` to ``gust``, from rest.
+
+    The explicit staggered master (:func:`ldvm_cosim.flutter.time_domain.coupled_run`) steps the
+    section and a :class:`GustedAerofoil`. The semichord is b = c/2 = 0.5.
 
     Parameters
     ----------
@@ -55,12 +76,14 @@ def gust_response(params, speed_index: float, gust, *, dt: float = 0.015, durati
         Aerofoil step and run length [c/U].
     lesp_crit : float or None
         LEV shedding (None: off).
+    progress : bool, optional
+        Show a progress bar.
 
     Returns
     -------
     summary : dict
-        Peaks of h/b, α, β, C_l and the gust (value and time), the final state, the numbers of steps
-        and LEVs.
+        Peaks of h/b, α [deg], β [deg] (when the flap moves), C_l and the gust (value and time), the
+        final state, the numbers of steps and LEVs.
     history : CouplingHistory
         The coupled time histories.
     """
@@ -77,6 +100,7 @@ def gust_response(params, speed_index: float, gust, *, dt: float = 0.015, durati
            "duration": float(t[-1]), "n_steps": int(t.size), "lesp_crit": lesp_crit}
 
     def peak(y):
+        """The value of ``y`` of largest magnitude and its time."""
         i = int(np.argmax(np.abs(y)))
         return {"value": float(y[i]), "t": float(t[i])}
 
