@@ -1,4 +1,9 @@
-"""``ldvm-cosim run CASE.toml`` — run a case file; and the shared machinery of ``demo``."""
+"""``ldvm-cosim run CASE.toml`` — run a case file; and the shared machinery of ``demo``.
+
+:func:`execute` runs a :class:`ldvm_cosim.case.Case` through :func:`ldvm_cosim.simulate.simulate`
+(with the MCAP recorder or a live Rerun viewer when asked) and returns a summary of the run, its
+loads and, for a periodic motion, its propulsion; :func:`print_summary` prints it.
+"""
 
 from __future__ import annotations
 
@@ -16,6 +21,13 @@ __all__ = ["register", "execute", "print_summary"]
 
 
 def register(sub) -> None:
+    """Add the ``run`` subcommand to the command line's subparsers.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subparsers of ``ldvm-cosim``.
+    """
     p = sub.add_parser("run", help="run a case file (TOML): solver, motion, duration, outputs",
                        description="Run a case file and print a summary of the loads and the propulsion.")
     p.add_argument("case", help="case file (TOML); see ldvm_cosim.case for its sections")
@@ -24,6 +36,7 @@ def register(sub) -> None:
 
 
 def add_run_options(p) -> None:
+    """Add the options shared by ``run`` and ``demo`` (outputs, recording, live view, JSON, progress) to parser ``p``."""
     p.add_argument("--out", help="write the time histories here (.csv or .npz); overrides [run] output")
     p.add_argument("--record", help="record the run to this MCAP file; overrides [recording] path")
     p.add_argument("--snapshot-every", type=int, help="wake snapshot every K steps (recording)")
@@ -33,11 +46,31 @@ def add_run_options(p) -> None:
 
 
 def _main(args) -> int:
+    """``ldvm-cosim run``: load the case file and run it."""
     case = load_case(args.case)
     return run_case(case, args)
 
 
 def run_case(case: Case, args) -> int:
+    """Run ``case`` with the command-line overrides in ``args`` and print its summary.
+
+    Parameters
+    ----------
+    case : Case
+        The case.
+    args : argparse.Namespace
+        The options of :func:`add_run_options`.
+
+    Returns
+    -------
+    int
+        The exit status, 0.
+
+    Raises
+    ------
+    ValueError
+        If ``--snapshot-every`` is < 1.
+    """
     if args.out:
         case.output = Path(args.out)
     if args.record:
@@ -55,7 +88,30 @@ def run_case(case: Case, args) -> int:
 
 
 def execute(case: Case, progress: bool = True, live: bool = False) -> dict:
-    """Run the case through ``simulate`` (wrapped by the recorder / live viewer when asked)."""
+    """Run the case through ``simulate`` (wrapped by the recorder / live viewer when asked).
+
+    The live view streams what the recorder writes: without a recording path, one is made in a
+    temporary folder. The time histories are saved to ``case.output`` when it is set. For a periodic
+    motion with at least two complete cycles, the propulsion is the cycle analysis
+    (:func:`ldvm_cosim.analysis.cycle_analysis`) over cycles 2 to the last; a NaN (a standard error from
+    fewer than 4 cycles) is written as None (null in the JSON).
+
+    Parameters
+    ----------
+    case : Case
+        The case.
+    progress : bool, optional
+        Show a progress bar.
+    live : bool, optional
+        Stream the run to a Rerun viewer.
+
+    Returns
+    -------
+    dict
+        ``case``, ``solver`` (its settings), ``steps``, ``t_end``, ``wall_time_s``, ``steps_per_s``,
+        ``n_tev``, ``n_lev``, ``loads`` (mean, min, max of cl, cd, cm, ch, lesp), ``output``,
+        ``recording``, and for a periodic motion ``propulsion`` and ``period``.
+    """
     from ..analysis import cycle_analysis
     from ..simulate import simulate
     from ..aero.solver import AeroSolver
@@ -117,6 +173,7 @@ def execute(case: Case, progress: bool = True, live: bool = False) -> dict:
 
 
 def _finite_or_none(v) -> float | None:
+    """``v`` as a float, None if it is not finite."""
     v = float(v)
     return v if math.isfinite(v) else None
 
@@ -127,8 +184,18 @@ def _pm(value: float, err: float | None, digits: int) -> str:
 
 
 def print_summary(s: dict, file=None) -> None:
-    """Print the summary of :func:`execute`: the loads and, for a periodic motion, the cycle means
-    with their standard errors over the cycles (:func:`ldvm_cosim.analysis.cycle_analysis`)."""
+    """Print the summary of :func:`execute`.
+
+    The loads and, for a periodic motion, the cycle means with their standard errors over the cycles
+    (:func:`ldvm_cosim.analysis.cycle_analysis`).
+
+    Parameters
+    ----------
+    s : dict
+        The summary.
+    file : file-like, optional
+        Where to print; standard output by default.
+    """
     file = sys.stdout if file is None else file
     sv = s["solver"]
     hinge = "none" if sv["hinge"] is None else f"{sv['hinge']:.3g}c"
