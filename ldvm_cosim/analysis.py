@@ -25,8 +25,32 @@ MIN_STDERR_SAMPLES = 4  # fewer per-cycle values than this: the standard errors 
 
 def first_harmonic(t: np.ndarray, y: np.ndarray, omega: float, t_from: float | None = None,
                    t_to: float | None = None) -> tuple[complex, float]:
-    """Complex amplitude Y and mean of y(t) ≈ mean + Re[Y e^{iωt}] by least squares over [t_from, t_to]
-    (default: the last whole period of the record). Works for any sampling, not only whole cycles."""
+    """Complex amplitude Y and mean of y(t) ≈ mean + Re[Y e^{iωt}] by least squares.
+
+    The fit is over [t_from, t_to] (default: the last whole period of the record). Works for any
+    sampling, not only whole cycles.
+
+    Parameters
+    ----------
+    t, y : ndarray
+        The samples' times and values.
+    omega : float
+        ω [rad per time unit].
+    t_from, t_to : float, optional
+        The window; ``t_to`` defaults to the last time, ``t_from`` to one period before ``t_to``.
+
+    Returns
+    -------
+    amplitude : complex
+        Y, with y ≈ mean + Re[Y e^{iωt}] (its argument the phase of the cosine).
+    mean : float
+        The mean.
+
+    Raises
+    ------
+    ValueError
+        If the window holds fewer than 4 samples.
+    """
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)
     period = 2.0 * math.pi / omega
@@ -41,7 +65,23 @@ def first_harmonic(t: np.ndarray, y: np.ndarray, omega: float, t_from: float | N
 
 
 def power_coefficients(hist, chord: float = 1.0, u_ref: float = 1.0) -> dict[str, np.ndarray]:
-    """Instantaneous input power coefficients: heave −Cl ḣ/U, pitch −Cm α̇ c/U, flap −Ch β̇ c/U."""
+    """Instantaneous input power coefficients: heave −Cl ḣ/U, pitch −Cm α̇ c/U, flap −Ch β̇ c/U.
+
+    The power the actuators put in, over ½ρU³c (docs/formulation.md §1; moments nose-up / flap
+    trailing-edge-down positive).
+
+    Parameters
+    ----------
+    hist : mapping
+        Time histories with cl, cm, ch, h_dot [length/time], alpha_dot, beta_dot [rad/time].
+    chord, u_ref : float, optional
+        c [length] and U [length/time].
+
+    Returns
+    -------
+    dict of ndarray
+        ``heave``, ``pitch``, ``flap`` and their sum ``total``.
+    """
     heave = -np.asarray(hist["cl"]) * np.asarray(hist["h_dot"]) / u_ref
     pitch = -np.asarray(hist["cm"]) * np.asarray(hist["alpha_dot"]) * chord / u_ref
     flap = -np.asarray(hist["ch"]) * np.asarray(hist["beta_dot"]) * chord / u_ref
@@ -108,6 +148,10 @@ def mean_stderr(x) -> float:
 
     The estimate is itself uncertain: with n values its relative error is of order
     √(2τ/(n − 1)); with 4–6 cycles read it as a scale, not a figure.
+
+    References
+    ----------
+    C. J. Geyer, "Practical Markov chain Monte Carlo", Statistical Science 7 (1992) 473–483.
     """
     x = np.asarray(x, dtype=float).ravel()
     n = x.size
@@ -132,6 +176,11 @@ def ratio_stderr(x, y) -> float:
     -------
     float
         The estimated standard deviation of x̄ / ȳ; NaN as :func:`mean_stderr`, or when ȳ = 0.
+
+    Raises
+    ------
+    ValueError
+        If the series are of unequal lengths.
 
     Notes
     -----
@@ -158,11 +207,22 @@ def ratio_stderr(x, y) -> float:
 class CycleAnalysis:
     """Cycle-averaged thrust, power and efficiency over whole cycles, with a periodicity check.
 
-    ``ct``, ``cp``, ``eta`` over the chosen cycles; ``cp_heave``, ``cp_pitch``, ``cp_flap`` the split
-    of the power; ``per_cycle`` a dict of arrays (ct, cp) per cycle; ``cycle_change`` the relative
-    change of CT and CP between the last two analysed cycles (a periodic state gives small values);
-    ``ct_stderr``, ``cp_stderr``, ``eta_stderr`` the standard errors of the three means over the
-    cycles (:func:`mean_stderr`, :func:`ratio_stderr`; NaN with fewer than 4 cycles).
+    Attributes
+    ----------
+    ct, cp, eta : float
+        CT = −mean Cd, CP (the input power, over ½ρU³c) and η = CT/CP over the chosen cycles.
+    cp_heave, cp_pitch, cp_flap : float
+        The split of the power.
+    cycles : tuple of int
+        (first, last), 1-based inclusive.
+    per_cycle : dict
+        Arrays ``ct``, ``cp`` per cycle.
+    cycle_change : dict
+        ``ct``, ``cp``: the relative change between the last two analysed cycles (a periodic state
+        gives small values; NaN with one cycle).
+    ct_stderr, cp_stderr, eta_stderr : float
+        The standard errors of the three means over the cycles (:func:`mean_stderr`,
+        :func:`ratio_stderr`; NaN with fewer than 4 cycles).
     """
 
     ct: float
@@ -184,6 +244,14 @@ class CycleAnalysis:
         return self.cycles[1] - self.cycles[0] + 1
 
     def as_dict(self) -> dict:
+        """The analysis as plain data (for JSON), without ``per_cycle``.
+
+        Returns
+        -------
+        dict
+            ``ct``, ``cp``, ``eta``, ``cp_heave``, ``cp_pitch``, ``cp_flap``, ``cycles`` (a list),
+            ``cycle_change``, ``ct_stderr``, ``cp_stderr``, ``eta_stderr``.
+        """
         return {"ct": self.ct, "cp": self.cp, "eta": self.eta, "cp_heave": self.cp_heave,
                 "cp_pitch": self.cp_pitch, "cp_flap": self.cp_flap, "cycles": list(self.cycles),
                 "cycle_change": self.cycle_change, "ct_stderr": self.ct_stderr, "cp_stderr": self.cp_stderr,
@@ -191,7 +259,13 @@ class CycleAnalysis:
 
 
 def _cycle_mean(t, y, t0, t1):
-    """Time average of samples y(t) (each the value at the end of its step) over (t0, t1]."""
+    """Time average of samples y(t) (each the value at the end of its step) over (t0, t1].
+
+    Raises
+    ------
+    ValueError
+        If there are no samples in the interval.
+    """
     m = (t > t0 + 1e-9 * (t1 - t0)) & (t <= t1 + 1e-9 * (t1 - t0))
     if not m.any():
         raise ValueError(f"cycle analysis: no samples in ({t0}, {t1}]")
@@ -207,7 +281,7 @@ def cycle_analysis(hist, period: float, cycles: tuple[int, int] | None = None, c
     hist : mapping
         Time histories: t, cd, cl, cm, ch and the input rates h_dot, alpha_dot, beta_dot.
     period : float
-        The motion's period.
+        The motion's period [time unit].
     cycles : tuple of int, optional
         ``(first, last)``, 1-based and inclusive; default: all complete cycles after the first.
     chord, u_ref : float
@@ -223,6 +297,12 @@ def cycle_analysis(hist, period: float, cycles: tuple[int, int] | None = None, c
         account by the integrated autocorrelation time, Geyer's initial positive sequence);
         ``eta_stderr`` that of η = CT/CP by the delta method with the covariance of the two means
         (:func:`ratio_stderr`). With fewer than 4 cycles the standard errors are NaN.
+
+    Raises
+    ------
+    ValueError
+        If the record is shorter than one period (a cycle that ends within half a step of the record's
+        end counts as complete), or ``cycles`` is not 1 <= first <= last <= the complete cycles.
     """
     t = np.asarray(hist["t"], dtype=float)
     half_step = 0.5 * (t[-1] - t[-2]) if t.size > 1 else 0.0  # a cycle that ends within half a step counts
