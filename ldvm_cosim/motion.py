@@ -35,16 +35,29 @@ class Motion:
     period: float | None = None
 
     def __call__(self, t: float) -> BodyState:  # pragma: no cover - interface
+        """The body state (values and rates) at time ``t``."""
         raise NotImplementedError
 
 
 @dataclass(frozen=True)
 class Constant(Motion):
+    """A fixed state (e.g. an impulsive start): the given angles and heave, zero rates.
+
+    Parameters
+    ----------
+    alpha : float, optional
+        Pitch [rad], positive nose-up.
+    h : float, optional
+        Heave of the pivot [length], positive up.
+    beta : float, optional
+        Flap deflection [rad], positive trailing-edge down.
+    """
     alpha: float = 0.0
     h: float = 0.0
     beta: float = 0.0
 
     def __call__(self, t):
+        """The fixed state, whatever ``t``."""
         return BodyState(alpha=self.alpha, h=self.h, beta=self.beta)
 
 
@@ -52,7 +65,24 @@ class Constant(Motion):
 class Harmonic(Motion):
     """x(t) = mean + amp·cos(ω t + phase) for x in (α, h, β); ω [rad/time unit].
 
-    Build from the reduced frequency with ``Harmonic.from_k(k, chord, u_ref, ...)`` (k = ωc/2U).
+    The Theodorsen form Re[x₀ e^{iωt}]; a sine is a phase of −π/2. Build from the reduced frequency
+    with ``Harmonic.from_k(k, chord, u_ref, ...)`` (k = ωc/2U).
+
+    Parameters
+    ----------
+    omega : float
+        ω [rad/time unit].
+    alpha_mean, alpha_amp, alpha_phase : float, optional
+        Pitch mean and amplitude [rad, positive nose-up] and phase [rad].
+    h_mean, h_amp, h_phase : float, optional
+        Heave mean and amplitude [length, positive up] and phase [rad].
+    beta_mean, beta_amp, beta_phase : float, optional
+        Flap mean and amplitude [rad, positive trailing-edge down] and phase [rad].
+
+    Raises
+    ------
+    ValueError
+        If ``omega`` is not finite and > 0.
     """
 
     omega: float
@@ -67,26 +97,59 @@ class Harmonic(Motion):
     beta_phase: float = 0.0
 
     def __post_init__(self):
+        """Check that ω is finite and > 0."""
         if not (math.isfinite(self.omega) and self.omega > 0):
             raise ValueError(f"Harmonic.omega = {self.omega!r}: must be finite and > 0")
 
     @classmethod
     def from_k(cls, k: float, chord: float = 1.0, u_ref: float = 1.0, **kw) -> "Harmonic":
+        """From the reduced frequency k = ωc/2U.
+
+        Parameters
+        ----------
+        k : float
+            The reduced frequency.
+        chord, u_ref : float, optional
+            c [length] and U [length/time]: ω = 2kU/c.
+        **kw
+            The means, amplitudes and phases.
+
+        Returns
+        -------
+        Harmonic
+            The motion.
+
+        Raises
+        ------
+        ValueError
+            If ``k`` is not finite and > 0.
+        """
         if not (math.isfinite(k) and k > 0):
             raise ValueError(f"Harmonic: reduced frequency k = {k!r}: must be finite and > 0")
         return cls(omega=2.0 * k * u_ref / chord, **kw)
 
     @property
     def period(self) -> float:
+        """The period 2π/ω [time unit]."""
         return 2.0 * math.pi / self.omega
 
     def reduced_frequency(self, chord: float = 1.0, u_ref: float = 1.0) -> float:
+        """The reduced frequency k = ωc/(2U)."""
         return self.omega * chord / (2.0 * u_ref)
 
     def __call__(self, t):
+        """The state at ``t``: values and their exact rates.
+
+        Returns
+        -------
+        BodyState
+            α [rad], positive nose-up; h [length], positive up; β [rad], positive trailing-edge down; and
+            their rates [per time unit].
+        """
         w = self.omega
 
         def part(mean, amp, ph):
+            """mean + amp cos(ωt + ph) and its rate −amp ω sin(ωt + ph)."""
             x = w * t + ph
             return mean + amp * math.cos(x), -amp * w * math.sin(x)
 
@@ -97,15 +160,40 @@ class Harmonic(Motion):
 
 
 def _logcosh(x):
+    """ln cosh x, computed without overflow for large |x|."""
     ax = abs(x)
     return ax + math.log1p(math.exp(-2.0 * ax)) - math.log(2.0)
 
 
 @dataclass(frozen=True)
 class Eldredge(Motion):
-    """Pitch ramp–hold–return (Eldredge, Wang & Ol 2009): α = α_max G(t)/max G, with
-    G = ln[cosh(s(t−t1)) cosh(s(t−t4)) / (cosh(s(t−t2)) cosh(s(t−t3)))], s = a·U/c.
-    Ramp up between t1 and t2, hold to t3, return by t4; ``a`` sets the smoothing (≈ 11)."""
+    """Pitch ramp–hold–return (Eldredge, Wang & Ol 2009).
+
+    α = α_max G(t)/max G, with G = ln[cosh(s(t−t1)) cosh(s(t−t4)) / (cosh(s(t−t2)) cosh(s(t−t3)))],
+    s = a·U/c. Ramp up between t1 and t2, hold to t3, return by t4; ``a`` sets the smoothing (≈ 11).
+    max G is found on 2001 points of [t1, t4].
+
+    Parameters
+    ----------
+    amplitude : float
+        α_max [rad], positive nose-up.
+    t1, t2, t3, t4 : float, optional
+        The corner times [time unit], t1 < t2 <= t3 < t4.
+    a : float, optional
+        The smoothing parameter, > 0.
+    chord, u_ref : float, optional
+        c and U (s = aU/c).
+
+    Raises
+    ------
+    ValueError
+        If the times are not ordered t1 < t2 <= t3 < t4, or ``a`` is not > 0.
+
+    References
+    ----------
+    J. D. Eldredge, C. Wang and M. V. Ol, "A computational study of a canonical pitch-up, pitch-down
+    wing maneuver", AIAA Paper 2009-3687 (2009).
+    """
 
     amplitude: float
     t1: float = 1.0
@@ -117,6 +205,7 @@ class Eldredge(Motion):
     u_ref: float = 1.0
 
     def __post_init__(self):
+        """Check the parameters and find max G."""
         if not (self.t1 < self.t2 <= self.t3 < self.t4):
             raise ValueError(f"Eldredge: need t1 < t2 <= t3 < t4, got {self.t1}, {self.t2}, {self.t3}, {self.t4}")
         if not self.a > 0:
@@ -125,11 +214,20 @@ class Eldredge(Motion):
         object.__setattr__(self, "_gmax", max(self._g(t) for t in ts))
 
     def _g(self, t):
+        """G(t), the unnormalised log-cosh ramp."""
         s = self.a * self.u_ref / self.chord
         return (_logcosh(s * (t - self.t1)) + _logcosh(s * (t - self.t4))
                 - _logcosh(s * (t - self.t2)) - _logcosh(s * (t - self.t3)))
 
     def __call__(self, t):
+        """The state at ``t``: α = α_max G/max G and its exact rate (heave and flap zero).
+
+        Returns
+        -------
+        BodyState
+            α [rad], positive nose-up; h [length], positive up; β [rad], positive trailing-edge down; and
+            their rates [per time unit].
+        """
         s = self.a * self.u_ref / self.chord
         dg = s * (math.tanh(s * (t - self.t1)) + math.tanh(s * (t - self.t4))
                   - math.tanh(s * (t - self.t2)) - math.tanh(s * (t - self.t3)))
@@ -140,10 +238,25 @@ class Eldredge(Motion):
 class Tabulated(Motion):
     """Time histories from arrays or a CSV file with a header row.
 
-    Columns: ``t`` (or ``time``) and any of ``alpha, h, beta`` (radians / length) or
-    ``alpha_deg, beta_deg`` (degrees); rates ``alpha_dot, h_dot, beta_dot`` (or ``*_deg`` rates
-    ``alpha_dot_deg``) are used when given, otherwise taken from the cubic spline of the values.
-    Outside the table the first / last values are held (rates zero).
+    Columns: ``t`` (or ``time``) and any of ``alpha, h, beta`` (radians / length) or ``alpha_deg,
+    beta_deg`` (degrees); rates ``alpha_dot, h_dot, beta_dot`` (or ``*_deg`` rates ``alpha_dot_deg``)
+    are used when given, otherwise taken from the cubic spline of the values. Outside the table the
+    first / last values are held (rates zero).
+
+    Parameters
+    ----------
+    t : array_like
+        At least two strictly increasing times [time unit].
+    alpha, h, beta : array_like, optional
+        The values at ``t`` (α, β [rad]; h [length]); zero when absent.
+    alpha_dot, h_dot, beta_dot : array_like, optional
+        The rates at ``t``; by default the derivative of the values' cubic spline.
+
+    Raises
+    ------
+    ValueError
+        If the times are not at least two strictly increasing values, or a column has not one finite
+        value per time.
     """
 
     def __init__(self, t, alpha=None, h=None, beta=None, alpha_dot=None, h_dot=None, beta_dot=None):
@@ -162,6 +275,25 @@ class Tabulated(Motion):
 
     @classmethod
     def from_csv(cls, path: str | Path) -> "Tabulated":
+        """From a CSV file with a header row (columns as for the class; ``*_deg`` columns in degrees).
+
+        Parameters
+        ----------
+        path : str or Path
+            The CSV file.
+
+        Returns
+        -------
+        Tabulated
+            The motion.
+
+        Raises
+        ------
+        FileNotFoundError
+            If there is no such file.
+        ValueError
+            If it has no data rows or no ``t`` (or ``time``) column.
+        """
         path = Path(path)
         if not path.is_file():
             raise FileNotFoundError(f"motion table {str(path)!r}: no such file")
@@ -182,6 +314,14 @@ class Tabulated(Motion):
         return cls(tcol, **kw)
 
     def __call__(self, t):
+        """The state at ``t`` from the splines; outside the table the end values, rates zero.
+
+        Returns
+        -------
+        BodyState
+            α [rad], positive nose-up; h [length], positive up; β [rad], positive trailing-edge down; and
+            their rates [per time unit].
+        """
         tt = min(max(t, self.t[0]), self.t[-1])
         out = {}
         for name, (s, d) in self._parts.items():
@@ -198,7 +338,27 @@ READINGS = {
 
 @dataclass(frozen=True)
 class AndersonKinematics:
-    """The resolved Anderson case: heave h0 [chords], pitch θ0 [rad], phase ψ [rad], ω [rad/time]."""
+    """The resolved Anderson case: heave h0 [chords], pitch θ0 [rad], phase ψ [rad], ω [rad/time].
+
+    Attributes
+    ----------
+    h0 : float
+        Heave amplitude [length] (h0/c times the chord).
+    theta0 : float
+        Pitch amplitude θ0 [rad] (negative at low St under the max-AoA reading with ψ = 90°).
+    psi : float
+        Phase of the pitch ahead of the heave [rad].
+    omega : float
+        ω [rad/time unit].
+    strouhal : float
+        St = f A / U.
+    alpha0 : float
+        The case's α0 [rad], as given.
+    reading : str
+        How α0 was read (:data:`READINGS`).
+    strouhal_basis : str
+        What A is (:data:`STROUHAL_BASES`).
+    """
 
     h0: float
     theta0: float
@@ -210,7 +370,22 @@ class AndersonKinematics:
     strouhal_basis: str = "heave"
 
     def motion(self, beta_amp: float = 0.0, beta_phase: float = 0.0, beta_mean: float = 0.0) -> Harmonic:
-        """h = h0 sin ωt, θ = θ0 sin(ωt + ψ); an optional flap β = β0 sin(ωt + φ) (φ relative to heave)."""
+        """h = h0 sin ωt, θ = θ0 sin(ωt + ψ); an optional flap β = β0 sin(ωt + φ) (φ relative to heave).
+
+        Parameters
+        ----------
+        beta_amp : float, optional
+            β0 [rad], positive trailing-edge down.
+        beta_phase : float, optional
+            φ [rad], relative to the heave.
+        beta_mean : float, optional
+            The flap's mean [rad].
+
+        Returns
+        -------
+        Harmonic
+            The motion (the sines as cosines with phase −π/2).
+        """
         return Harmonic(omega=self.omega, h_amp=self.h0, h_phase=-math.pi / 2,
                         alpha_amp=self.theta0, alpha_phase=self.psi - math.pi / 2,
                         beta_mean=beta_mean, beta_amp=beta_amp, beta_phase=beta_phase - math.pi / 2)
@@ -220,7 +395,14 @@ STROUHAL_BASES = ("heave", "trailing_edge")
 
 
 def _resolve(h0, alpha0, psi, omega, reading, chord, u_ref):
-    """θ0 [rad] of the Anderson kinematics at ω for the α0 ``reading`` (see :func:`anderson`)."""
+    """θ0 [rad] of the Anderson kinematics at ω for the α0 ``reading`` (see :func:`anderson`).
+
+    Raises
+    ------
+    ValueError
+        Under the max-AoA reading, if α0 < a|sin φ|: no pitch amplitude gives that maximum angle of
+        attack at that ωh0/U.
+    """
     if reading == "pitch_amplitude":
         return alpha0
     a = math.atan(omega * h0 * chord / u_ref)
@@ -234,9 +416,29 @@ def _resolve(h0, alpha0, psi, omega, reading, chord, u_ref):
 
 
 def trailing_edge_excursion(h0: float, theta0: float, psi: float, pivot: float, chord: float = 1.0) -> float:
-    """Peak-to-peak vertical excursion [length] of the trailing edge under h = h0 sin ωt,
-    θ = θ0 sin(ωt + ψ) about the pivot at ``pivot`` (fraction of the chord from the LE):
-    z_TE = h − (1 − pivot) c sin θ, sampled at 4096 phases of one period."""
+    """Peak-to-peak vertical excursion [length] of the trailing edge of a heaving and pitching foil.
+
+    Under h = h0 sin ωt, θ = θ0 sin(ωt + ψ) about the pivot at ``pivot``:
+    z_TE = h − (1 − pivot) c sin θ, sampled at 4096 phases of one period.
+
+    Parameters
+    ----------
+    h0 : float
+        Heave amplitude [chords].
+    theta0 : float
+        Pitch amplitude [rad], positive nose-up.
+    psi : float
+        Phase of the pitch ahead of the heave [rad].
+    pivot : float
+        The pivot (fraction of the chord from the LE).
+    chord : float, optional
+        c [length].
+
+    Returns
+    -------
+    float
+        max z_TE − min z_TE [length].
+    """
     phase = np.linspace(0.0, 2.0 * math.pi, 4096, endpoint=False)
     z = h0 * chord * np.sin(phase) - (1.0 - pivot) * chord * np.sin(theta0 * np.sin(phase + psi))
     return float(z.max() - z.min())
@@ -247,7 +449,41 @@ def anderson(h0: float, alpha0: float, psi: float, strouhal: float, reading: str
              pivot: float = 1.0 / 3.0) -> AndersonKinematics:
     """Kinematics of Anderson et al. (1998) from h0/c, α0 [rad], ψ [rad] and St = f A / U.
 
+    Parameters
+    ----------
+    h0 : float
+        Heave amplitude h0/c.
+    alpha0 : float
+        α0 [rad], read as ``reading``.
+    psi : float
+        Phase ψ of the pitch ahead of the heave [rad].
+    strouhal : float
+        St = f A / U, A as ``strouhal_basis``.
+    reading : str, optional
+        ``"max_aoa"`` or ``"pitch_amplitude"`` (:data:`READINGS`; see below).
+    chord, u_ref : float, optional
+        c and U.
+    strouhal_basis : str, optional
+        ``"heave"`` or ``"trailing_edge"`` (see below).
+    pivot : float, optional
+        The pivot, a fraction of the chord in [0, 1] (for the trailing-edge basis).
+
+    Returns
+    -------
+    AndersonKinematics
+        The resolved kinematics (h0 in length units, θ0, ψ, ω).
+
+    Raises
+    ------
+    ValueError
+        If ``reading`` or ``strouhal_basis`` is unknown, h0 or St is not finite and > 0, ``pivot`` is
+        outside [0, 1], no pitch amplitude gives α0 as the maximum angle of attack, or no frequency
+        gives St on the trailing-edge basis.
+
+    Notes
+    -----
     ``strouhal_basis`` — what the width A of the Strouhal number is:
+
     * ``"heave"``: A = 2 h0, the heave's peak-to-peak amplitude (the nominal reading of the case
       table, and of the 2016 flap study);
     * ``"trailing_edge"``: A = the trailing edge's peak-to-peak excursion, heave and pitch together
@@ -259,6 +495,11 @@ def anderson(h0: float, alpha0: float, psi: float, strouhal: float, reading: str
     α(t) ≈ θ0 sin(ωt + ψ) − arctan(ωh0/U) cos ωt, so θ0 = a cos φ − √(α0² − a² sin² φ), a = arctan(ωh0/U)
     (= arctan(πSt) on the heave basis), φ = ψ − 90° (for ψ = 90°, θ0 = a − α0; negative at low St).
     ``reading="pitch_amplitude"``: θ0 = α0.
+
+    References
+    ----------
+    J. M. Anderson, K. Streitlien, D. S. Barrett and M. S. Triantafyllou, "Oscillating foils of high
+    propulsive efficiency", J. Fluid Mech. 360 (1998) 41–72.
     """
     if reading not in READINGS:
         raise ValueError(f"anderson: reading = {reading!r}: must be one of {sorted(READINGS)}")
@@ -274,6 +515,7 @@ def anderson(h0: float, alpha0: float, psi: float, strouhal: float, reading: str
         from scipy.optimize import brentq
 
         def mismatch(om):
+            """St on the trailing-edge basis at ω = ``om``, minus the target."""
             th = _resolve(h0, alpha0, psi, om, reading, chord, u_ref)
             return om / (2.0 * math.pi) * trailing_edge_excursion(h0, th, psi, pivot, chord) / u_ref - strouhal
 
@@ -293,13 +535,40 @@ def anderson(h0: float, alpha0: float, psi: float, strouhal: float, reading: str
 
 def motion_from_dict(d: dict, chord: float = 1.0, u_ref: float = 1.0, pivot: float = 1.0 / 3.0) -> Motion:
     """Build a motion from a case-file table (angles in degrees where the key ends in ``_deg``).
-    ``pivot`` (fraction of the chord) is the aerofoil's, for the Anderson trailing-edge Strouhal basis."""
+
+    ``kind`` is one of constant, harmonic (``k``, the reduced frequency ωc/2U, or ``omega``),
+    eldredge, tabulated (``file``, a CSV) and anderson (``h0``, ``strouhal``, ``alpha0``, ``psi``
+    (default 90°), ``reading``, ``strouhal_basis`` and an optional flap ``beta_*``); the other keys are
+    the parameters of the class.
+
+    Parameters
+    ----------
+    d : dict
+        The ``[motion]`` table (not modified).
+    chord, u_ref : float, optional
+        c and U of the solver.
+    pivot : float, optional
+        The aerofoil's pivot (fraction of the chord), for the Anderson trailing-edge Strouhal basis.
+
+    Returns
+    -------
+    Motion
+        The motion.
+
+    Raises
+    ------
+    ValueError
+        If ``kind`` is missing or unknown, a required key is missing, or keys are left unknown.
+    FileNotFoundError
+        If a tabulated motion's file does not exist.
+    """
     d = dict(d)
     kind = d.pop("kind", None)
     if kind is None:
         raise ValueError("motion: missing 'kind' (one of constant, harmonic, eldredge, tabulated, anderson)")
 
     def ang(key, default=0.0):
+        """Pop an angle: ``<key>_deg`` in degrees, else ``<key>`` in radians (``default`` if absent)."""
         if f"{key}_deg" in d:
             return math.radians(float(d.pop(f"{key}_deg")))
         return float(d.pop(key, default))
