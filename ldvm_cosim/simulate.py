@@ -28,7 +28,15 @@ class History(TimeSeries):
     """Time histories of a run: ``columns[name]`` is a float64 array per step (``t`` first).
 
     Columns: t, the inputs (alpha, alpha_dot, h, h_dot, beta, beta_dot) and every field of
-    :class:`~ldvm_cosim.aero.state.Loads`. Access as ``hist["cl"]`` or ``hist.cl``.
+    :class:`~ldvm_cosim.aero.state.Loads` (signs and units as there: α nose-up, h up, β trailing-edge
+    down positive), and ``gust`` for a run in a gust. Access as ``hist["cl"]`` or ``hist.cl``.
+
+    Attributes
+    ----------
+    config : SolverConfig or None
+        The solver's configuration.
+    meta : dict
+        Free-form metadata.
     """
 
     config: SolverConfig | None = None
@@ -36,12 +44,14 @@ class History(TimeSeries):
 
 
 class _Collector:
+    """Preallocated columns for ``n`` steps, filled one step at a time."""
     def __init__(self, n):
         self.n = n
         self.cols = {name: np.empty(n) for name in ("t", *INPUT_FIELDS, *LOAD_FIELDS)}
         self.k = 0
 
     def add(self, body: BodyState, loads: Loads):
+        """Record one step's inputs and loads."""
         k, c = self.k, self.cols
         c["t"][k] = loads.time
         for name in INPUT_FIELDS:
@@ -51,6 +61,7 @@ class _Collector:
         self.k += 1
 
     def columns(self):
+        """The columns of the steps recorded so far."""
         return {k: v[: self.k] for k, v in self.cols.items()}
 
 
@@ -60,18 +71,47 @@ def simulate(config: SolverConfig | None, motion: Callable[[float], BodyState], 
              gust: Callable[[float], float] | None = None) -> History:
     """Run ``motion`` through the solver and return the time histories.
 
-    * ``config`` — a :class:`SolverConfig` (ignored when ``solver`` is given).
-    * ``motion`` — callable ``t -> BodyState`` (see :mod:`ldvm_cosim.motion`).
-    * ``duration`` or ``n_steps`` — how long; ``dt`` — the step (default ``config.dt``).
-    * ``solver`` — an existing :class:`AeroSolver` to continue; ``stepper`` — an object with
-      ``step(body, dt)`` wrapping that solver (a Recorder), used instead of ``solver.step``.
-    * ``progress`` — show a progress bar; ``callback(k, body, loads)`` after every step.
-    * ``gust`` — a gust profile ``t -> w`` (:mod:`ldvm_cosim.atmosphere`): ``gust(t)`` at the end of
-      every step is the step's ``gust`` (the vertical velocity reaching the leading edge), and the
-      history gets a ``gust`` column. None: no gust (the step is called without the argument).
-
     The step k (1-based) ends at t = t_start + k·dt, where t_start is the solver's time at the start.
-    A fresh solver is first told the body state at t_start (``reset(motion(t_start))``).
+    A fresh solver is first told the body state at t_start (``reset(motion(t_start))``). The loop
+    calls ``step`` and nothing more, so a prescribed run and the same motion fed by hand through
+    ``AeroSolver.step`` give identical loads.
+
+    Parameters
+    ----------
+    config : SolverConfig or None
+        The solver's configuration (ignored when ``solver`` is given).
+    motion : callable
+        ``t -> BodyState`` (see :mod:`ldvm_cosim.motion`).
+    duration : float, optional
+        How long [time unit] (rounded to whole steps); or give ``n_steps``.
+    n_steps : int, optional
+        The number of steps.
+    dt : float, optional
+        The step [time unit]; default ``config.dt``.
+    solver : AeroSolver, optional
+        An existing solver to continue.
+    stepper : object, optional
+        An object with ``step(body, dt)`` wrapping that solver (a Recorder), used instead of
+        ``solver.step``; without ``solver``, its ``solver`` attribute is the solver.
+    progress : bool, optional
+        Show a progress bar.
+    callback : callable, optional
+        ``callback(k, body, loads)`` after every step.
+    gust : callable, optional
+        A gust profile ``t -> w`` (:mod:`ldvm_cosim.atmosphere`): ``gust(t)`` at the end of every step
+        is the step's ``gust`` (the vertical velocity reaching the leading edge, positive up), and the
+        history gets a ``gust`` column. None: no gust (the step is called without the argument).
+
+    Returns
+    -------
+    History
+        One row per step.
+
+    Raises
+    ------
+    ValueError
+        If ``dt`` or ``duration`` is not finite and > 0, neither ``duration`` nor ``n_steps`` is given,
+        or ``n_steps`` < 1.
     """
     from .aero.solver import AeroSolver
 
