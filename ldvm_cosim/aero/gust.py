@@ -43,8 +43,19 @@ NO_GUST = (np.zeros(0), np.zeros(0), 0.0)
 
 @dataclass(frozen=True, eq=False)
 class GustHistory:
-    """The gust inputs: times ``t``, the leading edge's X ``x`` (strictly decreasing) and the values
-    ``w`` (float64 arrays, oldest first), and ``last``, the newest input (at the solver's time)."""
+    """The gust inputs that define the frozen gust field.
+
+    Attributes
+    ----------
+    t : ndarray of float64
+        The points' times [time unit], oldest first.
+    x : ndarray of float64
+        The leading edge's inertial X then [length], strictly decreasing.
+    w : ndarray of float64
+        The inputs there [velocity unit of ``u_ref``, positive up].
+    last : float
+        The newest input (at the solver's time).
+    """
 
     t: np.ndarray
     x: np.ndarray
@@ -53,12 +64,34 @@ class GustHistory:
 
     @classmethod
     def empty(cls) -> "GustHistory":
-        """No input yet."""
+        """No input yet.
+
+        Returns
+        -------
+        GustHistory
+            Empty arrays and ``last`` = 0.
+        """
         return cls(np.zeros(0), np.zeros(0), np.zeros(0), 0.0)
 
     @classmethod
     def from_state(cls, scalars: dict, arrays: dict) -> "GustHistory":
-        """The history kept in a state's bytes (none in a state written before gusts existed)."""
+        """The history kept in a state's bytes (none in a state written before gusts existed).
+
+        Parameters
+        ----------
+        scalars, arrays : dict
+            The state's scalars (``gust_last``) and arrays (``gust_t``, ``gust_x``, ``gust_w``).
+
+        Returns
+        -------
+        GustHistory
+            The history (empty without ``gust_t``).
+
+        Raises
+        ------
+        ValueError
+            If the arrays differ in length or are not 1-D.
+        """
         if "gust_t" not in arrays:
             return cls.empty()
         t, x, w = (np.ascontiguousarray(arrays[k], dtype=np.float64) for k in ("gust_t", "gust_x", "gust_w"))
@@ -67,18 +100,59 @@ class GustHistory:
         return cls(t, x, w, float(scalars.get("gust_last", 0.0)))
 
     def started(self, t0: float, x_le: float) -> "GustHistory":
-        """The first point: the leading edge at ``x_le`` at time ``t0`` with the current input."""
+        """The first point: the leading edge at ``x_le`` at time ``t0`` with the current input.
+
+        Parameters
+        ----------
+        t0 : float
+            The time [time unit].
+        x_le : float
+            The leading edge's inertial X [length].
+
+        Returns
+        -------
+        GustHistory
+            A history of that one point.
+        """
         return GustHistory(np.array([t0]), np.array([x_le]), np.array([self.last]), self.last)
 
     def appended(self, t1: float, x_le: float, w: float) -> "GustHistory":
-        """The input ``w`` reaching the leading edge at ``x_le`` at time ``t1``: a new point if the
-        leading edge has passed the front (else only the newest input changes)."""
+        """The input ``w`` reaching the leading edge at ``x_le`` at time ``t1``.
+
+        A new point if the leading edge has passed the front (x_le below every earlier X); else only the
+        newest input changes.
+
+        Parameters
+        ----------
+        t1 : float
+            The time [time unit].
+        x_le : float
+            The leading edge's inertial X [length].
+        w : float
+            The input [velocity unit, positive up].
+
+        Returns
+        -------
+        GustHistory
+            The new history.
+        """
         if self.x.shape[0] == 0 or x_le < self.x[-1]:
             return GustHistory(np.append(self.t, t1), np.append(self.x, x_le), np.append(self.w, w), w)
         return GustHistory(self.t, self.x, self.w, w)
 
     def pruned(self, x_reach: float) -> "GustHistory":
-        """Without the points downstream of ``x_reach``, but for the nearest of them."""
+        """Without the points downstream of ``x_reach``, but for the nearest of them.
+
+        Parameters
+        ----------
+        x_reach : float
+            The farthest X where the field can be needed (:func:`reach`) [length].
+
+        Returns
+        -------
+        GustHistory
+            The pruned history (``self`` when nothing is dropped).
+        """
         beyond = int(np.count_nonzero(self.x > x_reach))  # a prefix: x decreases
         if beyond < 2:
             return self
@@ -90,15 +164,36 @@ class GustHistory:
         return self.last == 0.0 and not np.any(self.w != 0.0)
 
     def field(self) -> tuple:
-        """(X increasing, w, newest input) for the compiled sub-step; :data:`NO_GUST` when the field
-        is 0 everywhere (the sub-step then runs exactly the arithmetic it runs without a gust)."""
+        """(X increasing, w, newest input) for the compiled sub-step.
+
+        Returns
+        -------
+        tuple
+            The points' X [length] in increasing order, their w, and the newest input (upstream of the
+            front); :data:`NO_GUST` when the field is 0 everywhere (the sub-step then runs exactly the
+            arithmetic it runs without a gust).
+        """
         if self.x.shape[0] == 0 or self.is_zero():
             return NO_GUST
         return (np.ascontiguousarray(self.x[::-1], dtype=np.float64),
                 np.ascontiguousarray(self.w[::-1], dtype=np.float64), float(self.last))
 
     def velocity_at(self, x) -> np.ndarray:
-        """w_g at inertial abscissae ``x`` (numpy; the same rule as the compiled sub-step)."""
+        """w_g at inertial abscissae ``x`` (numpy; the same rule as the compiled sub-step).
+
+        Linear between points, the oldest value downstream of the oldest point, the newest input upstream
+        of the front.
+
+        Parameters
+        ----------
+        x : array_like
+            Inertial X [length].
+
+        Returns
+        -------
+        ndarray
+            w_g [velocity unit, positive up]; 0 with no points.
+        """
         x = np.asarray(x, dtype=float)
         if self.x.shape[0] == 0:
             return np.zeros_like(x)
@@ -107,8 +202,25 @@ class GustHistory:
 
 
 def checked_input(value, limit: float) -> float:
-    """``value`` as a float, or ``ValueError`` naming ``gust`` if it is not a real number, not
-    finite, or beyond ``limit`` in magnitude."""
+    """``value`` as a float, checked as a step's gust input.
+
+    Parameters
+    ----------
+    value : float
+        The input [velocity unit of ``u_ref``, positive up].
+    limit : float
+        The largest magnitude allowed (SPEED_LIMIT × u_ref).
+
+    Returns
+    -------
+    float
+        The value (−0.0 as 0.0).
+
+    Raises
+    ------
+    ValueError
+        Naming ``gust``, if it is not a real number, not finite, or beyond ``limit`` in magnitude.
+    """
     w = real_number("step: gust", value)
     if not math.isfinite(w):
         raise ValueError(f"step: gust = {w!r}: must be finite")
@@ -118,15 +230,45 @@ def checked_input(value, limit: float) -> float:
 
 
 def linear_inputs(w0: float, w1: float, n: int) -> list[float]:
-    """The inputs at the ends of n equal sub-steps from ``w0`` to ``w1`` (linear in time; the last
-    is ``w1`` itself)."""
+    """The inputs at the ends of n equal sub-steps from ``w0`` to ``w1``.
+
+    Linear in time; the last is ``w1`` itself.
+
+    Parameters
+    ----------
+    w0, w1 : float
+        The inputs at the step's start and end.
+    n : int
+        The number of sub-steps.
+
+    Returns
+    -------
+    list of float
+        n inputs.
+    """
     if n == 1:
         return [w1]
     return [w0 + (w1 - w0) * (k / n) for k in range(1, n)] + [w1]
 
 
 def reach(x_te: float, wake_x: np.ndarray, chord: float) -> float:
-    """The farthest X where the field can be needed before the next step: the farthest of the
-    trailing edge and the free vortices, plus one chord."""
+    """The farthest X where the field can be needed before the next step.
+
+    The farthest of the trailing edge and the free vortices, plus one chord.
+
+    Parameters
+    ----------
+    x_te : float
+        The trailing edge's inertial X [length].
+    wake_x : ndarray
+        The free vortices' X [length].
+    chord : float
+        c [length].
+
+    Returns
+    -------
+    float
+        The X [length].
+    """
     far = float(wake_x.max()) if wake_x.shape[0] > 0 else -math.inf
     return max(x_te, far) + chord

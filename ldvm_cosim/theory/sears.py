@@ -15,6 +15,11 @@ mid-chord sees b/U later: referred to the leading edge the response is S(k) e^{�
 
 :func:`ldvm_cosim.theory.wagner.sears_function` is the same S(k) (Küssner's inversion uses it);
 this module adds the leading-edge reference and the lift coefficient used by the gust validation.
+
+References
+----------
+W. R. Sears, "Some aspects of non-stationary airfoil theory and its practical application",
+J. Aeronaut. Sci. 8 (1941) 104–108.
 """
 
 from __future__ import annotations
@@ -46,16 +51,48 @@ def sears(k):
 
 
 def sears_le(k):
-    """Sears' function with the gust referred to the leading edge: S(k) e^{−ik}."""
+    """Sears' function with the gust referred to the leading edge: S(k) e^{−ik}.
+
+    Parameters
+    ----------
+    k : float or array_like
+        Reduced frequency ωb/U = ωc/2U.
+
+    Returns
+    -------
+    complex or ndarray
+        S(k) e^{−ik}.
+    """
     k = np.asarray(k, dtype=float)
     out = sears(k) * np.exp(-1j * k)
     return complex(out) if np.ndim(out) == 0 else out
 
 
 def gust_lift_coefficient(k, w0_over_u: float = 1.0, reference: str = "le"):
-    """Complex amplitude of C_l for a gust of amplitude ``w0_over_u`` (w0/U) at the leading edge
-    (``reference="le"``) or the mid-chord (``"mid"``): C_l = Re[amplitude · e^{iωt}] for the gust
-    Re[w0 e^{iωt}] there."""
+    """Complex amplitude of C_l for a gust of amplitude ``w0_over_u`` at the leading edge or the mid-chord.
+
+    C_l = Re[amplitude · e^{iωt}] for the gust Re[w0 e^{iωt}] (positive up) there; C_l positive up.
+
+    Parameters
+    ----------
+    k : float or array_like
+        Reduced frequency ωc/2U.
+    w0_over_u : float, optional
+        w0/U.
+    reference : str, optional
+        ``"le"``: the gust at the leading edge, 2π (w0/U) S(k) e^{−ik}; ``"mid"``: at the mid-chord,
+        2π (w0/U) S(k).
+
+    Returns
+    -------
+    complex or ndarray
+        The amplitude.
+
+    Raises
+    ------
+    ValueError
+        For any other ``reference``.
+    """
     if reference == "le":
         return 2.0 * np.pi * w0_over_u * sears_le(k)
     if reference == "mid":

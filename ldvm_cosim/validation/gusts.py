@@ -16,6 +16,7 @@ __all__ = ["kussner_run", "kussner_error", "sears_run", "sears_error"]
 
 
 def _plate(dt: float):
+    """A fresh solver (time step ``dt``) with the flat plate reset to rest at zero incidence, and that body state."""
     from ..aero.config import SolverConfig
     from ..aero.solver import AeroSolver
     from ..aero.state import BodyState
@@ -27,7 +28,24 @@ def _plate(dt: float):
 
 
 def kussner_run(s_end: float = 10.0, dt: float = 0.015, w: float = 1e-3):
-    """Sharp-edged gust of ``w`` (w/U) entering at t = 0: (s = 2Ut/c, C_l / (2π w/U)) per step."""
+    """Sharp-edged gust of ``w`` (w/U) entering at t = 0: (s = 2Ut/c, C_l / (2π w/U)) per step.
+
+    Parameters
+    ----------
+    s_end : float, optional
+        The run's length in semichords travelled, s = 2Ut/c.
+    dt : float, optional
+        The step [c/U].
+    w : float, optional
+        The gust w/U, positive up.
+
+    Returns
+    -------
+    s : ndarray
+        s at the end of each step.
+    ratio : ndarray
+        C_l / (2π w/U), to compare with Küssner's function ψ(s).
+    """
     solver, body = _plate(dt)
     n = int(round(0.5 * s_end / dt))
     cl = np.array([solver.step(body, dt, gust=w).cl for _ in range(n)])
@@ -35,7 +53,24 @@ def kussner_run(s_end: float = 10.0, dt: float = 0.015, w: float = 1e-3):
 
 
 def kussner_error(s_end: float = 10.0, dt: float = 0.015, s_from: float = 2.0, every: int = 10):
-    """Largest |C_l/(2π w/U) − ψ(s)| over s ≥ ``s_from`` (every ``every``-th step; ψ exact)."""
+    """Largest |C_l/(2π w/U) − ψ(s)| over s ≥ ``s_from`` (every ``every``-th step; ψ exact).
+
+    Parameters
+    ----------
+    s_end : float, optional
+        The run's length, s = 2Ut/c.
+    dt : float, optional
+        The step [c/U].
+    s_from : float, optional
+        The first s compared.
+    every : int, optional
+        Compare every ``every``-th step.
+
+    Returns
+    -------
+    float
+        The largest difference from :func:`ldvm_cosim.theory.wagner.kussner`.
+    """
     from ..theory.wagner import kussner
 
     s, ratio = kussner_run(s_end, dt)
@@ -44,7 +79,28 @@ def kussner_error(s_end: float = 10.0, dt: float = 0.015, s_from: float = 2.0, e
 
 
 def sears_run(k: float, cycles: int = 4, dt: float = 0.015, w: float = 1e-3):
-    """A gust w sin(ωt) at the leading edge from t = 0 (ω = 2kU/c): (t, C_l, ω)."""
+    """A gust w sin(ωt) at the leading edge from t = 0 (ω = 2kU/c): (t, C_l, ω).
+
+    Parameters
+    ----------
+    k : float
+        The reduced frequency ωc/2U (c = U = 1).
+    cycles : int, optional
+        Periods to run.
+    dt : float, optional
+        The step [c/U].
+    w : float, optional
+        The gust amplitude w/U, positive up.
+
+    Returns
+    -------
+    t : ndarray
+        The steps' end times [c/U].
+    cl : ndarray
+        C_l per step.
+    omega : float
+        ω [rad per c/U].
+    """
     solver, body = _plate(dt)
     omega = 2.0 * k
     n = int(round(cycles * 2.0 * math.pi / omega / dt))
@@ -54,8 +110,32 @@ def sears_run(k: float, cycles: int = 4, dt: float = 0.015, w: float = 1e-3):
 
 
 def sears_error(k: float, cycles: int = 4, dt: float = 0.015, w: float = 1e-3):
-    """First harmonic of C_l over the last cycle against Sears (gust at the leading edge):
-    (relative error of the complex amplitude, amplitude error, phase error [rad])."""
+    """First harmonic of C_l over the last cycle against Sears (gust at the leading edge).
+
+    The fit over the last cycle has a mean, a linear drift and the first harmonic. The gust is
+    Im(w e^{iωt}) = Re(−i w e^{iωt}), so the expected amplitude is −i times
+    :func:`ldvm_cosim.theory.sears.gust_lift_coefficient`.
+
+    Parameters
+    ----------
+    k : float
+        The reduced frequency ωc/2U.
+    cycles : int, optional
+        Periods to run.
+    dt : float, optional
+        The step [c/U].
+    w : float, optional
+        The gust amplitude w/U.
+
+    Returns
+    -------
+    rel_error : float
+        Relative error of the complex amplitude.
+    amplitude_error : float
+        |got|/|want| − 1.
+    phase_error : float
+        arg(got/want) [rad].
+    """
     from ..theory.sears import gust_lift_coefficient
 
     t, cl, omega = sears_run(k, cycles, dt, w)
