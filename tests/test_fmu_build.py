@@ -159,8 +159,14 @@ def test_a_fresh_extraction_compiles_nothing(tmp_path, fmu):
     folder = tmp_path / "x"
     with zipfile.ZipFile(fmu) as z:
         z.extractall(folder)
-    pycache = folder / "resources" / "ldvm_cosim" / "__pycache__"
-    before = {p.name: p.read_bytes() for p in pycache.iterdir()}
+    package = folder / "resources" / "ldvm_cosim"
+
+    def cache_files():
+        return {str(p.relative_to(package)): p.read_bytes() for p in package.rglob("__pycache__/*.nb[ic]")}
+
+    before = cache_files()
+    assert any(n.startswith("aero/__pycache__/substep.") for n in before), sorted(before)[:5]
+    user_cache = tmp_path / "user-cache"
     code = f"""
 import math, sys
 from fmpy import read_model_description
@@ -187,9 +193,11 @@ assert sum(s.getInteger([vr["n_tev"], vr["n_lev"]])) >= 650  # past the parallel
 assert "ldvm_cosim" in sys.modules and sys.modules["ldvm_cosim"].__file__.startswith(d), sys.modules["ldvm_cosim"].__file__
 s.terminate(); s.freeInstance()
 """
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300,
-                         env={k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"})
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
+    env["XDG_CACHE_HOME"] = str(user_cache)  # the bundle must not use the user's cache folder either
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, env=env)
     assert out.returncode == 0, out.stderr[-3000:]
-    after = {p.name: p.read_bytes() for p in pycache.iterdir()}
+    assert not any(user_cache.rglob("*.nb[ic]")), "the bundle compiled into the user's cache"
+    after = cache_files()
     assert sorted(after) == sorted(before), sorted(set(after) ^ set(before))
     assert all(after[n] == before[n] for n in before), [n for n in before if after[n] != before[n]]
