@@ -74,6 +74,10 @@ def _real_tuple(name: str, values) -> tuple:
     return tuple(real_number(f"{name}[{j}]", v) for j, v in enumerate(items))
 
 
+#: The fields of :class:`BodyState` that are always a real number.
+_REAL_FIELDS = ("alpha", "alpha_dot", "h", "h_dot", "beta", "beta_dot")
+
+
 @dataclass(frozen=True)
 class BodyState:
     """Kinematic state of the rigid body and its flap at one instant (see module docstring).
@@ -95,14 +99,16 @@ class BodyState:
     q_dot: tuple = ()
 
     def __post_init__(self) -> None:
-        for f in fields(self):
-            value = getattr(self, f.name)
-            if f.name in ("q", "q_dot"):
-                object.__setattr__(self, f.name, _real_tuple(f"BodyState.{f.name}", value))
-                continue
-            if value is None and f.name == "u":
-                continue
-            object.__setattr__(self, f.name, real_number(f"BodyState.{f.name}", value))
+        d = self.__dict__
+        for name in _REAL_FIELDS:
+            if type(d[name]) is not float:  # (a plain float is kept as it is: the common case, at once)
+                object.__setattr__(self, name, real_number(f"BodyState.{name}", d[name]))
+        if d["u"] is not None and type(d["u"]) is not float:
+            object.__setattr__(self, "u", real_number("BodyState.u", d["u"]))
+        for name in ("q", "q_dot"):
+            v = d[name]
+            if not (type(v) is tuple and all(type(x) is float for x in v)):
+                object.__setattr__(self, name, _real_tuple(f"BodyState.{name}", v))
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -130,12 +136,12 @@ class BodyState:
             for j, v in enumerate(values):
                 if not math.isfinite(v):
                     raise ValueError(f"BodyState.{name}[{j}] = {v!r}: must be finite")
-        for f in fields(self):
-            value = getattr(self, f.name)
-            if (value is None and f.name == "u") or f.name in ("q", "q_dot"):
-                continue
-            if not math.isfinite(value):
-                raise ValueError(f"BodyState.{f.name} = {value!r}: must be finite")
+        d = self.__dict__
+        for name in _REAL_FIELDS:
+            if not math.isfinite(d[name]):
+                raise ValueError(f"BodyState.{name} = {d[name]!r}: must be finite")
+        if d["u"] is not None and not math.isfinite(d["u"]):
+            raise ValueError(f"BodyState.u = {d['u']!r}: must be finite")
         if abs(self.alpha) > alpha_limit:
             raise ValueError(
                 f"BodyState.alpha = {self.alpha!r} rad ({math.degrees(self.alpha):.1f} deg): "
