@@ -718,20 +718,24 @@ def advance(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_
             pow4, modal):
     """One whole sub-step in one call when the convection velocities come from the serial direct
     pass: :func:`_solve` then :func:`_convect` (``before`` as there; ``hist`` as in :func:`_solve`).
-    Returns :data:`SubStep`; when its ``status`` is not ``OK`` the wake is returned unmoved and
-    nothing else is meaningful."""
+    Returns the fields of :data:`SubStep` as a plain tuple, the wake too (:func:`step` names them:
+    numba hands a plain tuple to Python at once, a namedtuple by looking its class up at every
+    call); when the ``status`` is not ``OK`` the wake is returned unmoved and nothing else is
+    meaningful."""
     p = Params(*pt)
     s = _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, True, gust, pow4, modal)
     n_tev, n_lev = _counts(s.wake.kind)
     if s.status != OK:
-        return SubStep(s.status, s.det, s.wake, s.a, s.a, s.a, 0.0, s.gamma_tev, s.gamma_lev, s.shed, s.gamma_le,
-                       s.coef, s.eta_nodes, n_tev, n_lev, s.q_force)
+        w = s.wake
+        return (s.status, s.det, (w.x, w.z, w.gamma, w.kind, w.birth, w.vx, w.vz), s.a, s.a, s.a, 0.0, s.gamma_tev,
+                s.gamma_lev, s.shed, s.gamma_le, s.coef, s.eta_nodes, n_tev, n_lev, s.q_force)
     alpha, ca, sa, ad, h, hd, uf1, x_piv = body
     after = (x_rel_nodes, s.eta_nodes, ca, sa, x_piv, h)
     cv = _convect(p, grid, s.wake, s.vx, s.vz, dt, hist[2], wake[0].shape[0], wake[0], wake[1], before, after,
                   check_sides, s.x_nodes, s.z_nodes, ca, sa, s.eta_x_q, s.a, hist[0], gust, pow4)
-    return SubStep(s.status, s.det, cv.wake, s.a, cv.a_hist0, cv.a_hist1, cv.removed, s.gamma_tev, s.gamma_lev,
-                   s.shed, s.gamma_le, s.coef, s.eta_nodes, n_tev, n_lev, s.q_force)
+    w = cv.wake
+    return (s.status, s.det, (w.x, w.z, w.gamma, w.kind, w.birth, w.vx, w.vz), s.a, cv.a_hist0, cv.a_hist1,
+            cv.removed, s.gamma_tev, s.gamma_lev, s.shed, s.gamma_le, s.coef, s.eta_nodes, n_tev, n_lev, s.q_force)
 
 
 def step(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sides, before, x_rel_nodes,
@@ -749,8 +753,8 @@ def step(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sid
     m_max = wake[0].shape[0] + 2  # at most: the wake, a TEV and an LEV
     fs = fast_summation
     if (fs is None or m_max <= fs) and not runs_parallel(m_max, m_max + panel_core4.shape[0]):
-        return advance(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sides, before,
-                       x_rel_nodes, gust, POW4, modal)
+        return SubStep._make(advance(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sides,
+                                     before, x_rel_nodes, gust, POW4, modal))
     s = solve(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, False, gust, POW4, modal)
     n_tev, n_lev = _counts(s.wake.kind)
     if s.status != OK:
