@@ -45,6 +45,8 @@ the loads. The contract of ``step`` (numbered, as the rest of the package relies
    ``ValueError`` naming ``gust``. With the gust identically 0 every result is bit for bit the
    result without the argument.
 
+Notes
+-----
 The arithmetic of a sub-step is compiled (:mod:`ldvm_cosim.aero.substep`); this module keeps what is
 Python's business: the input checks, the sub-step interpolation, the camber deformation (pluggable),
 the state objects and the loads record.
@@ -86,7 +88,11 @@ SPEED_LIMIT = 1.0e3
 
 @dataclass(frozen=True)
 class _State:
-    """Everything that evolves. Immutable: a step builds a new one and commits it at the end."""
+    """Everything that evolves.
+
+    Immutable: a step builds a new one and commits it at the end. Lengths are in the
+    configuration's length unit, times in its time unit, circulations clockwise positive.
+    """
 
     time: float
     step: int
@@ -112,7 +118,20 @@ class _State:
 
     @classmethod
     def initial(cls, n_coefficients: int, body: BodyState | None = None) -> "_State":
-        """Time 0, no wake, no history; ``body`` the body state at time 0 if known."""
+        """The state at time 0: no wake, no history.
+
+        Parameters
+        ----------
+        n_coefficients : int
+            The number of Fourier coefficients A_0…A_M (M + 1).
+        body : BodyState or None, optional
+            The body state at time 0 if known.
+
+        Returns
+        -------
+        _State
+            The initial state.
+        """
         zeros = np.zeros(n_coefficients)
         return cls(time=0.0, step=0, x_pivot=0.0, body=body, dt_prev=0.0, dt_prev2=0.0, n_hist=0,
                    a_now=zeros, a_prev=zeros.copy(), a_prev2=zeros.copy(), gamma_le=0.0, gamma_le_prev=0.0,
@@ -120,10 +139,36 @@ class _State:
 
 
 class AeroSolver:
-    """LDVM aerofoil with optional flap and LEV shedding behind ``step`` (see the module docstring).
+    """LDVM aerofoil with optional flap and LEV shedding behind ``step``.
 
-    Attributes: ``config`` (the :class:`SolverConfig`), ``time``, ``step_count``, ``wake`` (the free
-    vortices, inertial frame), ``last_body`` (the body state at ``time`` or None).
+    The solver holds its whole state explicitly and advances it by :meth:`step`, whose contract is
+    the numbered list of the module docstring.
+
+    Parameters
+    ----------
+    config : SolverConfig or None, optional
+        The configuration; built from ``kwargs`` when None.
+    **kwargs
+        Fields of :class:`SolverConfig`: the configuration when ``config`` is None, else
+        replacements applied to ``config`` (:meth:`SolverConfig.replace`).
+
+    Attributes
+    ----------
+    config : SolverConfig
+        The configuration.
+    time : float
+        The current time [time unit].
+    step_count : int
+        The number of integrated sub-steps.
+    wake : Wake
+        The free vortices, inertial frame.
+    last_body : BodyState or None
+        The body state at ``time`` or None.
+
+    Raises
+    ------
+    ValueError
+        If ``config`` is not a :class:`SolverConfig`.
     """
 
     def __init__(self, config: SolverConfig | None = None, **kwargs):
@@ -180,54 +225,97 @@ class AeroSolver:
 
     # ------------------------------------------------------------------ public state access
     def reset(self, initial: BodyState | None = None) -> None:
-        """Back to time 0 with no wake; ``initial`` (optional) is the body state at time 0."""
+        """Go back to time 0 with no wake.
+
+        Parameters
+        ----------
+        initial : BodyState or None, optional
+            The body state at time 0. Without it the body is taken to have moved at the first
+            step's rates before the first step.
+
+        Raises
+        ------
+        ValueError
+            If ``initial`` fails the configuration's checks (:meth:`BodyState.validate`).
+        """
         if initial is not None:
             initial.validate(self.config.alpha_limit, self.config.beta_limit, n_modes=self.n_modes)
         self._st = _State.initial(self.config.n_fourier + 1, initial)
 
     @property
     def time(self) -> float:
+        """The current time, short steps not yet integrated included [time unit]."""
         return self._st.time + self._st.pending
 
     @property
     def step_count(self) -> int:
+        """The number of integrated sub-steps."""
         return self._st.step
 
     @property
     def wake(self) -> Wake:
+        """The free vortices (inertial frame)."""
         return self._st.wake
 
     @property
     def last_body(self) -> BodyState | None:
+        """The body state at ``time`` (None before the first step or reset with a state)."""
         return self._st.pending_body if self._st.pending_body is not None else self._st.body
 
     @property
     def fourier(self) -> np.ndarray:
-        """A_0…A_M at the current time (a copy)."""
+        """A_0…A_M at the current time (a copy; dimensionless)."""
         return self._st.a_now.copy()
 
     @property
     def gamma_removed(self) -> float:
+        """Circulation of the vortices removed by wake management [length²/time], clockwise positive."""
         return self._st.gamma_removed
 
     def bound_circulation(self) -> float:
+        """The bound circulation Γ_b = π c U (A_0 + A_1/2) at the current time.
+
+        Returns
+        -------
+        float
+            Γ_b [length²/time], clockwise positive.
+        """
         return bound_circulation(self._st.a_now, self.config.chord, self.config.u_ref)
 
     def kelvin_residual(self) -> float:
-        """Γ_b + Σ Γ_free + Γ_removed (zero to round-off after every step)."""
+        """Kelvin's theorem's residual Γ_b + Σ Γ_free + Γ_removed.
+
+        Returns
+        -------
+        float
+            The residual [length²/time]: zero to round-off after every step, 0 before the first.
+        """
         st = self._st
         if st.step == 0:
             return 0.0
         return self.bound_circulation() + st.wake.total_circulation() + st.gamma_removed
 
     def camber_line(self) -> tuple[np.ndarray, np.ndarray]:
-        """Inertial (X, Z) of the deformed camber line at the chord nodes, LE first."""
+        """The deformed camber line at the chord nodes.
+
+        Returns
+        -------
+        x, z : ndarray
+            Inertial X and Z of the nodes [length], leading edge first.
+        """
         st = self._st
         body = st.body or _rest(self.n_modes)
         eta = self._eta_af_nodes + self.config.chord * self.deformation.shape(self.grid.xc, body)[0]
         return to_inertial(self._x_rel_nodes, eta, body.alpha, st.x_pivot, body.h)
 
     def hinge_point(self) -> tuple[float, float] | None:
+        """The flap hinge's position on the camber line.
+
+        Returns
+        -------
+        tuple of float or None
+            Inertial (X, Z) of the hinge [length]; None without a flap.
+        """
         if self.config.hinge is None:
             return None
         st = self._st
@@ -239,7 +327,15 @@ class AeroSolver:
         return float(x), float(z)
 
     def get_state(self) -> bytes:
-        """The whole state as bytes (see :mod:`ldvm_cosim.aero.statefile`)."""
+        """The whole state as bytes.
+
+        Returns
+        -------
+        bytes
+            The state with the configuration it belongs to (see :mod:`ldvm_cosim.aero.statefile`);
+            :meth:`set_state` restores it, and continuing from it is bitwise identical to never
+            having stopped (contract item 5).
+        """
         st = self._st
         scalars = {"time": st.time, "step": st.step, "x_pivot": st.x_pivot, "has_body": st.body is not None,
                    "dt_prev": st.dt_prev, "dt_prev2": st.dt_prev2, "n_hist": st.n_hist,
@@ -256,8 +352,19 @@ class AeroSolver:
         return pack(self.config.as_dict(), scalars, arrays)
 
     def set_state(self, blob: bytes) -> None:
-        """Restore a state from ``get_state``; refuses one made with another configuration, and
-        bytes that are not such a state (``ValueError``; the current state is kept)."""
+        """Restore a state from ``get_state``.
+
+        Parameters
+        ----------
+        blob : bytes
+            A state returned by :meth:`get_state`.
+
+        Raises
+        ------
+        ValueError
+            If the state was made with another configuration, or the bytes are not such a state;
+            the current state is kept.
+        """
         cfg, s, arr = unpack(blob)
         if cfg != _jsonable(self.config.as_dict()):
             raise ValueError("set_state: the state was made by a solver with a different configuration")
@@ -282,8 +389,11 @@ class AeroSolver:
         self._st = st
 
     def _kinematic_downwash(self, body: BodyState, u_fwd: float):
-        """Camber η, slope ∂η/∂x and the motion's part of W at the quadrature points (docs/formulation.md):
-        W_kin = −U sin α + ḣ cos α − α̇ (x − x_p) + ∂η/∂t + ∂η/∂x (U cos α + ḣ sin α − α̇ η)."""
+        """Camber η, slope ∂η/∂x and the motion's part of W at the quadrature points.
+
+        W_kin = −U sin α + ḣ cos α − α̇ (x − x_p) + ∂η/∂t + ∂η/∂x (U cos α + ḣ sin α − α̇ η)
+        (docs/formulation.md).
+        """
         c, g = self.config.chord, self.grid
         ca, sa = math.cos(body.alpha), math.sin(body.alpha)
         eta_d, slope_d, rate_d = self.deformation.shape(g.xc_q, body)
@@ -294,15 +404,36 @@ class AeroSolver:
         return eta, eta_x, w_kin
 
     def quasi_steady(self, body: BodyState) -> np.ndarray:
-        """A_0…A_M of the body's motion alone, without free vortices: thin-aerofoil theory of the
-        current camber line (e.g. a steady flap: A_0 = α + β(1 − θ_h/π) to first order)."""
+        """The Fourier coefficients of the body's motion alone, without free vortices.
+
+        Thin-aerofoil theory of the current camber line (e.g. a steady flap:
+        A_0 = α + β(1 − θ_h/π) to first order).
+
+        Parameters
+        ----------
+        body : BodyState
+            The body state; its forward speed ``u`` when given, else ``u_ref``.
+
+        Returns
+        -------
+        ndarray
+            A_0…A_M (dimensionless).
+
+        Raises
+        ------
+        ValueError
+            If ``body`` fails the configuration's checks (:meth:`BodyState.validate`).
+        """
         body.validate(self.config.alpha_limit, self.config.beta_limit, n_modes=self.n_modes)
         u = body.u if body.u is not None else self.config.u_ref
         return self.grid.project @ self._kinematic_downwash(body, u)[2] / self.config.u_ref
 
     # ------------------------------------------------------------------ the step
     def step(self, body: BodyState, dt: float, gust: float = 0.0) -> Loads:
-        """Advance by ``dt`` to the body state ``body`` (at the end of the step); see the contract above.
+        """Advance by ``dt`` to the body state ``body`` (at the end of the step).
+
+        The contract is the numbered list of the module docstring: sub-steps, input checks, merged
+        short steps, the gust.
 
         Parameters
         ----------
@@ -318,6 +449,14 @@ class AeroSolver:
         -------
         Loads
             The loads at the end of the step.
+
+        Raises
+        ------
+        ValueError
+            On bad input (contract item 3), naming the field and value; the state is unchanged.
+        FloatingPointError
+            If the Kelvin/LESP system is singular or the coefficients or loads are not finite; the
+            state is unchanged.
         """
         cfg = self.config
         if not isinstance(body, BodyState):
@@ -354,7 +493,7 @@ class AeroSolver:
         return loads
 
     def _defer(self, body: BodyState, span: float, gust: float = 0.0) -> Loads:
-        """A step too short to integrate (contract item 6): remembered, merged into the next."""
+        """Remember a step too short to integrate (contract item 6), to merge it into the next."""
         st = self._st
         t = st.time + span
         if st.last_loads is not None:
@@ -365,9 +504,36 @@ class AeroSolver:
         return loads
 
     def _advance(self, st: _State, body: BodyState, dt: float, want_loads: bool = True, gust: float = 0.0):
-        """One sub-step (contract, item 4): the camber deformation here, the arithmetic compiled in
-        :mod:`ldvm_cosim.aero.substep`; returns the new state and the loads (None unless ``want_loads``).
-        ``gust``: the input reaching the leading edge at the end of the sub-step (contract, item 7)."""
+        """One sub-step (contract, item 4).
+
+        The camber deformation is computed here, the arithmetic compiled in
+        :mod:`ldvm_cosim.aero.substep`.
+
+        Parameters
+        ----------
+        st : _State
+            The state at the start of the sub-step.
+        body : BodyState
+            The body state at its end.
+        dt : float
+            The sub-step [time unit].
+        want_loads : bool, optional
+            Whether to compute the loads.
+        gust : float, optional
+            The input reaching the leading edge at the end of the sub-step (contract, item 7).
+
+        Returns
+        -------
+        st_new : _State
+            The new state.
+        loads : Loads or None
+            The loads (None unless ``want_loads``).
+
+        Raises
+        ------
+        FloatingPointError
+            If the system is singular or the coefficients or loads are not finite.
+        """
         cfg, g = self.config, self.grid
         c, U = cfg.chord, float(cfg.u_ref)
         t1 = st.time + dt
@@ -448,6 +614,7 @@ class AeroSolver:
 
     @staticmethod
     def _check(status: int, det: float, t1: float) -> None:
+        """Raise ``FloatingPointError`` for a sub-step status other than ``substep.OK``."""
         if status == substep.SINGULAR:
             raise FloatingPointError(f"Kelvin/LESP system is singular (det = {det!r}); LEV too close to the TEV?")
         if status != substep.OK:
@@ -479,8 +646,10 @@ def _substep_params(cfg: SolverConfig, core4: float, closed_form: bool) -> subst
 
 
 def _body_array(b: BodyState | None, n_modes: int = 0) -> np.ndarray:
-    """A body state as 7 + 2 n_modes floats: α, α̇, h, ḣ, β, β̇, u, then q and q̇ (NaN for a missing
-    state or speed)."""
+    """A body state as 7 + 2 n_modes floats.
+
+    α, α̇, h, ḣ, β, β̇, u, then q and q̇ (NaN for a missing state or speed).
+    """
     if b is None:
         return np.full(7 + 2 * n_modes, math.nan)
     return np.array([b.alpha, b.alpha_dot, b.h, b.h_dot, b.beta, b.beta_dot, math.nan if b.u is None else b.u,
@@ -488,6 +657,7 @@ def _body_array(b: BodyState | None, n_modes: int = 0) -> np.ndarray:
 
 
 def _body_from(v: np.ndarray, n_modes: int = 0) -> BodyState:
+    """The body state of an array made by :func:`_body_array` (``ValueError`` for a wrong length)."""
     if v.shape != (7 + 2 * n_modes,):
         raise ValueError(f"a body state of {v.shape[0]} values, not {7 + 2 * n_modes}")
     q = tuple(float(x) for x in v[7:7 + n_modes])
@@ -501,12 +671,14 @@ def _rest(n_modes: int) -> BodyState:
 
 
 def _loads_from(d: dict) -> Loads:
+    """The :class:`Loads` of a dictionary made by :meth:`Loads.as_dict`."""
     d = dict(d)
     d["q_force"] = tuple(float(v) for v in d.get("q_force", ()))
     return Loads(**d)
 
 
 def _jsonable(d):
+    """``d`` as it comes back from JSON (for comparing configurations)."""
     import json
 
     return json.loads(json.dumps(d, sort_keys=True))
