@@ -40,9 +40,26 @@ def real_number(name: str, value) -> float:
     """``value`` as a plain Python float, or ``ValueError`` naming ``name`` and the value.
 
     Accepts Python and numpy real scalars (ints included) and 0-d real arrays; refuses strings,
-    booleans, complex numbers, anything else, and integers too large for a float. The result is a
-    copy: changing the caller's object afterwards (a 0-d array, say) changes nothing here.
-    Non-finite values are returned as they are (whether they are acceptable is the caller's call).
+    booleans, complex numbers, anything else, and integers too large for a float.
+
+    Parameters
+    ----------
+    name : str
+        The name the error message gives the value.
+    value : object
+        The value to convert.
+
+    Returns
+    -------
+    float
+        The value as a plain float. The result is a copy: changing the caller's object afterwards
+        (a 0-d array, say) changes nothing here. Non-finite values are returned as they are
+        (whether they are acceptable is the caller's call).
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not a real number, or is an integer too large for a float.
     """
     if type(value) is float:  # the common case, at once
         return value
@@ -63,8 +80,10 @@ def real_number(name: str, value) -> float:
 
 
 def _real_tuple(name: str, values) -> tuple:
-    """``values`` (a sequence of real numbers, or one 1-D array) as a tuple of plain floats;
-    ``ValueError`` naming ``name[j]`` for an entry that is not a real number."""
+    """``values`` (a sequence of real numbers, or one 1-D array) as a tuple of plain floats.
+
+    Raises ``ValueError`` naming ``name[j]`` for an entry that is not a real number.
+    """
     if isinstance(values, (str, bytes, dict)) or getattr(values, "ndim", 1) != 1:
         raise ValueError(f"{name} = {values!r}: must be a sequence of real numbers")
     try:
@@ -80,12 +99,38 @@ _REAL_FIELDS = ("alpha", "alpha_dot", "h", "h_dot", "beta", "beta_dot")
 
 @dataclass(frozen=True)
 class BodyState:
-    """Kinematic state of the rigid body and its flap at one instant (see module docstring).
+    """Kinematic state of the rigid body and its flap at one instant.
 
-    Every field is converted to a plain float when the state is made (:func:`real_number`): a
-    string, a boolean or a number too large for a float raises ``ValueError`` naming the field,
-    and the state never refers to the caller's objects. Whether the values are acceptable to a
-    solver (finite, within its limits) is :meth:`validate`'s business.
+    Every field is converted to a plain float when the state is made (:func:`real_number`), and
+    the state never refers to the caller's objects. Whether the values are acceptable to a solver
+    (finite, within its limits) is :meth:`validate`'s business. Units and signs are those of the
+    module docstring.
+
+    Parameters
+    ----------
+    alpha : float, optional
+        Pitch [rad], positive nose-up.
+    alpha_dot : float, optional
+        Its rate [rad / time unit].
+    h : float, optional
+        Heave of the pivot [length], positive up.
+    h_dot : float, optional
+        Its rate [length / time unit].
+    beta : float, optional
+        Flap deflection about the hinge [rad], positive trailing-edge down.
+    beta_dot : float, optional
+        Its rate [rad / time unit].
+    u : float or None, optional
+        Forward speed of the foil [length / time unit] (the foil moves in −x); None means the
+        configured ``u_ref``.
+    q, q_dot : sequence of float, optional
+        Modal coordinates of a flexible camber line [dimensionless] and their rates
+        [1 / time unit]; empty for a rigid camber line.
+
+    Raises
+    ------
+    ValueError
+        If a field is a string, a boolean or a number too large for a float (naming the field).
     """
 
     alpha: float = 0.0
@@ -111,9 +156,11 @@ class BodyState:
                 object.__setattr__(self, name, _real_tuple(f"BodyState.{name}", v))
 
     def as_dict(self) -> dict:
+        """The fields by name."""
         return asdict(self)
 
     def replace(self, **changes) -> "BodyState":
+        """A copy with the fields given in ``changes`` replaced."""
         values = self.as_dict()
         values.update(changes)
         return BodyState(**values)
@@ -122,11 +169,27 @@ class BodyState:
                  chord: float = 1.0, n_modes: int | None = None) -> None:
         """Raise ``ValueError`` naming the field and value if this state is not acceptable.
 
-        Every field must be a finite real number; |alpha| <= alpha_limit and |beta| <= beta_limit
-        [rad]; the forward speed, when given, must be positive. The speeds the motion gives the
-        aerofoil, |h_dot|, |alpha_dot|·chord, |beta_dot|·chord and u, must not exceed
-        ``speed_limit`` [length / time unit]. ``q`` and ``q_dot`` must have ``n_modes`` entries
-        (when given) and every entry must be finite.
+        Parameters
+        ----------
+        alpha_limit : float
+            The largest |alpha| [rad].
+        beta_limit : float
+            The largest |beta| [rad].
+        speed_limit : float, optional
+            The largest speed the motion may give the aerofoil [length / time unit].
+        chord : float, optional
+            The chord [length], the lever of ``alpha_dot`` and ``beta_dot``.
+        n_modes : int or None, optional
+            The number of entries ``q`` and ``q_dot`` must have (not checked when None).
+
+        Raises
+        ------
+        ValueError
+            Unless every field is a finite real number; |alpha| <= alpha_limit and
+            |beta| <= beta_limit [rad]; the forward speed, when given, is positive; the speeds the
+            motion gives the aerofoil, |h_dot|, |alpha_dot|·chord, |beta_dot|·chord and u, do not
+            exceed ``speed_limit`` [length / time unit]; ``q`` and ``q_dot`` have ``n_modes``
+            entries (when given) and every entry is finite.
         """
         for name in ("q", "q_dot"):
             values = getattr(self, name)
@@ -164,7 +227,44 @@ class BodyState:
 
 @dataclass(frozen=True)
 class Loads:
-    """Aerodynamic loads at the end of a step (see module docstring for units and signs)."""
+    """Aerodynamic loads at the end of a step.
+
+    The coefficients are over ½ρU²c (forces) and ½ρU²c² (moments), with U = ``u_ref``; the module
+    docstring gives every field's unit and sign.
+
+    Parameters
+    ----------
+    time : float
+        The time of the loads [time unit].
+    step : int
+        The number of integrated sub-steps.
+    cl, cd : float
+        Lift (⟂ freestream, positive up) and drag (positive downstream) coefficients.
+    cm : float
+        Pitching moment coefficient about the pivot, positive nose-up.
+    ch : float
+        Hinge moment coefficient, positive in the +β sense.
+    cn, cs : float
+        Normal force (body axes) and leading-edge suction coefficients.
+    lesp : float
+        The leading-edge suction parameter A0.
+    gamma_bound : float
+        The bound circulation [length²/time], clockwise positive.
+    n_tev, n_lev : int
+        The numbers of free trailing- and leading-edge vortices.
+    lift, drag : float
+        Dimensional forces [force/span].
+    moment, hinge_moment : float
+        Dimensional moments [force·length/span].
+    gamma_tev : float, optional
+        Strength of the TEV shed in this step.
+    gamma_lev : float, optional
+        Strength of the LEV shed in this step (0 if none).
+    lev_shed : bool, optional
+        True if an LEV was shed in this step.
+    q_force : tuple of float, optional
+        C_Qj, the modal generalised forces (empty without modes).
+    """
 
     time: float
     step: int
@@ -188,8 +288,14 @@ class Loads:
     q_force: tuple = ()         # C_Qj, the modal generalised forces (empty without modes)
 
     def as_dict(self) -> dict:
-        """The fields by name; without modes ``q_force`` is left out (every value a plain number, the
-        dictionary of a rigid foil's loads as before modes existed)."""
+        """The fields by name.
+
+        Returns
+        -------
+        dict
+            Without modes ``q_force`` is left out (every value a plain number, the dictionary of a
+            rigid foil's loads as before modes existed).
+        """
         d = asdict(self)
         if not self.q_force:
             del d["q_force"]
@@ -197,6 +303,12 @@ class Loads:
 
     @classmethod
     def field_names(cls) -> tuple[str, ...]:
-        """The scalar fields (every field but ``q_force``, a tuple: the columns of a history and
-        of a recording's step table)."""
+        """The scalar fields.
+
+        Returns
+        -------
+        tuple of str
+            Every field but ``q_force`` (a tuple): the columns of a history and of a recording's
+            step table.
+        """
         return tuple(f.name for f in fields(cls) if f.name != "q_force")
