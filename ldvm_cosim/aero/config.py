@@ -17,31 +17,46 @@ __all__ = ["Scheme", "SolverConfig", "WakeManagement", "CONVERGED", "CLASSIC"]
 class Scheme:
     """The numerical choices that distinguish the classic LDVM from the convergent default.
 
-    Every knob is a choice of of the formulation (docs/formulation.md §11); the validation report
+    Every knob is a choice of the formulation (docs/formulation.md §11); the validation report
     switches them one at a time to show each one's effect.
 
-    * ``tev_first_offset`` — first TEV placed this many U·dt behind the trailing edge.
-    * ``tev_fraction`` — later TEVs placed this fraction of the way from the TE to the previous TEV.
-    * ``plate_core_tev`` / ``plate_core_lev`` — Vatistas core radius (fraction of chord) of a TEV / an
-      LEV when it induces velocity on the plate (0 = point vortex).
-    * ``plate_core_tev_ratio``, ``plate_core_tev_max`` — a TEV's core on the plate grows with its
-      distance d from the trailing edge: r_c = max(plate_core_tev, min(plate_core_tev_max, ratio·d)).
-      Near the TE (d ~ U dt) it is nearly a point vortex, as the convergence to Theodorsen needs;
-      an old TEV swept back along the plate gets the full core, so it cannot spike the loads.
-    * ``rate_order`` — 1: backward Euler for dA_n/dt; 2: second-order backward difference (BDF2).
-    * ``cm_a1_coeff`` — coefficient of dA1/dt in the closed-form moment (11/64 from the pressure
-      integral; the classic codes print 3/16).
-    * ``split_at_hinge`` — integrate piecewise, split at the hinge (True), or by the trapezoid rule on
-      the chord nodes across the slope jump (False, classic).
-    * ``convection`` — "ab2" (second-order Adams–Bashforth) or "euler" (classic forward Euler).
-    * ``lev_pressure_correction`` — include in the unsteady pressure the circulation that the
-      leading-edge shear layer carries away (see ``ldvm_cosim.aero.loads``).
-    * ``pressure_loads`` — loads from the pressure integral (True) or from the flat-plate closed forms
-      (False, classic; only meaningful for a rigid flat plate).
-    * ``keep_sides`` — keep free vortices off the aerofoil (True): one that passed through it during
-      a step is mirrored back about the camber line (``ldvm_cosim.aero.penetration``), and a new TEV whose
-      placement towards the previous one would put it over the plate starts again behind the
-      trailing edge. False (classic): vortices may cross the plate, as in the published codes.
+    Parameters
+    ----------
+    name : str, optional
+        The scheme's name ("converged", "classic").
+    tev_first_offset : float, optional
+        First TEV placed this many U·dt behind the trailing edge.
+    tev_fraction : float, optional
+        Later TEVs placed this fraction of the way from the TE to the previous TEV.
+    plate_core_tev, plate_core_lev : float, optional
+        Vatistas core radius (fraction of chord) of a TEV / an LEV when it induces velocity on the
+        plate (0 = point vortex).
+    plate_core_tev_ratio, plate_core_tev_max : float, optional
+        A TEV's core on the plate grows with its distance d from the trailing edge:
+        r_c = max(plate_core_tev, min(plate_core_tev_max, ratio·d)). Near the TE (d ~ U dt) it is
+        nearly a point vortex, as the convergence to Theodorsen needs; an old TEV swept back along
+        the plate gets the full core, so it cannot spike the loads.
+    rate_order : int, optional
+        1: backward Euler for dA_n/dt; 2: second-order backward difference (BDF2).
+    cm_a1_coeff : float, optional
+        Coefficient of dA1/dt in the closed-form moment (11/64 from the pressure integral; the
+        classic codes print 3/16).
+    split_at_hinge : bool, optional
+        Integrate piecewise, split at the hinge (True), or by the trapezoid rule on the chord nodes
+        across the slope jump (False, classic).
+    convection : str, optional
+        "ab2" (second-order Adams–Bashforth) or "euler" (classic forward Euler).
+    lev_pressure_correction : bool, optional
+        Include in the unsteady pressure the circulation that the leading-edge shear layer carries
+        away (see ``ldvm_cosim.aero.loads``).
+    pressure_loads : bool, optional
+        Loads from the pressure integral (True) or from the flat-plate closed forms (False, classic;
+        only meaningful for a rigid flat plate).
+    keep_sides : bool, optional
+        Keep free vortices off the aerofoil (True): one that passed through it during a step is
+        mirrored back about the camber line (``ldvm_cosim.aero.penetration``), and a new TEV whose
+        placement towards the previous one would put it over the plate starts again behind the
+        trailing edge. False (classic): vortices may cross the plate, as in the published codes.
     """
 
     name: str = "converged"
@@ -60,6 +75,15 @@ class Scheme:
     keep_sides: bool = True
 
     def validate(self) -> None:
+        """Check the knobs.
+
+        Raises
+        ------
+        ValueError
+            Naming the field and value: ``tev_first_offset`` not finite and > 0, ``tev_fraction``
+            outside (0, 1), a plate core negative or not finite, ``rate_order`` not 1 or 2,
+            ``convection`` not "ab2" or "euler".
+        """
         if not (self.tev_first_offset > 0 and math.isfinite(self.tev_first_offset)):
             raise ValueError(f"Scheme.tev_first_offset = {self.tev_first_offset!r}: must be > 0")
         if not (0 < self.tev_fraction < 1):
@@ -97,16 +121,27 @@ _SCHEMES = {"converged": CONVERGED, "classic": CLASSIC}
 class WakeManagement:
     """Far-wake management for long runs (off by default: it changes results).
 
-    * ``remove_beyond`` — free vortices farther than this [chords] downstream of the trailing edge
-      fade out: over the next ``fade`` × ``remove_beyond`` chords the circulation they induce with
-      falls smoothly to zero, then they are removed. Their circulation stays in the Kelvin balance
-      throughout (``None``: never remove). The fade keeps the plate from seeing a sudden change,
-      which would shed a spurious TEV and spike the added-mass loads.
-    * ``fade`` — length of the fade band as a fraction of ``remove_beyond``.
-    * ``merge_beyond`` — free vortices farther than this [chords] downstream of the TE may be merged
-      with a neighbour of the same kind and sign (``None``: never merge).
-    * ``merge_tolerance`` — Spalart's criterion constant: two vortices merge when
-      |Γ1 Γ2| / |Γ1 + Γ2| · |r1 − r2| / (d0 + |r_mid − r_TE|)^e < tol · U c (see ``ldvm_cosim.aero.wake``).
+    Parameters
+    ----------
+    remove_beyond : float or None, optional
+        Free vortices farther than this [chords] downstream of the trailing edge fade out: over the
+        next ``fade`` × ``remove_beyond`` chords the circulation they induce with falls smoothly to
+        zero, then they are removed. Their circulation stays in the Kelvin balance throughout
+        (``None``: never remove).
+    fade : float, optional
+        Length of the fade band as a fraction of ``remove_beyond``.
+    merge_beyond : float or None, optional
+        Free vortices farther than this [chords] downstream of the TE may be merged with a
+        neighbour of the same kind and sign (``None``: never merge).
+    merge_tolerance : float, optional
+        Spalart's criterion constant: two vortices merge when
+        |Γ1 Γ2| / |Γ1 + Γ2| · |r1 − r2| / (d0 + |r_mid − r_TE|)^e < tol · U c
+        (see ``ldvm_cosim.aero.wake``).
+
+    Notes
+    -----
+    The fade keeps the plate from seeing a sudden change, which would shed a spurious TEV and spike
+    the added-mass loads.
     """
 
     remove_beyond: float | None = None
@@ -116,9 +151,18 @@ class WakeManagement:
 
     @property
     def active(self) -> bool:
+        """Whether vortices are removed or merged at all."""
         return self.remove_beyond is not None or self.merge_beyond is not None
 
     def validate(self) -> None:
+        """Check the settings.
+
+        Raises
+        ------
+        ValueError
+            Naming the field and value: a distance that is not positive and finite (or None), a
+            ``fade`` or ``merge_tolerance`` not finite and > 0.
+        """
         for name in ("remove_beyond", "merge_beyond"):
             v = getattr(self, name)
             if v is not None and not (math.isfinite(v) and v > 0):
@@ -133,28 +177,59 @@ class WakeManagement:
 class SolverConfig:
     """Everything that defines an aerofoil solver; immutable, hashable, serialisable.
 
-    * ``foil`` — "flat", a NACA 4-digit code ("NACA2412", "0012"), or a path to a coordinate file
-      (Selig or Lednicer format); only the camber line is used (thin-aerofoil theory).
-    * ``pivot`` — pitch axis, x_p/c; heave is applied here and Cm is taken about it.
-    * ``hinge`` — flap hinge x_b/c, or ``None`` (or 1.0) for a rigid foil.
-    * ``lesp_crit`` — critical leading-edge suction parameter; ``None``: never shed an LEV.
-    * ``dt`` — the solver's time step (time units); longer steps asked of ``step`` are sub-stepped.
-    * ``chord`` [length], ``u_ref`` [length/time], ``rho`` [mass/length³] — for dimensional loads.
-    * ``n_nodes`` — chord nodes N (cosine spacing); ``n_fourier`` — Fourier terms A_1..A_M (M).
-    * ``core_radius`` — Vatistas core radius for vortex–vortex induction, fraction of chord.
-    * ``scheme`` — "converged" (default), "classic", or a :class:`Scheme`.
-    * ``wake`` — :class:`WakeManagement` (off by default).
-    * ``fast_summation`` — above this many free vortices the wake–wake pass uses the fast multipole
-      method (``ldvm_cosim.aero.fastsum``, needs ``pyfmmlib``; about 1e-7 relative error); ``None``: always
-      direct summation (the default, bitwise reproducible).
-    * ``alpha_limit`` / ``beta_limit`` — largest |α| / |β| accepted [rad] (80° / 60°).
-    * ``modes`` — mode shapes φ_1, φ_2, … of a flexible camber line η_def = c Σ q_j φ_j(x/c), driven
-      by ``BodyState.q`` and ``q_dot`` (:mod:`ldvm_cosim.aero.modes`): each a built-in dict
-      (``{"kind": "chebyshev", "n": 2}``, ``{"kind": "beam", "n": 1, "support": "clamped_le"}``, …),
-      a table ``(x_over_c, eta_over_c)`` (cubic spline) or a vectorised callable. Stored as
-      :class:`~ldvm_cosim.aero.modes.ModeShape` objects; combinable with ``hinge``. ``as_dict``
-      writes built-ins and tables in full and a callable by its name only (it cannot be read
-      back); a configuration without modes has no ``modes`` key, as before modes existed.
+    Units: see the module docstring (lengths in the unit of ``chord``, speeds in that of ``u_ref``).
+
+    Parameters
+    ----------
+    foil : str, optional
+        "flat", a NACA 4-digit code ("NACA2412", "0012"), or a path to a coordinate file (Selig or
+        Lednicer format); only the camber line is used (thin-aerofoil theory).
+    pivot : float, optional
+        Pitch axis, x_p/c; heave is applied here and Cm is taken about it.
+    hinge : float or None, optional
+        Flap hinge x_b/c, or ``None`` (or 1.0) for a rigid foil.
+    lesp_crit : float or None, optional
+        Critical leading-edge suction parameter; ``None``: never shed an LEV.
+    dt : float, optional
+        The solver's time step (time units); longer steps asked of ``step`` are sub-stepped.
+    chord : float, optional
+        [length], for dimensional loads.
+    u_ref : float, optional
+        [length/time], for dimensional loads.
+    rho : float, optional
+        [mass/length³], for dimensional loads.
+    n_nodes : int, optional
+        Chord nodes N (cosine spacing).
+    n_fourier : int, optional
+        Fourier terms A_1..A_M (M).
+    core_radius : float, optional
+        Vatistas core radius for vortex–vortex induction, fraction of chord.
+    scheme : Scheme or str, optional
+        "converged" (default), "classic", or a :class:`Scheme`.
+    wake : WakeManagement or dict, optional
+        :class:`WakeManagement` (off by default).
+    fast_summation : int or None, optional
+        Above this many free vortices the wake–wake pass uses the fast multipole method
+        (``ldvm_cosim.aero.fastsum``, needs ``pyfmmlib``; about 1e-7 relative error); ``None``:
+        always direct summation (the default, bitwise reproducible).
+    alpha_limit, beta_limit : float, optional
+        Largest |α| / |β| accepted [rad] (80° / 60°).
+    modes : sequence, optional
+        Mode shapes φ_1, φ_2, … of a flexible camber line η_def = c Σ q_j φ_j(x/c), driven by
+        ``BodyState.q`` and ``q_dot`` (:mod:`ldvm_cosim.aero.modes`): each a built-in dict
+        (``{"kind": "chebyshev", "n": 2}``, ``{"kind": "beam", "n": 1, "support": "clamped_le"}``,
+        …), a table ``(x_over_c, eta_over_c)`` (cubic spline) or a vectorised callable. Stored as
+        :class:`~ldvm_cosim.aero.modes.ModeShape` objects; combinable with ``hinge``.
+
+    Raises
+    ------
+    ValueError
+        For any bad setting (:meth:`validate`).
+
+    Notes
+    -----
+    ``as_dict`` writes built-in modes and tables in full and a callable by its name only (it cannot
+    be read back); a configuration without modes has no ``modes`` key, as before modes existed.
     """
 
     foil: str = "flat"
@@ -194,7 +269,13 @@ class SolverConfig:
 
     # -- validation -------------------------------------------------------------------------------
     def validate(self) -> None:
-        """Raise ``ValueError`` naming the field, the value and the reason for any bad setting."""
+        """Check every setting.
+
+        Raises
+        ------
+        ValueError
+            Naming the field, the value and the reason for any bad setting.
+        """
 
         def real(name, lo=None, hi=None, lo_open=False, hi_open=False):
             v = getattr(self, name)
@@ -241,6 +322,7 @@ class SolverConfig:
     # -- conveniences -----------------------------------------------------------------------------
     @property
     def has_flap(self) -> bool:
+        """Whether the foil has a flap (``hinge`` is not None)."""
         return self.hinge is not None
 
     @property
@@ -250,14 +332,22 @@ class SolverConfig:
 
     @property
     def q_ref(self) -> float:
-        """Dynamic pressure ½ρU² of the reference speed."""
+        """Dynamic pressure ½ρU² of the reference speed [mass/(length·time²)]."""
         return 0.5 * self.rho * self.u_ref**2
 
     def replace(self, **changes) -> "SolverConfig":
+        """A copy with the fields given in ``changes`` replaced (and validated)."""
         return replace(self, **changes)
 
     def as_dict(self) -> dict:
-        """Plain-data form (JSON-serialisable) of the whole configuration."""
+        """Plain-data form (JSON-serialisable) of the whole configuration.
+
+        Returns
+        -------
+        dict
+            The fields by name, ``scheme`` and ``wake`` as dictionaries, ``modes`` as a list of
+            dictionaries (no ``modes`` key without modes).
+        """
         d = {f.name: getattr(self, f.name) for f in fields(self)}
         d["scheme"] = asdict(self.scheme)
         d["wake"] = asdict(self.wake)
@@ -269,6 +359,23 @@ class SolverConfig:
 
     @classmethod
     def from_dict(cls, d: dict) -> "SolverConfig":
+        """The configuration of a dictionary made by :meth:`as_dict`.
+
+        Parameters
+        ----------
+        d : dict
+            The plain-data form.
+
+        Returns
+        -------
+        SolverConfig
+            The configuration.
+
+        Raises
+        ------
+        ValueError
+            For any bad setting.
+        """
         d = dict(d)
         if isinstance(d.get("scheme"), dict):
             d["scheme"] = Scheme(**d["scheme"])
