@@ -3,6 +3,8 @@
 The solver asks a deformation only for these things, so that a new kind (modal camber shapes for a
 flexible foil, say) needs no change in the solver:
 
+Notes
+-----
 * ``breaks`` — chord fractions x/c where ∂η/∂x may jump (quadrature is split there);
 * ``shape(xc, body)`` → (η/c, ∂η/∂x, ∂η/∂t / c) at chord fractions ``xc`` for the body state
   ``body`` (a :class:`~ldvm_cosim.aero.state.BodyState`); ∂η/∂t is in 1/time units times c, so the
@@ -34,25 +36,87 @@ __all__ = ["Deformation", "Rigid", "Flap", "Modes", "FlapModes", "deformation_fo
 
 
 class Deformation:
-    """Interface of a camber deformation (see the module docstring)."""
+    """Interface of a camber deformation.
+
+    The solver asks a deformation only for ``breaks``, ``shape``, ``force_weight``,
+    ``mode_weights`` and ``on_grid`` (see the module docstring).
+
+    Attributes
+    ----------
+    breaks : tuple of float
+        Chord fractions x/c where ∂η/∂x may jump (quadrature is split there).
+    n_modes : int
+        The number of modal coordinates (0 without modes).
+    """
 
     breaks: tuple[float, ...] = ()
 
     def shape(self, xc: np.ndarray, body) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # pragma: no cover
+        """The deformation at chord fractions ``xc`` for a body state.
+
+        Parameters
+        ----------
+        xc : ndarray
+            Chord fractions x/c.
+        body : BodyState
+            The body state (:class:`~ldvm_cosim.aero.state.BodyState`).
+
+        Returns
+        -------
+        eta : ndarray
+            η/c, positive up.
+        slope : ndarray
+            ∂η/∂x.
+        rate : ndarray
+            (∂η/∂t)/c [1/time unit]; the solver multiplies η and ∂η/∂t by the chord.
+        """
         raise NotImplementedError
 
     def force_weight(self, xc: np.ndarray) -> np.ndarray:  # pragma: no cover
+        """The weight w(x)/c of the generalised force conjugate to the deformation coordinate.
+
+        Parameters
+        ----------
+        xc : ndarray
+            Chord fractions x/c.
+
+        Returns
+        -------
+        ndarray
+            w/c at ``xc``: the hinge moment is ∫ Δp w dx with w = (x_b − x) aft of the hinge.
+        """
         raise NotImplementedError
 
     n_modes: int = 0
 
     def mode_weights(self, xc: np.ndarray) -> np.ndarray:
-        """φ_j at ``xc``, shape (n_modes, len(xc)); no rows unless the deformation has modes."""
+        """The weights φ_j(x/c) of the modal generalised forces.
+
+        Parameters
+        ----------
+        xc : ndarray
+            Chord fractions x/c.
+
+        Returns
+        -------
+        ndarray
+            φ_j at ``xc``, shape (n_modes, len(xc)); no rows unless the deformation has modes.
+        """
         return np.zeros((0, np.asarray(xc).shape[0]))
 
     def on_grid(self, xc_nodes: np.ndarray, xc_q: np.ndarray, xc_panel: np.ndarray):
-        """A function ``body -> (η_n, rate_n, η_q, slope_q, rate_q, η_p)`` (each over c as in
-        ``shape``) on these three fixed grids."""
+        """The deformation on three fixed grids, as a function of the body state.
+
+        Parameters
+        ----------
+        xc_nodes, xc_q, xc_panel : ndarray
+            Chord fractions of the nodes, the quadrature points and the panels.
+
+        Returns
+        -------
+        callable
+            ``body -> (η_n, rate_n, η_q, slope_q, rate_q, η_p)`` (each over c as in ``shape``).
+        """
 
         def deform(body):
             eta_n, _, rate_n = self.shape(xc_nodes, body)
@@ -67,24 +131,39 @@ class Rigid(Deformation):
     """No deformation: η_def = 0; the generalised force is identically zero."""
 
     def shape(self, xc, body):
+        """Zeros for η/c, ∂η/∂x and (∂η/∂t)/c."""
         z = np.zeros_like(xc)
         return z, z, z
 
     def force_weight(self, xc):
+        """Zero."""
         return np.zeros_like(xc)
 
 
 @dataclass(frozen=True)
 class Flap(Deformation):
-    """A plain trailing-edge flap hinged at x_b/c = ``hinge``, rotating rigidly by β (TE down +)."""
+    """A plain trailing-edge flap hinged at x_b/c = ``hinge``, rotating rigidly by β (TE down +).
+
+    Parameters
+    ----------
+    hinge : float
+        x_b/c.
+
+    Notes
+    -----
+    Aft of the hinge η_def = (x_b − x) tan β (negative for β > 0), ∂η/∂x = −tan β,
+    ∂η/∂t = (x_b − x) β̇ sec²β; zero ahead of it.
+    """
 
     hinge: float
 
     @property
     def breaks(self):
+        """The hinge."""
         return (self.hinge,)
 
     def shape(self, xc, body):
+        """η/c, ∂η/∂x and (∂η/∂t)/c of the flap deflection ``body.beta`` at rate ``body.beta_dot``."""
         aft = xc > self.hinge
         arm = np.where(aft, self.hinge - xc, 0.0)  # (x_b − x)/c aft of the hinge, 0 ahead
         t = np.tan(body.beta)
@@ -95,51 +174,77 @@ class Flap(Deformation):
         return eta, slope, rate
 
     def force_weight(self, xc):
+        """(x_b − x)/c aft of the hinge, 0 ahead: the hinge moment's weight."""
         return np.where(xc > self.hinge, self.hinge - xc, 0.0)
 
 
 @dataclass(frozen=True)
 class Modes(Deformation):
-    """Modal camber η_def = c Σ q_j φ_j(x/c) (module docstring); ``shapes`` the
-    :class:`~.modes.ModeShape` of each mode, ``pivot`` x_p/c (for shapes that depend on it)."""
+    """Modal camber η_def = c Σ q_j φ_j(x/c) (module docstring).
+
+    Parameters
+    ----------
+    shapes : tuple of ModeShape
+        The :class:`~.modes.ModeShape` of each mode.
+    pivot : float, optional
+        x_p/c (for shapes that depend on it).
+    """
 
     shapes: tuple
     pivot: float = 0.25
 
     @property
     def n_modes(self) -> int:
+        """The number of modes."""
         return len(self.shapes)
 
     @property
     def breaks(self):
+        """The shapes' breaks, sorted, without repeats."""
         return tuple(sorted({b for m in self.shapes for b in m.breaks}))
 
     def _tables(self, xc):
+        """φ_j and φ_j' at ``xc``, each of shape (n_modes, len(xc))."""
         phi = np.array([m.values(xc, self.pivot) for m in self.shapes], dtype=float).reshape(self.n_modes, -1)
         dphi = np.array([m.slopes(xc, self.pivot) for m in self.shapes], dtype=float).reshape(self.n_modes, -1)
         return phi, dphi
 
     def shape(self, xc, body):
+        """η/c = Σ q_j φ_j, ∂η/∂x = Σ q_j φ_j' and (∂η/∂t)/c = Σ q̇_j φ_j at ``xc``."""
         phi, dphi = self._tables(np.asarray(xc, dtype=float))
         q = np.array(body.q, dtype=float)
         qd = np.array(body.q_dot, dtype=float)
         return q @ phi, q @ dphi, qd @ phi
 
     def force_weight(self, xc):
+        """Zero (no flap: the modal forces are weighted by :meth:`mode_weights`)."""
         return np.zeros_like(np.asarray(xc, dtype=float))
 
     def mode_weights(self, xc):
+        """φ_j at ``xc``, shape (n_modes, len(xc))."""
         return np.ascontiguousarray(self._tables(np.asarray(xc, dtype=float))[0])
 
     def table(self, xc_nodes, xc_q, xc_panel) -> np.ndarray:
-        """φ_j on the nodes, the quadrature points and the panels, then φ_j' on the quadrature
-        points: one row a mode. [q; q̇] times it gives η/c and ∂η/∂x (row 0) and (∂η/∂t)/c (row 1);
-        the solver hands it to the compiled sub-step, which does that product."""
+        """The modal table of three grids: φ_j on the nodes, the quadrature points and the panels,
+        then φ_j' on the quadrature points.
+
+        Parameters
+        ----------
+        xc_nodes, xc_q, xc_panel : ndarray
+            Chord fractions of the nodes, the quadrature points and the panels.
+
+        Returns
+        -------
+        ndarray
+            One row a mode. [q; q̇] times it gives η/c and ∂η/∂x (row 0) and (∂η/∂t)/c (row 1);
+            the solver hands it to the compiled sub-step, which does that product.
+        """
         return np.ascontiguousarray(np.concatenate(
             [self._tables(np.concatenate([xc_nodes, xc_q, xc_panel]))[0],
              self._tables(np.asarray(xc_q, dtype=float))[1]], axis=1))
 
     def on_grid(self, xc_nodes, xc_q, xc_panel):
+        """As :meth:`Deformation.on_grid`, from the shapes tabulated once (:meth:`table`)."""
         n_n, n_q, n_p = len(xc_nodes), len(xc_q), len(xc_panel)
         table = self.table(xc_nodes, xc_q, xc_panel)
         m = self.n_modes
@@ -159,31 +264,47 @@ class Modes(Deformation):
 
 @dataclass(frozen=True)
 class FlapModes(Deformation):
-    """A flap and modal camber together: their deformations add (η, slope and rate); the
-    hinge-moment weight is the flap's, the modal weights the modes'."""
+    """A flap and modal camber together.
+
+    Their deformations add (η, slope and rate); the hinge-moment weight is the flap's, the modal
+    weights the modes'.
+
+    Parameters
+    ----------
+    flap : Flap
+        The flap.
+    modes : Modes
+        The modal camber.
+    """
 
     flap: Flap
     modes: Modes
 
     @property
     def n_modes(self) -> int:
+        """The number of modes."""
         return self.modes.n_modes
 
     @property
     def breaks(self):
+        """The flap's and the modes' breaks, sorted, without repeats."""
         return tuple(sorted(set(self.flap.breaks) | set(self.modes.breaks)))
 
     def shape(self, xc, body):
+        """The sums of the flap's and the modes' η/c, ∂η/∂x and (∂η/∂t)/c."""
         a, b = self.flap.shape(xc, body), self.modes.shape(xc, body)
         return a[0] + b[0], a[1] + b[1], a[2] + b[2]
 
     def force_weight(self, xc):
+        """The flap's hinge-moment weight."""
         return self.flap.force_weight(xc)
 
     def mode_weights(self, xc):
+        """The modes' weights."""
         return self.modes.mode_weights(xc)
 
     def on_grid(self, xc_nodes, xc_q, xc_panel):
+        """The sum of the flap's and the modes' grid functions."""
         f = Deformation.on_grid(self.flap, xc_nodes, xc_q, xc_panel)
         m = self.modes.on_grid(xc_nodes, xc_q, xc_panel)
 
@@ -194,8 +315,22 @@ class FlapModes(Deformation):
 
 
 def deformation_for(hinge: float | None, shapes: tuple = (), pivot: float = 0.25) -> Deformation:
-    """The deformation of a configuration: :class:`Rigid`, :class:`Flap`, :class:`Modes` or
-    :class:`FlapModes`."""
+    """The deformation of a configuration.
+
+    Parameters
+    ----------
+    hinge : float or None
+        Flap hinge x_b/c, or None without a flap.
+    shapes : tuple of ModeShape, optional
+        The mode shapes (empty: no modes).
+    pivot : float, optional
+        x_p/c.
+
+    Returns
+    -------
+    Deformation
+        :class:`Rigid`, :class:`Flap`, :class:`Modes` or :class:`FlapModes`.
+    """
     if not shapes:
         return Flap(hinge) if hinge is not None else Rigid()
     modes = Modes(tuple(shapes), float(pivot))
