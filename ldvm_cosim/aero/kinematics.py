@@ -21,7 +21,26 @@ __all__ = ["to_inertial", "hermite_states"]
 
 
 def to_inertial(x_rel, eta, alpha, x_pivot, h):
-    """Inertial (X, Z) of body points at x − x_p = ``x_rel`` with camber ``eta`` [length]."""
+    """Inertial (X, Z) of body points.
+
+    Parameters
+    ----------
+    x_rel : float or ndarray
+        x − x_p [length], along the chord towards the TE.
+    eta : float or ndarray
+        Camber η [length], positive up.
+    alpha : float
+        Pitch [rad], positive nose-up.
+    x_pivot : float
+        Inertial X of the pivot [length].
+    h : float
+        Heave of the pivot [length], positive up.
+
+    Returns
+    -------
+    X, Z : float or ndarray
+        X = X_p + (x − x_p) cos α + η sin α, Z = h − (x − x_p) sin α + η cos α [length].
+    """
     ca, sa = math.cos(alpha), math.sin(alpha)
     return x_pivot + x_rel * ca + eta * sa, h - x_rel * sa + eta * ca
 
@@ -38,9 +57,22 @@ def hermite_states(b0: BodyState, b1: BodyState, interval: float, n: int) -> lis
     """The n states at fractions k/n (k = 1…n) of ``interval`` between ``b0`` and ``b1``.
 
     α, h, β and the modal coordinates q_j follow cubic Hermite interpolation of their values and
-    rates at both ends; the forward speed (when given) varies linearly. The last state is ``b1``
-    itself. (``b0`` and ``b1`` have as many modal coordinates: the solver has checked ``b1``, and
-    ``b0`` is a state it accepted.)
+    rates at both ends; the forward speed (when given) varies linearly.
+
+    Parameters
+    ----------
+    b0, b1 : BodyState
+        The states at the start and the end of the interval. They have as many modal
+        coordinates: the solver has checked ``b1``, and ``b0`` is a state it accepted.
+    interval : float
+        The interval's length [time unit].
+    n : int
+        The number of states.
+
+    Returns
+    -------
+    list of BodyState
+        The n states; the last is ``b1`` itself.
     """
     out = []
     for k in range(1, n):
@@ -64,8 +96,22 @@ def hermite_states(b0: BodyState, b1: BodyState, interval: float, n: int) -> lis
 
 
 def extrapolated_start(b1: BodyState, interval: float) -> BodyState:
-    """The state ``interval`` before ``b1`` if the body had moved at ``b1``'s rates (used when a
-    solver's first step has no known start state)."""
+    """The state ``interval`` before ``b1`` if the body had moved at ``b1``'s rates.
+
+    Used when a solver's first step has no known start state.
+
+    Parameters
+    ----------
+    b1 : BodyState
+        The state at the end of the interval.
+    interval : float
+        The interval's length [time unit].
+
+    Returns
+    -------
+    BodyState
+        The values moved back linearly at ``b1``'s rates, the rates and forward speed ``b1``'s.
+    """
     return BodyState(
         b1.alpha - b1.alpha_dot * interval, b1.alpha_dot,
         b1.h - b1.h_dot * interval, b1.h_dot,

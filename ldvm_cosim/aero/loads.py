@@ -27,6 +27,8 @@ Closed forms for the rigid flat plate (Ramesh et al. 2014; docs/formulation.md),
 the moment configurable (11/64 from the pressure integral; the classic codes print 3/16); the
 Γ_LE correction adds 2Γ̇_LE/U² to Cn and −Γ̇_LE/U² to the moment about the leading edge.
 
+Notes
+-----
 Two layers: :func:`pressure_coefficients` and :func:`closed_form_coefficients` are the compiled
 arithmetic the sub-step calls; :func:`pressure_loads` and :func:`closed_form_loads` are the same
 arithmetic called from Python with a :class:`~ldvm_cosim.aero.chord.ChordGrid`, returning
@@ -51,6 +53,26 @@ __all__ = ["LoadCoefficients", "pressure_loads", "closed_form_loads", "pressure_
 
 @dataclass(frozen=True)
 class LoadCoefficients:
+    """The load coefficients of a Fourier solution (over ½ρU²c, moments over ½ρU²c²).
+
+    Parameters
+    ----------
+    cn : float
+        Normal force, body axes, positive along the upward normal.
+    cs : float
+        Leading-edge suction, Cs = 2πA_0².
+    cx_pressure : float
+        Chordwise pressure force towards the LE, Cx_p = ∫ Δp η_x dx / (½ρU²c).
+    cl : float
+        Lift, Cn cos α + (Cs + Cx_p) sin α, positive up.
+    cd : float
+        Drag, Cn sin α − (Cs + Cx_p) cos α, positive downstream.
+    cm : float
+        Pitching moment about the pivot, positive nose-up.
+    ch : float
+        Hinge moment, positive in the +β sense.
+    """
+
     cn: float
     cs: float
     cx_pressure: float
@@ -62,16 +84,52 @@ class LoadCoefficients:
 
 @njit(cache=True)
 def resolve(cn, cs, cxp, cm, ch, ca, sa):
-    """(cn, cs, cx_pressure, cl, cd, cm, ch): the body-axis coefficients and their wind-axis
-    resolution at cos α = ``ca``, sin α = ``sa``."""
+    """The body-axis coefficients and their wind-axis resolution at cos α = ``ca``, sin α = ``sa``.
+
+    Parameters
+    ----------
+    cn, cs, cxp, cm, ch : float
+        Normal force, suction, chordwise pressure force, moment and hinge moment coefficients.
+    ca, sa : float
+        cos α and sin α.
+
+    Returns
+    -------
+    tuple of float
+        (cn, cs, cx_pressure, cl, cd, cm, ch), with Cl = Cn cos α + (Cs + Cx_p) sin α and
+        Cd = Cn sin α − (Cs + Cx_p) cos α.
+    """
     cx = cs + cxp
     return cn, cs, cxp, cn * ca + cx * sa, cn * sa - cx * ca, cm, ch
 
 
 @njit(cache=True)
 def pressure_elements(gamma_sin_m, circ_m, w_q, sin_q, a, a_dot, gamma_le_dot, v_t_q, eta_x_q, chord, u_ref):
-    """(Δp/ρ) dx at each quadrature point: the pressure jump (positive pushing the aerofoil along
-    its upward normal) times the point's share of the chord, per unit density."""
+    """(Δp/ρ) dx at each quadrature point.
+
+    Parameters
+    ----------
+    gamma_sin_m, circ_m : ndarray
+        The grid's matrices giving γ sin θ / (2U) and the bound circulation from the coefficients.
+    w_q, sin_q : ndarray
+        Quadrature weights and sin θ at the quadrature points.
+    a, a_dot : ndarray
+        A_n and dA_n/dt.
+    gamma_le_dot : float
+        dΓ_LE/dt [length²/time²].
+    v_t_q : ndarray
+        V_t at the quadrature points [length/time].
+    eta_x_q : ndarray
+        Camber slope there.
+    chord, u_ref : float
+        c [length] and U [length/time].
+
+    Returns
+    -------
+    ndarray
+        The pressure jump (positive pushing the aerofoil along its upward normal) times the
+        point's share of the chord, per unit density [length³/time²].
+    """
     c, u = chord, u_ref
     gs_m = gamma_sin_m @ a
     pd_m = circ_m @ a_dot
@@ -87,7 +145,26 @@ def pressure_elements(gamma_sin_m, circ_m, w_q, sin_q, a, a_dot, gamma_le_dot, v
 
 @njit(cache=True)
 def coefficients_of(wdp, eta_x_q, xc_q, weight_q, a, ca, sa, chord, u_ref, pivot):
-    """The tuple of :func:`resolve` from the pressure elements ``wdp`` (:func:`pressure_elements`)."""
+    """The coefficients from the pressure elements ``wdp`` (:func:`pressure_elements`).
+
+    Parameters
+    ----------
+    wdp : ndarray
+        (Δp/ρ) dx at the quadrature points.
+    eta_x_q, xc_q, weight_q : ndarray
+        Camber slope, x/c and hinge-moment weight (x_b − x)/c at the quadrature points.
+    a : ndarray
+        A_n (A_0 gives the suction).
+    ca, sa : float
+        cos α and sin α.
+    chord, u_ref, pivot : float
+        c [length], U [length/time], x_p/c.
+
+    Returns
+    -------
+    tuple of float
+        The tuple of :func:`resolve`.
+    """
     c, u = chord, u_ref
     n = wdp.shape[0]
     wdp_x = np.empty(n)
@@ -108,8 +185,22 @@ def coefficients_of(wdp, eta_x_q, xc_q, weight_q, a, ca, sa, chord, u_ref, pivot
 
 @njit(cache=True)
 def generalised_forces(wdp, modal_w, chord, u_ref):
-    """C_Qj = ∫ ΔC_p φ_j d(x/c) for each row φ_j of ``modal_w`` (shape (n_modes, n_q), the shapes
-    at the quadrature points), normalised as Ch: Σ (Δp/ρ) dx φ_j / (½U² c). No rows, no forces."""
+    """The modal generalised forces C_Qj = ∫ ΔC_p φ_j d(x/c).
+
+    Parameters
+    ----------
+    wdp : ndarray
+        (Δp/ρ) dx at the quadrature points (:func:`pressure_elements`).
+    modal_w : ndarray
+        Shape (n_modes, n_q): the shapes φ_j at the quadrature points, one row a mode.
+    chord, u_ref : float
+        c [length] and U [length/time].
+
+    Returns
+    -------
+    ndarray
+        C_Qj for each row φ_j, normalised as Ch: Σ (Δp/ρ) dx φ_j / (½U² c). No rows, no forces.
+    """
     q = 0.5 * u_ref * u_ref
     m, n = modal_w.shape[0], wdp.shape[0]
     out = np.empty(m)
@@ -124,8 +215,16 @@ def generalised_forces(wdp, modal_w, chord, u_ref):
 @njit(cache=True)
 def pressure_coefficients(gamma_sin_m, circ_m, w_q, sin_q, xc_q, a, a_dot, gamma_le_dot, v_t_q, eta_x_q, weight_q,
                           ca, sa, chord, u_ref, pivot):
-    """:func:`pressure_loads` on the grid's arrays (``gamma_sin``, ``circ``, ``weight_q``, ``sin_q``,
-    ``xc_q``), compiled; returns the tuple of :func:`resolve`."""
+    """:func:`pressure_loads` on the grid's arrays, compiled.
+
+    The grid's arrays are ``gamma_sin``, ``circ``, ``weight_q``, ``sin_q``, ``xc_q``; the other
+    arguments are those of :func:`pressure_elements` and :func:`coefficients_of`.
+
+    Returns
+    -------
+    tuple of float
+        The tuple of :func:`resolve`.
+    """
     wdp = pressure_elements(gamma_sin_m, circ_m, w_q, sin_q, a, a_dot, gamma_le_dot, v_t_q, eta_x_q, chord, u_ref)
     return coefficients_of(wdp, eta_x_q, xc_q, weight_q, a, ca, sa, chord, u_ref, pivot)
 
@@ -133,8 +232,16 @@ def pressure_coefficients(gamma_sin_m, circ_m, w_q, sin_q, xc_q, a, a_dot, gamma
 @njit(cache=True)
 def closed_form_coefficients(gamma_sin_m, w_q, xc_q, a, a_dot, gamma_le_dot, v_n, u_t_q, ca, sa, chord, u_ref, pivot,
                              cm_a1_coeff):
-    """:func:`closed_form_loads` on the grid's arrays (``gamma_sin``, ``weight_q``, ``xc_q``),
-    compiled; returns the tuple of :func:`resolve`."""
+    """:func:`closed_form_loads` on the grid's arrays, compiled.
+
+    The grid's arrays are ``gamma_sin``, ``weight_q``, ``xc_q``; the other arguments are those of
+    :func:`closed_form_loads`.
+
+    Returns
+    -------
+    tuple of float
+        The tuple of :func:`resolve` (no chordwise pressure force, no hinge moment).
+    """
     c, u = chord, u_ref
     tp = 2.0 * math.pi
     gs_m = gamma_sin_m @ a
@@ -162,9 +269,31 @@ def closed_form_coefficients(gamma_sin_m, w_q, xc_q, a, a_dot, gamma_le_dot, v_n
 def pressure_loads(grid, a, a_dot, gamma_le_dot, v_t_q, eta_x_q, weight_q, alpha, chord, u_ref, pivot) -> LoadCoefficients:
     """Loads by integrating Δp on the quadrature grid.
 
-    ``a``, ``a_dot``: A_n and dA_n/dt; ``gamma_le_dot``: dΓ_LE/dt [length²/time²]; ``v_t_q``: V_t at
-    the quadrature points [length/time]; ``eta_x_q``: camber slope there; ``weight_q``: the hinge-moment
-    weight (x_b − x)/c there; ``pivot``: x_p/c.
+    Parameters
+    ----------
+    grid : ChordGrid
+        The chord grid (:class:`~ldvm_cosim.aero.chord.ChordGrid`).
+    a, a_dot : array_like
+        A_n and dA_n/dt.
+    gamma_le_dot : float
+        dΓ_LE/dt [length²/time²].
+    v_t_q : array_like
+        V_t at the quadrature points [length/time].
+    eta_x_q : array_like
+        Camber slope there.
+    weight_q : array_like
+        The hinge-moment weight (x_b − x)/c there.
+    alpha : float
+        Pitch [rad], positive nose-up.
+    chord, u_ref : float
+        c [length] and U [length/time].
+    pivot : float
+        x_p/c.
+
+    Returns
+    -------
+    LoadCoefficients
+        The coefficients.
     """
     cn, cs, cxp, cl, cd, cm, ch = pressure_coefficients(
         grid.gamma_sin, grid.circ, grid.weight_q, grid.sin_q, grid.xc_q, _f64(a), _f64(a_dot), float(gamma_le_dot),
@@ -174,8 +303,34 @@ def pressure_loads(grid, a, a_dot, gamma_le_dot, v_t_q, eta_x_q, weight_q, alpha
 
 
 def closed_form_loads(grid, a, a_dot, gamma_le_dot, v_n, u_t_q, alpha, chord, u_ref, pivot, cm_a1_coeff) -> LoadCoefficients:
-    """Rigid flat plate closed forms. ``v_n`` = U cos α + ḣ sin α; ``u_t_q``: free-vortex chordwise
-    velocity at the quadrature points."""
+    """Rigid flat plate closed forms.
+
+    Parameters
+    ----------
+    grid : ChordGrid
+        The chord grid (:class:`~ldvm_cosim.aero.chord.ChordGrid`).
+    a, a_dot : array_like
+        A_n and dA_n/dt.
+    gamma_le_dot : float
+        dΓ_LE/dt [length²/time²].
+    v_n : float
+        U cos α + ḣ sin α [length/time].
+    u_t_q : array_like
+        Free-vortex chordwise velocity at the quadrature points [length/time].
+    alpha : float
+        Pitch [rad], positive nose-up.
+    chord, u_ref : float
+        c [length] and U [length/time].
+    pivot : float
+        x_p/c.
+    cm_a1_coeff : float
+        Coefficient of dA1/dt in the moment (11/64 or the classic 3/16).
+
+    Returns
+    -------
+    LoadCoefficients
+        The coefficients.
+    """
     cn, cs, cxp, cl, cd, cm, ch = closed_form_coefficients(
         grid.gamma_sin, grid.weight_q, grid.xc_q, _f64(a), _f64(a_dot), float(gamma_le_dot), float(v_n), _f64(u_t_q),
         math.cos(alpha), math.sin(alpha), float(chord), float(u_ref), float(pivot), float(cm_a1_coeff))
