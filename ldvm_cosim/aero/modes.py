@@ -20,6 +20,8 @@ the shapes φ_j given in ``SolverConfig(modes=...)``. Each entry is one of
   not-a-knot ends), which must cover 0 ≤ x/c ≤ 1 (or a :class:`Table`);
 * a vectorised callable x/c → φ (or a :class:`Callable`, which may carry its derivative).
 
+Notes
+-----
 Every built-in shape is normalised to max |φ| = 1 on the chord, with φ > 0 at the trailing edge
 (for ``clamped_pivot`` modes of the forward side: φ > 0 at the leading edge); tables and callables
 are used as given. Slopes dφ/d(x/c) are analytic for built-ins and splines; for a callable
@@ -55,36 +57,79 @@ _KINDS = ("polynomial", "chebyshev", "beam")
 
 
 class ModeShape:
-    """Interface of one mode shape φ(x/c): ``values(xc, pivot)``, ``slopes(xc, pivot)`` (dφ/d(x/c)),
-    ``as_dict()`` (its plain-data description), ``breaks`` (chord fractions where the slope jumps)."""
+    """Interface of one mode shape φ(x/c).
+
+    A shape offers ``values(xc, pivot)``, ``slopes(xc, pivot)`` (dφ/d(x/c)), ``as_dict()`` (its
+    plain-data description) and ``breaks``.
+
+    Attributes
+    ----------
+    breaks : tuple of float
+        Chord fractions where the slope jumps.
+    """
 
     breaks: tuple = ()
 
     def values(self, xc: np.ndarray, pivot: float) -> np.ndarray:  # pragma: no cover
+        """φ at chord fractions ``xc``.
+
+        Parameters
+        ----------
+        xc : ndarray
+            Chord fractions x/c.
+        pivot : float
+            x_p/c (for shapes that depend on it).
+
+        Returns
+        -------
+        ndarray
+            φ (dimensionless; η_def = c Σ q_j φ_j, positive up).
+        """
         raise NotImplementedError
 
     def slopes(self, xc: np.ndarray, pivot: float) -> np.ndarray:  # pragma: no cover
+        """dφ/d(x/c) at chord fractions ``xc`` (parameters as :meth:`values`)."""
         raise NotImplementedError
 
     def as_dict(self) -> dict:  # pragma: no cover
+        """The shape's plain-data description (module docstring)."""
         raise NotImplementedError
 
 
 # ------------------------------------------------------------------------------------- beams
 def _cantilever_eq(b):
+    """The cantilever's characteristic function of β (zero at its eigenvalues)."""
     return math.cos(b) + 1.0 / math.cosh(b)  # cos β cosh β + 1 = 0, divided by cosh β
 
 
 def _free_free_eq(b):
+    """The free–free beam's characteristic function of β (zero at its eigenvalues)."""
     return math.cos(b) - 1.0 / math.cosh(b)  # cos β cosh β − 1 = 0, divided by cosh β
 
 
 @lru_cache(maxsize=None)
 def beam_eigenvalue(support: str, k: int) -> float:
-    """βL of the k-th (1-based) elastic mode of a uniform beam: ``"cantilever"`` (clamped–free,
-    1.8751, 4.6941, …) or ``"free_free"`` (4.7300, 7.8532, …), a root of the characteristic
-    equation found by ``scipy.optimize.brentq`` in its bracket [(k−1)π, kπ] (cantilever) or
-    [kπ, (k+1)π] (free–free)."""
+    """βL of the k-th (1-based) elastic mode of a uniform beam.
+
+    Parameters
+    ----------
+    support : str
+        ``"cantilever"`` (clamped–free, 1.8751, 4.6941, …) or ``"free_free"`` (4.7300, 7.8532, …).
+    k : int
+        The mode number, from 1.
+
+    Returns
+    -------
+    float
+        βL (dimensionless), a root of the characteristic equation found by
+        ``scipy.optimize.brentq`` in its bracket [(k−1)π, kπ] (cantilever) or [kπ, (k+1)π]
+        (free–free).
+
+    Raises
+    ------
+    ValueError
+        For another ``support``.
+    """
     from scipy.optimize import brentq
 
     if support == "cantilever":
@@ -104,6 +149,7 @@ def _cantilever(s, b):
 
 
 def _free_free(s, b):
+    """Free–free beam shape and its derivative d/ds at s = distance from the leading end / length."""
     sigma = (math.cosh(b) - math.cos(b)) / (math.sinh(b) - math.sin(b))
     bs = b * s
     phi = np.cosh(bs) + np.cos(bs) - sigma * (np.sinh(bs) + np.sin(bs))
@@ -112,8 +158,11 @@ def _free_free(s, b):
 
 
 def _pivot_mode(n: int, pivot: float):
-    """(side, k): the n-th mode of a beam clamped at x_p: side +1 aft, −1 forward, k the side's
-    cantilever mode number; ordered by (β_k / L_side)², the aft side first on a tie."""
+    """(side, k) of the n-th mode of a beam clamped at x_p.
+
+    side is +1 aft, −1 forward, k the side's cantilever mode number; the modes are ordered by
+    (β_k / L_side)², the aft side first on a tie.
+    """
     cands = []
     for side, length in ((1, 1.0 - pivot), (-1, pivot)):
         if length <= 0.0:
@@ -127,8 +176,22 @@ def _pivot_mode(n: int, pivot: float):
 
 @dataclass(frozen=True)
 class Builtin(ModeShape):
-    """A built-in shape (module docstring): ``kind`` "polynomial", "chebyshev" or "beam", order
-    ``n``, and for beams ``support``."""
+    """A built-in shape (module docstring).
+
+    Parameters
+    ----------
+    kind : str
+        "polynomial", "chebyshev" or "beam".
+    n : int
+        The order: 0…20 for polynomials and Chebyshev polynomials, 1…:data:`BEAM_MAX_N` for beams.
+    support : str or None, optional
+        For beams, one of :data:`BEAM_SUPPORTS`; None for the others.
+
+    Raises
+    ------
+    ValueError
+        For an unknown kind, a non-integer or out-of-range ``n``, or a wrong ``support``.
+    """
 
     kind: str
     n: int
@@ -152,6 +215,7 @@ class Builtin(ModeShape):
                 raise ValueError(f"mode {self.kind} n = {self.n!r}: must be 0…20")
 
     def _raw(self, xc, pivot):
+        """The unnormalised shape and its slope d/d(x/c) at ``xc``."""
         xc = np.asarray(xc, dtype=float)
         if self.kind == "polynomial":
             n = self.n
@@ -188,12 +252,15 @@ class Builtin(ModeShape):
         return math.copysign(1.0 / big, end)
 
     def values(self, xc, pivot=0.25):
+        """φ at ``xc``, normalised (module docstring)."""
         return self._scale(float(pivot)) * self._raw(xc, float(pivot))[0]
 
     def slopes(self, xc, pivot=0.25):
+        """dφ/d(x/c) at ``xc``, analytic."""
         return self._scale(float(pivot)) * self._raw(xc, float(pivot))[1]
 
     def as_dict(self):
+        """``{"kind": ..., "n": ...}``, with ``"support"`` for beams."""
         d = {"kind": self.kind, "n": self.n}
         if self.support is not None:
             d["support"] = self.support
@@ -202,8 +269,21 @@ class Builtin(ModeShape):
 
 @dataclass(frozen=True)
 class Table(ModeShape):
-    """A tabulated shape: the cubic spline (not-a-knot) through (``x``, ``eta``), x/c strictly
-    increasing and covering [0, 1]."""
+    """A tabulated shape: the cubic spline (not-a-knot) through (``x``, ``eta``).
+
+    Parameters
+    ----------
+    x : sequence of float
+        x/c, strictly increasing and covering [0, 1]; at least 4 points.
+    eta : sequence of float
+        φ at those points, as many as ``x``.
+
+    Raises
+    ------
+    ValueError
+        If the lengths differ or are below 4, a value is not finite, or ``x`` is not strictly
+        increasing or does not cover [0, 1].
+    """
 
     x: tuple
     eta: tuple
@@ -227,22 +307,41 @@ class Table(ModeShape):
         object.__setattr__(self, "_spline", CubicSpline(x, e))
 
     def values(self, xc, pivot=0.25):
+        """φ at ``xc``, from the spline."""
         return self._spline(np.asarray(xc, dtype=float))
 
     def slopes(self, xc, pivot=0.25):
+        """dφ/d(x/c) at ``xc``, the spline's derivative."""
         return self._spline(np.asarray(xc, dtype=float), 1)
 
     def as_dict(self):
+        """``{"kind": "table", "x": [...], "eta": [...]}``, the table in full."""
         return {"kind": "table", "x": list(self.x), "eta": list(self.eta)}
 
 
 @dataclass(frozen=True)
 class Callable(ModeShape):
-    """A shape given by a vectorised callable ``func(xc) -> φ``; ``derivative(xc) -> dφ/d(x/c)``
-    (optional: else finite differences, see the module docstring); ``name`` its description in
-    ``as_dict`` (default: the callable's qualified name). Equal when the callables are the same
-    objects. ``breaks``: chord fractions where dφ/d(x/c) jumps (the solver's quadrature is split
-    there, as at a hinge)."""
+    """A shape given by a vectorised callable ``func(xc) -> φ``.
+
+    Equal when the callables are the same objects.
+
+    Parameters
+    ----------
+    func : callable
+        ``func(xc) -> φ``.
+    derivative : callable or None, optional
+        ``derivative(xc) -> dφ/d(x/c)`` (else finite differences, see the module docstring).
+    name : str or None, optional
+        Its description in ``as_dict`` (default: the callable's qualified name).
+    breaks : tuple of float, optional
+        Chord fractions where dφ/d(x/c) jumps (the solver's quadrature is split there, as at a
+        hinge); each in (0, 1).
+
+    Raises
+    ------
+    ValueError
+        If a break is outside (0, 1) or ``func`` or ``derivative`` is not callable.
+    """
 
     func: _CallableType
     derivative: _CallableType | None = None
@@ -261,6 +360,7 @@ class Callable(ModeShape):
             object.__setattr__(self, "name", f"{mod}.{qual}" if mod else qual)
 
     def _call(self, f, xc):
+        """``f(xc)`` as a float array of the shape of ``xc``; ``ValueError`` if not finite."""
         xc = np.asarray(xc, dtype=float)
         v = np.asarray(f(xc), dtype=float)
         if v.shape != xc.shape:
@@ -270,9 +370,11 @@ class Callable(ModeShape):
         return v
 
     def values(self, xc, pivot=0.25):
+        """φ at ``xc``."""
         return self._call(self.func, xc)
 
     def slopes(self, xc, pivot=0.25):
+        """dφ/d(x/c) at ``xc``: the derivative, else finite differences (module docstring)."""
         if self.derivative is not None:
             return self._call(self.derivative, xc)
         xc = np.asarray(xc, dtype=float)
@@ -289,6 +391,7 @@ class Callable(ModeShape):
         return central
 
     def as_dict(self):
+        """``{"kind": "callable", "name": ...}`` (with ``"breaks"`` if any): it cannot be read back."""
         d = {"kind": "callable", "name": self.name}
         if self.breaks:
             d["breaks"] = list(self.breaks)
@@ -296,8 +399,26 @@ class Callable(ModeShape):
 
 
 def from_spec(spec, index: int = 0) -> ModeShape:
-    """One ``SolverConfig.modes`` entry as a :class:`ModeShape` (module docstring); ``ValueError``
-    naming ``SolverConfig.modes[index]`` otherwise."""
+    """One ``SolverConfig.modes`` entry as a :class:`ModeShape` (module docstring).
+
+    Parameters
+    ----------
+    spec : ModeShape, dict, callable or tuple
+        A shape, a built-in or table dict, a vectorised callable or a table
+        ``(x_over_c, eta_over_c)``.
+    index : int, optional
+        The entry's index, for the error message.
+
+    Returns
+    -------
+    ModeShape
+        The shape.
+
+    Raises
+    ------
+    ValueError
+        Naming ``SolverConfig.modes[index]`` for anything else (a callable's description included).
+    """
     where = f"SolverConfig.modes[{index}]"
     try:
         if isinstance(spec, ModeShape):
