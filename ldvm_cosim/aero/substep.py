@@ -14,6 +14,8 @@ The entry points: :func:`advance` runs both in one call (small and medium wakes)
 :func:`solve` and :func:`convect` are called separately, and in between Python computes the
 velocities with fast summation (an FMM) or the parallel direct pass.
 
+Notes
+-----
 **Same numbers as numpy.** Every expression is evaluated in the order the numpy formulation of the
 step evaluated it (the numpy version of the sub-step that this module replaced), with
 no fast-math flags, so the results are the same to the bit: sums use numpy's pairwise summation
@@ -186,6 +188,7 @@ def _camber_points(x_rel, eta_af, eta_d, c, ca, sa, x_piv, h):
 
 @njit(cache=True)
 def _to_body(ux, uz, ca, sa):
+    """Body-axis components (u along the chord, w along the normal) of inertial velocities (ux, uz)."""
     n = ux.shape[0]
     u = np.empty(n)
     w = np.empty(n)
@@ -256,9 +259,26 @@ def _unit_influence(p, grid, px, pz, c4, xn, zn, ca, sa, etax_q):
 
 @njit(cache=True)
 def convection_sources(x, z, g_ind, xp, zp, gp, core4, panel_c4):
-    """The sources that convect the free vortices, in one set of arrays (x, z, Γ, r_c⁴): the free
-    vortices (``g_ind``, the circulation each induces with; core r_c⁴ = ``core4``), then the bound
-    sheet lumped at the panel midpoints (``xp``, ``zp``, ``gp``, ``panel_c4``)."""
+    """The sources that convect the free vortices, in one set of arrays.
+
+    Parameters
+    ----------
+    x, z : ndarray
+        Inertial positions of the free vortices [length].
+    g_ind : ndarray
+        The circulation each free vortex induces with [length²/time], clockwise positive.
+    xp, zp, gp : ndarray
+        The bound sheet lumped at the panel midpoints: positions [length] and circulations.
+    core4 : float
+        r_c⁴ of the free vortices [length⁴].
+    panel_c4 : ndarray
+        r_c⁴ of the panel vortices [length⁴].
+
+    Returns
+    -------
+    x, z, gamma, core4 : ndarray
+        The free vortices, then the panel vortices (x, z, Γ, r_c⁴).
+    """
     n, n_p = x.shape[0], xp.shape[0]
     sx = np.empty(n + n_p)
     sz = np.empty(n + n_p)
@@ -299,6 +319,7 @@ def _rate_scalar(f1, f0, fm1, h2, h1, n_hist, order):
 
 @njit(cache=True)
 def _last_of(kind, k):
+    """The index of the last vortex of kind ``k`` in ``kind`` (−1 if there is none)."""
     for i in range(kind.shape[0] - 1, -1, -1):
         if kind[i] == k:
             return i
@@ -700,7 +721,22 @@ def _counts(kind):
 # when a call is dispatched, a namedtuple in Python (several times slower per call).
 @njit(cache=True)
 def solve(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, gust, pow4, modal):
-    """:func:`_solve` (the caller convects: fast summation, or the parallel direct pass)."""
+    """The first half of a sub-step, :func:`_solve`, called from Python.
+
+    The caller convects: fast summation, or the parallel direct pass.
+
+    Parameters
+    ----------
+    pt : tuple
+        The run's :data:`Params` as a plain tuple.
+    grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, gust, pow4, modal
+        As in :func:`_solve`.
+
+    Returns
+    -------
+    Solved
+        See :data:`Solved`.
+    """
     return _solve(Params(*pt), grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_velocities, gust,
                   pow4, modal)
 
@@ -708,7 +744,20 @@ def solve(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_vel
 @njit(cache=True)
 def convect(pt, grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, check_sides,
             xn, zn, ca, sa, etax_q, a, a_prev, gust, pow4):
-    """:func:`_convect`."""
+    """The second half of a sub-step, :func:`_convect`, called from Python.
+
+    Parameters
+    ----------
+    pt : tuple
+        The run's :data:`Params` as a plain tuple.
+    grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, check_sides, xn, zn, ca, sa, etax_q, a, a_prev, gust, pow4
+        As in :func:`_convect`.
+
+    Returns
+    -------
+    Convected
+        See :data:`Convected`.
+    """
     return _convect(Params(*pt), grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, check_sides,
                     xn, zn, ca, sa, etax_q, a, a_prev, gust, pow4)
 
@@ -716,12 +765,31 @@ def convect(pt, grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, ch
 @njit(cache=True)
 def advance(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sides, before, x_rel_nodes, gust,
             pow4, modal):
-    """One whole sub-step in one call when the convection velocities come from the serial direct
-    pass: :func:`_solve` then :func:`_convect` (``before`` as there; ``hist`` as in :func:`_solve`).
-    Returns the fields of :data:`SubStep` as a plain tuple, the wake too (:func:`step` names them:
-    numba hands a plain tuple to Python at once, a namedtuple by looking its class up at every
-    call); when the ``status`` is not ``OK`` the wake is returned unmoved and nothing else is
-    meaningful."""
+    """One whole sub-step in one call when the convection velocities come from the serial direct pass.
+
+    :func:`_solve` then :func:`_convect`.
+
+    Parameters
+    ----------
+    pt : tuple
+        The run's :data:`Params` as a plain tuple.
+    grid, geom, wake, body, deform, hist, dt, t1, want_loads, gust, pow4, modal
+        As in :func:`_solve`.
+    check_sides : bool
+        Whether to mirror vortices that crossed the plate (:func:`_convect`).
+    before : tuple
+        The aerofoil's pose at the start of the step, as in :func:`_convect`.
+    x_rel_nodes : ndarray
+        x − x_p at the nodes [length], for the pose at the end.
+
+    Returns
+    -------
+    tuple
+        The fields of :data:`SubStep` as a plain tuple, the wake too (:func:`step` names them:
+        numba hands a plain tuple to Python at once, a namedtuple by looking its class up at every
+        call). When the ``status`` is not ``OK`` the wake is returned unmoved and nothing else is
+        meaningful.
+    """
     p = Params(*pt)
     s = _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, True, gust, pow4, modal)
     n_tev, n_lev = _counts(s.wake.kind)
@@ -740,15 +808,35 @@ def advance(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_
 
 def step(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sides, before, x_rel_nodes,
          fast_summation, core, panel_core4, gust, modal):
-    """One sub-step, whatever the wake's size; returns :data:`SubStep` (see :func:`advance`).
-
-    ``gust``: the gust field at t1, (gx, gw, w_up) as :func:`_gust_at` takes it (float64 arrays, a
-    float); empty arrays for no gust, which leaves every result bit for bit as without the argument.
-    ``modal``: as in :func:`_solve` (C_Qj's weights; the modal table and [q; q̇]).
+    """One sub-step, whatever the wake's size.
 
     Small and medium wakes: :func:`advance`, one compiled call. Large wakes: :func:`solve`, then the
-    convection velocities from Python (the FMM above ``fast_summation`` vortices, with ``core`` the
-    wake's core radius, else the parallel direct pass), then :func:`convect`.
+    convection velocities from Python (the FMM above ``fast_summation`` vortices, else the parallel
+    direct pass), then :func:`convect`.
+
+    Parameters
+    ----------
+    pt : tuple
+        The run's :data:`Params` as a plain tuple.
+    grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sides, before, x_rel_nodes
+        As in :func:`advance`.
+    fast_summation : int or None
+        Above this many free vortices the FMM is used; None: never.
+    core : float
+        The wake's core radius [length], for the FMM.
+    panel_core4 : ndarray
+        r_c⁴ of the panel vortices [length⁴].
+    gust : tuple
+        The gust field at t1, (gx, gw, w_up) as :func:`_gust_at` takes it (float64 arrays, a
+        float); empty arrays for no gust, which leaves every result bit for bit as without the
+        argument.
+    modal : tuple
+        As in :func:`_solve` (C_Qj's weights; the modal table and [q; q̇]).
+
+    Returns
+    -------
+    SubStep
+        See :data:`SubStep` and :func:`advance`.
     """
     m_max = wake[0].shape[0] + 2  # at most: the wake, a TEV and an LEV
     fs = fast_summation
@@ -778,9 +866,15 @@ def step(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sid
 
 
 def cache_is_warm() -> bool:
-    """Whether numba's cache on disk already holds the compiled sub-step. False means that the first
-    step will compile it (once); a progress display can say so. Reads numba's
-    cache bookkeeping, so it answers True (say nothing) whenever it cannot tell."""
+    """Whether numba's cache on disk already holds the compiled sub-step.
+
+    Returns
+    -------
+    bool
+        False means that the first step will compile it (once); a progress display can say so.
+        It reads numba's cache bookkeeping, so it answers True (say nothing) whenever it cannot
+        tell.
+    """
     try:
         return all(os.path.exists(f._cache._cache_file._index_path) for f in (advance, solve, convect))
     except Exception:  # pragma: no cover - another numba's internals
