@@ -6,6 +6,8 @@ methods: every failure is reported to ``emit(status, message)`` (status as FMI 2
 1 warning, 2 discard, 3 error), written to the ``last_error`` output, and turned into a return
 value (``False`` for a failed step).
 
+Notes
+-----
 Life cycle (FMI 2.0 co-simulation):
 
 * instantiated / initialisation mode — inputs and parameters can be set;
@@ -53,13 +55,32 @@ assert _NAME_OF[:6] == ("alpha", "alpha_dot", "h", "h_dot", "beta", "beta_dot")
 class AeroAdapter(AdapterBase):
     """One FMU instance's state and behaviour (see the module docstring).
 
-    ``values`` is the list of every variable's current value, indexed by value reference (the
-    slave's getters read it directly); typed get/set and reporting are :class:`AdapterBase`'s.
+    Typed get/set and reporting are :class:`AdapterBase`'s. The public methods never raise: a
+    failure is reported to ``emit`` and turned into a return value.
+
+    Parameters
+    ----------
+    emit : callable or None, optional
+        ``emit(status, message)``, the FMI 2.0 logger (status 0 ok, 1 warning, 2 discard, 3 error).
+
+    Attributes
+    ----------
+    values : list
+        Every variable's current value, indexed by value reference (the slave's getters read it
+        directly).
+    solver : AeroSolver or None
+        The solver (None before initialisation or when it failed).
+    recorder : Recorder or None
+        The recording, if ``record_path`` is set.
+    broken : str or None
+        Why the instance refuses every step after a step that advanced the solver but did not
+        complete (None: not broken).
     """
 
     variables = VARIABLES
 
     def __init__(self, emit=None):
+        """Set up an instance with no solver; ``emit`` as in the class docstring."""
         super().__init__(emit)
         self.solver = None
         self.recorder = None
@@ -68,6 +89,14 @@ class AeroAdapter(AdapterBase):
         self._n_modes = 0
 
     def body_state(self) -> BodyState:
+        """The body state given by the inputs.
+
+        Returns
+        -------
+        BodyState
+            α [rad], α̇, h [length], ḣ, β [rad], β̇ from the inputs (forward speed ``u_ref``), with
+            the modal coordinates and rates of the modes in use.
+        """
         v = self.values
         n = self._modes_in_use()
         return BodyState(v[0], v[1], v[2], v[3], v[4], v[5], None, tuple(v[i] for i in MODE_INPUTS[:n]),
@@ -84,7 +113,17 @@ class AeroAdapter(AdapterBase):
 
     # ------------------------------------------------------------------ life cycle
     def exit_initialisation(self) -> bool:
-        """Create the solver (and the recorder); False, with the reason logged, if that fails."""
+        """Create the solver (and the recorder) at the end of initialisation.
+
+        The solver is reset to the body state the inputs give at that moment (the state at the
+        start time).
+
+        Returns
+        -------
+        bool
+            True on success; False, with the reason logged, if that fails (every ``do_step`` then
+            fails with the same message).
+        """
         self.phase = STEPPING
         self._close_recorder()
         self.solver = self._stepper = None
@@ -115,6 +154,7 @@ class AeroAdapter(AdapterBase):
         return True
 
     def _open_recorder(self, recording) -> None:
+        """Open the recording (a warning, and running without it, if that fails)."""
         try:
             try:
                 from ...recording import Recorder
@@ -131,6 +171,7 @@ class AeroAdapter(AdapterBase):
                    f"{recording.snapshot_every} steps)")
 
     def _close_recorder(self) -> None:
+        """Close the recording, if any (a warning if that fails); steps go to the solver again."""
         rec, self.recorder = self.recorder, None
         if rec is not None:
             if self.solver is not None:
@@ -141,7 +182,24 @@ class AeroAdapter(AdapterBase):
                 self._fail(WARNING, f"closing the recording failed: {_describe(exc)}")
 
     def do_step(self, current_time: float, step_size: float) -> bool:
-        """One communication step; True on success (see the module docstring)."""
+        """One communication step (see the module docstring).
+
+        The inputs are the body state at ``current_time + step_size`` (the end of the step); the
+        outputs become the loads there.
+
+        Parameters
+        ----------
+        current_time : float
+            t, the start of the step [time unit].
+        step_size : float
+            h [time unit]; the solver sub-steps if h > dt.
+
+        Returns
+        -------
+        bool
+            True on success. A refused or failed step returns False with the reason logged, and
+            leaves the solver exactly as it was.
+        """
         step = self._stepper
         if step is None or self.broken is not None:
             return self._refuse(current_time, step_size)
@@ -171,9 +229,12 @@ class AeroAdapter(AdapterBase):
         return True
 
     def _refusal(self) -> str:
+        """Why a step is refused: the reason the instance is broken, else the base class's."""
         return self.broken if self.broken is not None else super()._refusal()
 
     def _step_failed(self, exc, current_time, step_size, count_before) -> bool:
+        """Report a step that raised ``exc`` (a discard, or an error that breaks the instance if the
+        solver advanced); returns False."""
         state = self.body_state()
         inputs = ", ".join(f"{n}={getattr(state, n)!r}" for n in _NAME_OF[:6])
         inputs += f", gust_velocity={self.values[_GUST]!r}"
@@ -193,6 +254,7 @@ class AeroAdapter(AdapterBase):
         return False
 
     def terminate(self) -> None:
+        """End the simulation: close the recording; no step is accepted after it."""
         self._close_recorder()
         self._stepper = None
         self.phase = TERMINATED
@@ -203,13 +265,32 @@ class AeroAdapter(AdapterBase):
 
     # ------------------------------------------------------------------ FMU state
     def get_state(self) -> FmuState:
+        """Everything the instance holds, for rollback.
+
+        Returns
+        -------
+        FmuState
+            The values, phase, times, the solver's state (None without a solver), the
+            configuration error and the broken reason.
+        """
         blob = self.solver.get_state() if self.solver is not None else None
         return FmuState(tuple(self.values), self.phase, self.start_time, self.time, blob,
                         self.config_error, self.broken)
 
     def set_state(self, state) -> bool:
-        """Restore ``state`` (from :meth:`get_state`, possibly of another instance). On failure the
-        instance is left as it was, and False is returned with the reason logged."""
+        """Restore a state.
+
+        Parameters
+        ----------
+        state : FmuState
+            A state from :meth:`get_state`, possibly of another instance.
+
+        Returns
+        -------
+        bool
+            True on success. On failure the instance is left as it was, and False is returned with
+            the reason logged.
+        """
         state = self._checked_state(state)
         if state is None:
             return False
