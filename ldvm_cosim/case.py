@@ -38,6 +38,34 @@ _REC_KEYS = {"path", "snapshot_every"}
 
 @dataclass
 class Case:
+    """One run described by a case file.
+
+    Parameters
+    ----------
+    config : SolverConfig
+        The solver configuration ([solver]).
+    motion : Motion
+        The prescribed motion ([motion]).
+    n_steps : int
+        The number of steps of ``config.dt`` (from duration, cycles or n_steps).
+    period : float or None
+        The motion's period [time unit] (None for a motion that is not periodic).
+    output : Path or None, optional
+        The time histories' path (.csv or .npz).
+    record_path : Path or None, optional
+        The recording's path (.mcap).
+    snapshot_every : int, optional
+        Steps between wake snapshots in the recording.
+    source : str, optional
+        The case file's text.
+    name : str, optional
+        The case's name (the file's stem).
+    raw : dict, optional
+        The parsed TOML.
+    gust : object, optional
+        A gust profile t -> w (ldvm_cosim.atmosphere), or None.
+    """
+
     config: SolverConfig
     motion: Motion
     n_steps: int
@@ -52,6 +80,7 @@ class Case:
 
 
 def _solver_config(d: dict) -> SolverConfig:
+    """The configuration of a [solver] section (*_deg angles converted; unknown keys refused)."""
     d = dict(d)
     wake = d.pop("wake", None)
     for key in ("alpha_limit", "beta_limit"):
@@ -71,6 +100,29 @@ def _solver_config(d: dict) -> SolverConfig:
 
 
 def parse_case(text: str, base: Path | None = None, name: str = "case") -> Case:
+    """A case from the text of a case file.
+
+    Parameters
+    ----------
+    text : str
+        The TOML text (module docstring).
+    base : Path or None, optional
+        The directory relative paths are taken from (default: the working directory).
+    name : str, optional
+        The case's name.
+
+    Returns
+    -------
+    Case
+        The case.
+
+    Raises
+    ------
+    ValueError
+        For text that is not valid TOML, unknown sections or keys (named), a missing [motion]
+        section, a run of no length or of fewer than one step, cycles of a motion that is not
+        periodic, or snapshot_every < 1.
+    """
     try:
         raw = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -122,6 +174,25 @@ def parse_case(text: str, base: Path | None = None, name: str = "case") -> Case:
 
 
 def load_case(path: str | Path) -> Case:
+    """A case from a case file (:func:`parse_case`, paths relative to the file's directory).
+
+    Parameters
+    ----------
+    path : str or Path
+        The case file.
+
+    Returns
+    -------
+    Case
+        The case, named by the file's stem.
+
+    Raises
+    ------
+    FileNotFoundError
+        If there is no such file.
+    ValueError
+        As :func:`parse_case`.
+    """
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"case file {str(path)!r}: no such file")
@@ -129,6 +200,7 @@ def load_case(path: str | Path) -> Case:
 
 
 def demo_case_text() -> str:
+    """The text of the demo case shipped with the package (``cases/demo.toml``)."""
     from importlib.resources import files
 
     return (files("ldvm_cosim") / "cases" / "demo.toml").read_text()

@@ -27,8 +27,26 @@ __all__ = ["solver_config", "RecordingOptions", "recording_options", "mode_spec"
 
 
 def mode_spec(text: str, name: str = "mode") -> dict:
-    """A built-in mode's name (``"chebyshev 2"``, ``"beam 1 clamped_le"``) as the dict that
-    ``SolverConfig.modes`` takes; ``ValueError`` naming the parameter ``name`` otherwise."""
+    """A built-in mode's name as the dict that ``SolverConfig.modes`` takes.
+
+    Parameters
+    ----------
+    text : str
+        ``"polynomial N"``, ``"chebyshev N"`` or ``"beam N SUPPORT"`` (``"chebyshev 2"``,
+        ``"beam 1 clamped_le"``; words separated by spaces, commas or colons).
+    name : str, optional
+        The parameter's name, for the error message.
+
+    Returns
+    -------
+    dict
+        ``{"kind": ..., "n": ...}``, with ``"support"`` when given.
+
+    Raises
+    ------
+    ValueError
+        Naming the parameter ``name`` for text of another form.
+    """
     words = str(text).replace(",", " ").replace(":", " ").split()
     if len(words) not in (2, 3) or not words[1].lstrip("+").isdigit():
         raise ValueError(f"parameter {name} = {text!r}: give 'polynomial N', 'chebyshev N' or 'beam N SUPPORT'")
@@ -39,6 +57,7 @@ def mode_spec(text: str, name: str = "mode") -> dict:
 
 
 def _modes(p: dict) -> tuple:
+    """The specs of the first ``n_modes`` ``mode_j`` parameters (``ValueError`` for a bad count)."""
     n = int(p.get("n_modes", 0))
     if not 0 <= n <= MAX_MODES:
         raise ValueError(f"parameter n_modes = {n}: must be 0 … {MAX_MODES}")
@@ -46,13 +65,28 @@ def _modes(p: dict) -> tuple:
 
 
 def _optional_distance(value: float) -> float | None:
+    """``value`` as a float, or None (that wake management off) for ``value <= 0``."""
     return float(value) if value > 0.0 else None
 
 
 def solver_config(p: dict) -> SolverConfig:
-    """The solver configuration for the parameter values ``p`` (name -> value).
+    """The solver configuration for the FMU's parameter values.
 
-    Raises ``ValueError`` with a message that names the FMU parameter and its value.
+    Parameters
+    ----------
+    p : dict
+        The parameter values, name -> value (the encodings of the module docstring).
+
+    Returns
+    -------
+    SolverConfig
+        The configuration.
+
+    Raises
+    ------
+    ValueError
+        With a message that names the FMU parameter and its value (also for a foil coordinate
+        file that cannot be read).
     """
     try:
         wake = WakeManagement(
@@ -96,13 +130,38 @@ def solver_config(p: dict) -> SolverConfig:
 
 @dataclass(frozen=True)
 class RecordingOptions:
-    """Where and how often to record (``path`` empty: no recording)."""
+    """Where and how often to record.
+
+    Parameters
+    ----------
+    path : str
+        The recording's path (empty: no recording).
+    snapshot_every : int
+        Steps between wake snapshots.
+    """
 
     path: str
     snapshot_every: int
 
 
 def recording_options(p: dict) -> RecordingOptions:
+    """The recording options of the parameter values ``p`` (``record_path``, ``snapshot_every``).
+
+    Parameters
+    ----------
+    p : dict
+        The parameter values, name -> value.
+
+    Returns
+    -------
+    RecordingOptions
+        The path (stripped) and the snapshot interval.
+
+    Raises
+    ------
+    ValueError
+        If ``snapshot_every`` is negative.
+    """
     every = int(p["snapshot_every"])
     if every < 0:
         raise ValueError(f"invalid FMU parameters: parameter snapshot_every = {every}: must be >= 0")

@@ -5,6 +5,8 @@ value reference of a variable is its index in :data:`VARIABLES`; the modelDescri
 (:mod:`ldvm_cosim.fmu.model_description`) and ``interface/VARIABLES.md`` are generated from the same
 table. Append new variables at the end; never reorder or rename (masters may hold value references).
 
+Notes
+-----
 Units (FMI ``unit`` attribute, SI reading): with the default parameters chord = 1, u_ref = 1, rho = 1
 every quantity is non-dimensional (lengths in chords, time in c/U); give chord [m], u_ref [m/s] and
 rho [kg/m³] and the same variables are in metres, seconds, newtons. The master's time is the
@@ -54,13 +56,30 @@ MAX_MODES = 4
 class FmuVariable:
     """One FMI scalar variable.
 
-    * ``type`` — "Real", "Integer", "Boolean" or "String".
-    * ``causality`` — "input", "output" or "parameter"; ``variability`` — "continuous", "discrete"
-      or "fixed" (parameters can be set until the end of initialisation mode only).
-    * ``start`` — the start value (inputs and parameters); for outputs the value reported between
-      initialisation and the first ``doStep`` (not written to the XML: outputs are "calculated").
-    * ``unit`` — the FMI unit of a Real (one of :data:`UNITS`); ``display_unit`` optional.
-    * ``source`` — for outputs, the :class:`ldvm_cosim.Loads` field copied after each step.
+    Parameters
+    ----------
+    name : str
+        The variable's name.
+    type : str
+        "Real", "Integer", "Boolean" or "String".
+    causality : str
+        "input", "output" or "parameter".
+    variability : str
+        "continuous", "discrete" or "fixed" (parameters can be set until the end of
+        initialisation mode only).
+    start : object
+        The start value (inputs and parameters); for outputs the value reported between
+        initialisation and the first ``doStep`` (not written to the XML: outputs are "calculated").
+    description : str
+        The description in the model description.
+    unit : str or None, optional
+        The FMI unit of a Real (one of :data:`UNITS`).
+    display_unit : str or None, optional
+        Its display unit (optional).
+    quantity : str or None, optional
+        The FMI quantity ("Angle", "Velocity", …).
+    source : str or None, optional
+        For outputs, the :class:`ldvm_cosim.Loads` field copied after each step.
     """
 
     name: str
@@ -76,8 +95,10 @@ class FmuVariable:
 
     @property
     def vr(self) -> int:
-        """Value reference in the aerofoil's table (:data:`VARIABLES`); for the section FMU's table
-        use :func:`ldvm_cosim.fmu.section.variables.vr_of`."""
+        """Value reference in the aerofoil's table (:data:`VARIABLES`).
+
+        For the section FMU's table use :func:`ldvm_cosim.fmu.section.variables.vr_of`.
+        """
         return _VR[self.name]
 
 
@@ -103,10 +124,12 @@ DISPLAY_UNITS: dict[str, dict[str, float]] = {
 
 
 def _in(name, unit, quantity, description, display_unit=None):
+    """A continuous Real input starting at 0."""
     return FmuVariable(name, "Real", "input", "continuous", 0.0, description, unit, display_unit, quantity)
 
 
 def _out(name, source, description, type="Real", unit=None, quantity=None, start=None):
+    """An output copied from the :class:`Loads` field ``source`` (start 0, False or "" by type)."""
     variability = "continuous" if type == "Real" else "discrete"
     if start is None:
         start = {"Real": 0.0, "Integer": 0, "Boolean": False, "String": ""}[type]
@@ -114,6 +137,7 @@ def _out(name, source, description, type="Real", unit=None, quantity=None, start
 
 
 def _par(name, type, start, description, unit=None, quantity=None, display_unit=None):
+    """A fixed parameter."""
     return FmuVariable(name, type, "parameter", "fixed", start, description, unit, display_unit, quantity)
 
 
@@ -222,13 +246,39 @@ PARAMETER_NAMES = tuple(v.name for v in VARIABLES if v.causality == "parameter")
 
 
 def vr_of(name: str) -> int:
-    """Value reference of the variable ``name`` (KeyError if there is none)."""
+    """Value reference of a variable.
+
+    Parameters
+    ----------
+    name : str
+        The variable's name.
+
+    Returns
+    -------
+    int
+        Its value reference, its index in :data:`VARIABLES`.
+
+    Raises
+    ------
+    KeyError
+        If there is no variable ``name``.
+    """
     return _VR[name]
 
 
 def markdown_table(variables: tuple[FmuVariable, ...] | None = None) -> str:
-    """A variable table as Markdown (a generated part of ``interface/VARIABLES.md``); default the
-    aerofoil's :data:`VARIABLES`."""
+    """A variable table as Markdown (a generated part of ``interface/VARIABLES.md``).
+
+    Parameters
+    ----------
+    variables : tuple of FmuVariable or None, optional
+        The table; default the aerofoil's :data:`VARIABLES`.
+
+    Returns
+    -------
+    str
+        The Markdown table.
+    """
     rows = ["| vr | name | type | causality | variability | start | unit | description |",
             "|---:|---|---|---|---|---|---|---|"]
     for i, v in enumerate(VARIABLES if variables is None else variables):
