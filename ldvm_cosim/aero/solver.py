@@ -19,6 +19,12 @@ the loads. The contract of ``step`` (numbered, as the rest of the package relies
    the field and value. A failure of
    any kind (also non-finite loads, ``FloatingPointError``) leaves the solver's state exactly as it
    was. The inputs are copied to plain floats: the solver keeps no reference to the caller's objects.
+4. Within a sub-step (docs/formulation.md): place the new TEV; solve Kelvin's theorem directly for its strength
+   (1×1); if |A_0| then exceeds LESP_crit, place an LEV and solve Kelvin and A_0 = ±LESP_crit together
+   (2×2); compute the loads; convect every free vortex with the velocity of the free vortices and the
+   bound sheet.
+5. ``get_state()`` returns the whole state as bytes; ``set_state(blob)`` restores it; continuing from a
+   restored state is bitwise identical to never having stopped.
 6. A step shorter than ``MIN_STEP_FRACTION`` × ``config.dt`` (with what earlier such steps left) is
    not integrated on its own: it is merged into the next step, which integrates from the last
    integrated state over the combined interval. It returns the last integrated step's loads (the
@@ -27,12 +33,6 @@ the loads. The contract of ``step`` (numbered, as the rest of the package relies
    into the history every later step uses. In the same spirit a step is cut into
    n = ⌈dt / config.dt − ``MIN_STEP_FRACTION``⌉ sub-steps: none is shorter than config.dt by a
    sliver.
-4. Within a sub-step (docs/formulation.md): place the new TEV; solve Kelvin's theorem directly for its strength
-   (1×1); if |A_0| then exceeds LESP_crit, place an LEV and solve Kelvin and A_0 = ±LESP_crit together
-   (2×2); compute the loads; convect every free vortex with the velocity of the free vortices and the
-   bound sheet.
-5. ``get_state()`` returns the whole state as bytes; ``set_state(blob)`` restores it; continuing from a
-   restored state is bitwise identical to never having stopped.
 7. ``gust`` (optional, default 0) is the vertical gust velocity (positive up, in the units of
    ``u_ref``) that reaches the **leading edge** at the end of the step. The gust is frozen: in the
    inertial frame it does not move, and the fluid at X carries the input given when the leading
