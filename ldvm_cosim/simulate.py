@@ -144,7 +144,7 @@ def simulate(config: SolverConfig | None, motion: Callable[[float], BodyState], 
 
         bar = tqdm(total=n_steps, unit="step", leave=False, dynamic_ncols=True)
         if not cache_is_warm():
-            bar.set_description_str("compiling the solver (first run only, 15–20 s)")
+            bar.set_description_str("compiling the solver (first run only, about a minute)")
     try:
         for k in range(1, n_steps + 1):
             t_end = t_start + k * dt

@@ -16,7 +16,7 @@ def register(sub) -> None:
     p = sub.add_parser("cache", help="show or clear the compiled solver's cache (numba)",
                        description="Print the folder that holds numba's cache of the compiled solver "
                                    "(per user; see ldvm_cosim.aero.jit) with its size. --clear deletes it: "
-                                   "the next run compiles again (15-20 s). Clear it after editing a "
+                                   "the next run compiles again (about a minute). Clear it after editing a "
                                    "compiled module by hand.")
     p.add_argument("--clear", action="store_true", help="delete the cache")
     p.add_argument("--json", action="store_true", help="print a JSON object instead of text")

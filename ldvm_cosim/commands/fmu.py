@@ -52,7 +52,7 @@ def register(subparsers) -> None:
     b.add_argument("--no-validate", action="store_true", help="skip the validation")
     b.add_argument("--no-precompile", action="store_true",
                    help="do not ship numba's cache of the bundled solver (a fresh extraction then compiles it "
-                        "on its first step, 15–20 s)")
+                        "on its first step, about a minute)")
     b.set_defaults(func=build)
 
     v = sub.add_parser("validate", help="validate an FMU",
