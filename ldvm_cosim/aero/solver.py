@@ -534,7 +534,7 @@ class AeroSolver:
         FloatingPointError
             If the system is singular or the coefficients or loads are not finite.
         """
-        cfg, g = self.config, self.grid
+        cfg = self.config
         c, U = cfg.chord, float(cfg.u_ref)
         t1 = st.time + dt
         # Every value handed to the compiled sub-step has one type whatever the caller passed
