@@ -13,7 +13,7 @@ C_l = 2π (w0/U) S(k). The solver's gust input is the value at the **leading edg
 mid-chord sees b/U later: referred to the leading edge the response is S(k) e^{−ik}
 (:func:`sears_le`). S(0) = 1; |S| falls like 1/√(2πk) at large k.
 
-:func:`ldvm_cosim.theory.wagner.sears_function` is the same S(k) (Küssner's inversion uses it);
+:func:`sears` is :func:`ldvm_cosim.theory.wagner.sears_function` (Küssner's inversion uses it too);
 this module adds the leading-edge reference and the lift coefficient used by the gust validation.
 
 References
@@ -25,9 +25,8 @@ J. Aeronaut. Sci. 8 (1941) 104–108.
 from __future__ import annotations
 
 import numpy as np
-from scipy.special import j0, j1
 
-from .theodorsen import theodorsen_function
+from .wagner import sears_function
 
 __all__ = ["sears", "sears_le", "gust_lift_coefficient"]
 
@@ -45,9 +44,7 @@ def sears(k):
     complex or ndarray
         Sears' function.
     """
-    k = np.asarray(k, dtype=float)
-    out = (j0(k) - 1j * j1(k)) * theodorsen_function(k) + 1j * j1(k)
-    return complex(out) if out.ndim == 0 else out
+    return sears_function(k)
 
 
 def sears_le(k):
