@@ -11,7 +11,8 @@ The solver keeps the inputs as a history of points (t_k, X_k, w_k): the time, th
 inertial X then, and the input. A point is added only when the leading edge has gone upstream of
 every earlier point (the "front", the most upstream X reached so far), so the X_k decrease strictly
 with k and the field is single-valued even if pitching carries the leading edge back downstream for
-a while. The field between points is linear in X; downstream of the oldest point it is the oldest
+a while. Between points the field is a shape-preserving cubic in X (Hermite, with the PCHIP slopes
+of :func:`~ldvm_cosim.aero.substep.gust_slopes`); downstream of the oldest point it is the oldest
 point's value; upstream of the front (fluid the leading edge has not reached) it is the newest input.
 
 * Before the first step the input is 0: the first point is (t_0, X_LE(t_0), 0), so the field is 0 in
@@ -38,7 +39,7 @@ from .state import real_number
 __all__ = ["GustHistory", "checked_input", "linear_inputs", "reach", "NO_GUST"]
 
 #: The field handed to the compiled sub-step when there is no gust: empty arrays (one set of types).
-NO_GUST = (np.zeros(0), np.zeros(0), 0.0)
+NO_GUST = (np.zeros(0), np.zeros(0), np.zeros(0), 0.0)
 
 
 @dataclass(frozen=True, eq=False)
@@ -176,25 +177,29 @@ class GustHistory:
         return not self.nonzero
 
     def field(self) -> tuple:
-        """(X increasing, w, newest input) for the compiled sub-step.
+        """(X increasing, w, dw/dX, newest input) for the compiled sub-step.
 
         Returns
         -------
         tuple
-            The points' X [length] in increasing order, their w, and the newest input (upstream of the
-            front); :data:`NO_GUST` when the field is 0 everywhere (the sub-step then runs exactly the
-            arithmetic it runs without a gust).
+            The points' X [length] in increasing order, their w, the slopes of the shape-preserving
+            cubic Hermite interpolant there (:func:`~ldvm_cosim.aero.substep.gust_slopes`), and the
+            newest input (upstream of the front); :data:`NO_GUST` when the field is 0 everywhere (the
+            sub-step then runs exactly the arithmetic it runs without a gust).
         """
         if self.x.shape[0] == 0 or self.is_zero():
             return NO_GUST
-        return (np.ascontiguousarray(self.x[::-1], dtype=np.float64),
-                np.ascontiguousarray(self.w[::-1], dtype=np.float64), float(self.last))
+        from .substep import gust_slopes
+
+        gx = np.ascontiguousarray(self.x[::-1], dtype=np.float64)
+        gw = np.ascontiguousarray(self.w[::-1], dtype=np.float64)
+        return (gx, gw, gust_slopes(gx, gw), float(self.last))
 
     def velocity_at(self, x) -> np.ndarray:
-        """w_g at inertial abscissae ``x`` (numpy; the same rule as the compiled sub-step).
+        """w_g at inertial abscissae ``x`` (the compiled sub-step's own rule).
 
-        Linear between points, the oldest value downstream of the oldest point, the newest input upstream
-        of the front.
+        The cubic Hermite interpolant between points, the oldest value downstream of the oldest
+        point, the newest input upstream of the front.
 
         Parameters
         ----------
@@ -204,13 +209,14 @@ class GustHistory:
         Returns
         -------
         ndarray
-            w_g [velocity unit, positive up]; 0 with no points.
+            w_g [velocity unit, positive up], of the shape of ``x``; 0 with no points.
         """
         x = np.asarray(x, dtype=float)
-        if self.x.shape[0] == 0:
+        if self.x.shape[0] == 0 or self.is_zero():
             return np.zeros_like(x)
-        gx, gw, w_up = self.x[::-1], self.w[::-1], self.last
-        return np.where(x < gx[0], w_up, np.interp(x, gx, gw))
+        from .substep import gust_velocity
+
+        return gust_velocity(x.ravel(), self.field()).reshape(x.shape)
 
 
 def checked_input(value, limit: float) -> float:

@@ -52,7 +52,7 @@ from .summation import pairwise_sum
 from .wake_management import fade, manage
 from .jit import njit
 
-__all__ = ["Params", "POW4", "step", "advance", "solve", "convect", "convection_sources", "cache_is_warm", "OK",
+__all__ = ["Params", "POW4", "step", "advance", "solve", "convect", "convection_sources", "gust_slopes", "gust_velocity", "cache_is_warm", "OK",
            "NOT_FINITE", "SINGULAR", "WakeArrays", "Kinematics", "Shedding", "Solved", "Convected", "SubStep"]
 
 # status codes of solve()
@@ -327,20 +327,98 @@ def _last_of(kind, k):
 
 
 @njit(cache=True)
+def gust_slopes(gx, gw):
+    """The slopes dw_g/dX of the gust field's shape-preserving cubic Hermite interpolant.
+
+    Fritsch–Carlson slopes (the PCHIP rule): at an interior point the weighted harmonic mean of the
+    two neighbouring secants when they have the same sign, else 0; at the two ends the one-sided
+    three-point slope, limited so that the interpolant stays monotone on the end interval (no slope
+    of the secant's opposite sign, at most three times the secant when the data turn there). With
+    these slopes the cubic between two points stays between their values: a sharp-edged gust, a
+    ramp one step wide in the history, is not made to overshoot, and a constant stretch stays
+    constant to the bit.
+
+    Parameters
+    ----------
+    gx : ndarray
+        The points' inertial X [length], strictly increasing.
+    gw : ndarray
+        The gust there [velocity].
+
+    Returns
+    -------
+    ndarray
+        dw_g/dX at the points [velocity/length]; zeros for fewer than two points.
+    """
+    n = gx.shape[0]
+    m = np.zeros(n)
+    if n < 2:
+        return m
+    h = np.empty(n - 1)
+    d = np.empty(n - 1)
+    for k in range(n - 1):
+        h[k] = gx[k + 1] - gx[k]
+        d[k] = (gw[k + 1] - gw[k]) / h[k]
+    if n == 2:
+        m[0] = d[0]
+        m[1] = d[0]
+        return m
+    for k in range(1, n - 1):
+        if d[k - 1] * d[k] > 0.0:
+            w1 = 2.0 * h[k] + h[k - 1]
+            w2 = h[k] + 2.0 * h[k - 1]
+            m[k] = (w1 + w2) / (w1 / d[k - 1] + w2 / d[k])
+    m[0] = _end_slope(h[0], h[1], d[0], d[1])
+    m[n - 1] = _end_slope(h[n - 2], h[n - 3], d[n - 2], d[n - 3])
+    return m
+
+
+@njit(cache=True)
+def _end_slope(h0, h1, d0, d1):
+    """The end slope of :func:`gust_slopes`: three-point, shape-preserving (h0, d0: the end interval)."""
+    s = ((2.0 * h0 + h1) * d0 - h0 * d1) / (h0 + h1)
+    if s * d0 <= 0.0:
+        return 0.0
+    if d0 * d1 < 0.0 and abs(s) > 3.0 * abs(d0):
+        return 3.0 * d0
+    return s
+
+
+@njit(cache=True)
 def _gust_at(x, gust):
-    """The frozen gust's vertical velocity w_g at inertial abscissae ``x``. ``gust`` = (gx, gw, w_up):
-    the field's points in increasing X (the leading edge's positions when each input arrived) and
-    their values, linear in X between them; downstream of the last point its value, upstream of
-    the first point (fluid the leading edge has not reached) the newest input ``w_up``. Empty
-    ``gx``: no gust (not called)."""
-    gx, gw, w_up = gust
+    """The frozen gust's vertical velocity w_g at inertial abscissae ``x``.
+
+    ``gust`` = (gx, gw, gm, w_up): the field's points in increasing X (the leading edge's positions
+    when each input arrived), their values and slopes (:func:`gust_slopes`), and the newest input.
+    Between two points w_g is the cubic Hermite interpolant of the values and slopes (as the body
+    state is between the two ends of a step); downstream of the last point it is that point's value;
+    upstream of the first point (fluid the leading edge has not reached) it is ``w_up``. Empty
+    ``gx``: no gust (not called).
+    """
+    gx, gw, gm, w_up = gust
     n = x.shape[0]
+    n_g = gx.shape[0]
     out = np.empty(n)
-    vals = np.interp(x, gx, gw)
-    x_front = gx[0]
     for i in range(n):
-        out[i] = w_up if x[i] < x_front else vals[i]
+        xi = x[i]
+        if xi < gx[0]:
+            out[i] = w_up
+        elif xi >= gx[n_g - 1]:
+            out[i] = gw[n_g - 1]
+        else:
+            k = np.searchsorted(gx, xi, side="right") - 1
+            hk = gx[k + 1] - gx[k]
+            t = (xi - gx[k]) / hk
+            t2 = t * t
+            t3 = t2 * t
+            out[i] = ((2.0 * t3 - 3.0 * t2 + 1.0) * gw[k] + (t3 - 2.0 * t2 + t) * hk * gm[k]
+                      + (3.0 * t2 - 2.0 * t3) * gw[k + 1] + (t3 - t2) * hk * gm[k + 1])
     return out
+
+
+def gust_velocity(x, gust):
+    """:func:`_gust_at` called from Python (the same compiled rule; ``gust`` as there)."""
+    return _gust_at(np.ascontiguousarray(x, dtype=np.float64), gust)
 
 
 # ---------------------------------------------------------------------------------------- phases
@@ -606,7 +684,7 @@ def _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_vel
     ``with_velocities``: whether to compute the free vortices' convection velocities here (the
     serial direct pass) or leave them to the caller (empty vx, vz: fast summation, or the parallel
     pass, which is called from Python only; see :mod:`~ldvm_cosim.aero.kernels`);
-    ``gust`` the gust field at t1 (gx, gw, w_up; empty arrays: none; see :func:`_gust_at`); ``modal``
+    ``gust`` the gust field at t1 (gx, gw, gm, w_up; empty arrays: none; see :func:`_gust_at`); ``modal``
     (weights, table, qq): the mode shapes φ_j at the quadrature points for C_Qj, shape (n_modes, n_q)
     (no rows without modes), and, when the deformation is modal camber alone, the table of the
     shapes and [q; q̇] from which ``deform`` is computed here (:func:`_modal_deform`; no rows
@@ -827,7 +905,7 @@ def step(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sid
     panel_core4 : ndarray
         r_c⁴ of the panel vortices [length⁴].
     gust : tuple
-        The gust field at t1, (gx, gw, w_up) as :func:`_gust_at` takes it (float64 arrays, a
+        The gust field at t1, (gx, gw, gm, w_up) as :func:`_gust_at` takes it (float64 arrays, a
         float); empty arrays for no gust, which leaves every result bit for bit as without the
         argument.
     modal : tuple
