@@ -168,3 +168,26 @@ def test_replay_of_a_rigid_foil_without_lev_shedding(tmp_path):
     assert counts["/world/foil/camber"] == 3 and counts["/world/foil/flap"] == 0
     assert counts["/plots/loads/cl"] == 12 and counts["/plots/lesp/crit_pos"] == 0
     assert read_recording(path).snapshots[0].hinge is None
+
+
+def test_replay_of_a_gust_run_shows_the_gust_field_and_series(tmp_path):
+    """A run in a 1 - cos gust: the replay logs the gust profile, its arrows and the chord's arrows at
+    every snapshot, the per-step gust as a series, and a blueprint with the gust plot."""
+    from ldvm_cosim.atmosphere import OneMinusCosine
+
+    gust = OneMinusCosine(0.2, length=1.0, start=0.1)
+    path = tmp_path / "gust.mcap"
+    with Recorder(AeroSolver(SolverConfig(lesp_crit=0.15)), path, snapshot_every=10) as rec:
+        for i in range(1, 41):
+            rec.step(BodyState(alpha=0.05), 0.015, gust=gust(i * 0.015))
+    out = tmp_path / "gust.rrd"
+    summary = replay(path, save=out)
+    assert {"/world/gust/profile", "/world/gust/arrows", "/world/gust/chord", "/plots/gust/w"} <= set(summary.entities)
+    counts = row_counts(out)
+    assert counts["/plots/gust/w"] == 40
+    for entity in ("/world/gust/profile", "/world/gust/arrows", "/world/gust/chord"):
+        assert counts[entity] == 4, entity
+    # a recording from before gusts: no gust entity, no failure
+    old = Path(__file__).resolve().parent / "data" / "pre_gust_recording.mcap"
+    summary = replay(old, save=tmp_path / "old.rrd")
+    assert not any("gust" in e for e in summary.entities)

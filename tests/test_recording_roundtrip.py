@@ -255,3 +255,50 @@ def test_committed_sample_recording_is_what_the_current_solver_records(tmp_path)
         assert (a.step, a.t, a.hinge) == (b.step, b.t, b.hinge)
         for f in ("x", "z", "gamma", "kind", "age", "birth", "camber_x", "camber_z", "flap_x", "flap_z"):
             np.testing.assert_array_equal(getattr(a, f), getattr(b, f), err_msg=f"snapshot {a.step} {f}")
+
+
+def test_snapshots_carry_the_gust_field_bit_for_bit(tmp_path):
+    """A gust run's snapshots hold the solver's gust history (points, values, the input upstream of
+    them); the reader's ``gust_at`` is the field the solver used; a still-air snapshot carries none."""
+    from ldvm_cosim.atmosphere import OneMinusCosine
+
+    cfg = SolverConfig(lesp_crit=0.15, dt=0.015)
+    gust = OneMinusCosine(0.2, length=1.0, start=0.1)
+    path = tmp_path / "gust.mcap"
+    fields = []
+    with Recorder(AeroSolver(cfg), path, snapshot_every=0) as rec:
+        for k in range(1, 61):
+            rec.step(BodyState(alpha=0.05), cfg.dt, gust=gust(k * cfg.dt))
+            if k in (20, 40):
+                rec.snapshot()
+                fields.append((rec.solver.gust_history.field(), rec.solver.gust_history))
+    snaps = read_recording(path).snapshots
+    assert len(snaps) == 3  # steps 20, 40 and the final one
+    for snap, ((gx, gw, _, w_up), history) in zip(snaps, fields):
+        assert snap.gust_x.size > 10
+        np.testing.assert_array_equal(snap.gust_x, gx)
+        np.testing.assert_array_equal(snap.gust_w, gw)
+        assert snap.gust_upstream == w_up
+        x = np.linspace(gx[0] - 0.5, gx[-1] + 0.5, 301)
+        np.testing.assert_array_equal(snap.gust_at(x), history.velocity_at(x))
+    assert snaps[1].gust_w.max() > 0.05
+    still = tmp_path / "still.mcap"
+    with Recorder(AeroSolver(cfg), still, snapshot_every=5) as rec:
+        for k in range(1, 11):
+            rec.step(BodyState(alpha=0.05), cfg.dt)
+    for snap in read_recording(still).snapshots:
+        assert snap.gust_x.size == 0 and snap.gust_upstream == 0.0
+        assert np.array_equal(snap.gust_at(np.array([0.0, 1.0])), np.zeros(2))
+
+
+def test_recordings_from_before_gust_snapshots_still_read():
+    """The committed sample (written before snapshots carried the gust: its own schema has no gust
+    field) and the recording from before gusts existed read, with empty gust fields."""
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    for path in (root / "recordings" / "sample.mcap", root / "tests" / "data" / "pre_gust_recording.mcap"):
+        rec = read_recording(path)
+        assert rec.complete and len(rec.snapshots) > 0
+        for snap in rec.snapshots:
+            assert snap.gust_x.size == 0 and snap.gust_w.size == 0 and snap.gust_upstream == 0.0

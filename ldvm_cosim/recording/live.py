@@ -27,7 +27,7 @@ from .messages import INPUT_FIELDS
 
 __all__ = ["LiveViewer", "add_live_viewer"]
 
-_COLUMNS = ("step", "t", "u", "dt", "cl", "cd", "cm", "ch", "lesp", *INPUT_FIELDS)
+_COLUMNS = ("step", "t", "u", "dt", "cl", "cd", "cm", "ch", "lesp", "gust", *INPUT_FIELDS)
 
 
 class LiveViewer:
@@ -108,7 +108,11 @@ class LiveViewer:
         if self._c0 is None and len(msg.camber_x):
             self._c0 = float(msg.camber_x[0]) + self._travelled
         x_ref = (self._c0 or 0.0) - self._travelled
-        scales = {k: (v if v > 0 else 1.0) for k, v in self._scales.items()}
+        scales = {k: (v if v > 0 else 1.0) for k, v in self._scales.items() if k != "gust"}
+        if len(msg.gust_x):  # the largest gust so far is drawn GUST_ARROW_CHORDS long
+            seen = scene.gust_scale([msg.gust_w, [msg.gust_upstream]])
+            self._scales["gust"] = max(self._scales.get("gust", 0.0), seen)
+            scales["gust"] = self._scales["gust"]
         scene.log_snapshot(self.stream, msg, x_ref, scales)
 
     def on_close(self) -> None:

@@ -124,7 +124,9 @@ def snapshot_message(solver):
     Returns
     -------
     WakeSnapshot
-        A fresh message: vortex positions, strengths, kinds, ages and births, camber line, hinge and flap.
+        A fresh message: vortex positions, strengths, kinds, ages and births, camber line, hinge and
+        flap, and the gust field (the solver's gust history: points and upstream value; left empty
+        while every gust input so far was 0, so a still-air snapshot costs no byte more).
     """
     wake = solver.wake
     t = float(solver.time)
@@ -151,4 +153,10 @@ def snapshot_message(solver):
         flap_x=fx.tolist(),
         flap_z=fz.tolist(),
     )
+    history = getattr(solver, "gust_history", None)
+    if history is not None and not history.is_zero() and history.x.shape[0] > 0:
+        gx, gw, _, w_up = history.field()
+        msg.gust_x.extend(gx.tolist())
+        msg.gust_w.extend(gw.tolist())
+        msg.gust_upstream = float(w_up)
     return msg

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -134,6 +134,12 @@ class WakeSnapshot:
         ``(x, z)``, or None.
     flap_x, flap_z : ndarray
         The hinge then the nodes aft of it (empty if no flap).
+    gust_x, gust_w : ndarray
+        The frozen gust field's points, inertial X increasing [length], and the gust there
+        [length/time], positive up (empty in still air, and for recordings made before snapshots
+        carried the gust).
+    gust_upstream : float
+        The gust upstream of the first point (the newest input) [length/time].
     """
 
     step: int
@@ -149,6 +155,36 @@ class WakeSnapshot:
     hinge: tuple[float, float] | None
     flap_x: np.ndarray
     flap_z: np.ndarray
+    gust_x: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    gust_w: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    gust_upstream: float = 0.0
+
+    def gust_at(self, x) -> np.ndarray:
+        """The gust's vertical velocity at inertial abscissae ``x``, as the solver saw it.
+
+        The solver's own rule (:meth:`ldvm_cosim.aero.gust.GustHistory.velocity_at`): the
+        shape-preserving cubic Hermite interpolant of the points, their last value downstream of
+        them, ``gust_upstream`` upstream of them.
+
+        Parameters
+        ----------
+        x : array_like
+            Inertial X [length].
+
+        Returns
+        -------
+        ndarray
+            w_g [length/time], positive up; zeros when the snapshot has no gust field.
+        """
+        x = np.asarray(x, dtype=np.float64)
+        if self.gust_x.size == 0:
+            return np.zeros_like(x)
+        from ..aero.gust import GustHistory
+
+        n = self.gust_x.shape[0]  # (the points' times are not recorded: the field does not depend on them)
+        history = GustHistory(np.zeros(n), self.gust_x[::-1].copy(), self.gust_w[::-1].copy(),
+                              float(self.gust_upstream), True)
+        return history.velocity_at(x)
 
     def __len__(self) -> int:
         """Number of free vortices."""
@@ -315,7 +351,17 @@ def _decode_snapshot(m) -> WakeSnapshot:
         camber_x=arr("camber_x"), camber_z=arr("camber_z"),
         hinge=(float(m.hinge_x), float(m.hinge_z)) if m.has_hinge else None,
         flap_x=arr("flap_x"), flap_z=arr("flap_z"),
+        **_gust_fields(m),
     )
+
+
+def _gust_fields(m) -> dict:
+    """The gust field of a decoded ``/wake`` message; nothing if its schema predates it."""
+    names = m.DESCRIPTOR.fields_by_name
+    if "gust_x" not in names:
+        return {}
+    return {"gust_x": np.array(m.gust_x, dtype=np.float64), "gust_w": np.array(m.gust_w, dtype=np.float64),
+            "gust_upstream": float(m.gust_upstream)}
 
 
 def read_recording(path, strict: bool = True) -> Recording:

@@ -2,7 +2,8 @@
 
 ``replay("run.mcap", save="run.rrd")`` writes a Rerun file holding the foil and flap, the wake in a
 frame that follows the foil, the load, LESP and input time series on a ``step`` and a ``time``
-timeline, and the default blueprint (see :mod:`.scene` for the entities and colours). The same file
+timeline, the gust (its field in the snapshots, the per-step value as a series) when the run has
+one, and the default blueprint (see :mod:`.scene` for the entities and colours). The same file
 opened directly (``rerun run.mcap``) shows the raw protobuf fields instead, decoded by Rerun.
 
 Requires ``rerun-sdk`` 0.41 (``pip install ldvm-cosim[view]``). The output depends only on the
@@ -92,13 +93,19 @@ def log_recording(rec: Recording, stream) -> ReplaySummary:
     """
     frame = scene.FollowFrame.from_recording(rec)
     scales = {k: scene.strength_scale([s.gamma[s.kind == k] for s in rec.snapshots]) for k in (0, 1)}
+    has_field = any(s.gust_x.size for s in rec.snapshots)
+    if has_field:
+        scales["gust"] = scene.gust_scale([s.gust_w for s in rec.snapshots] + [[s.gust_upstream for s in rec.snapshots]])
     x_range, _ = default_bounds(rec, frame)
     scene.log_static(stream, rec.config_dict, rec.version, scales, x_range)
     scene.send_step_columns(stream, rec.steps, rec.config_dict.get("lesp_crit"))
     for snap in rec.snapshots:
         scene.log_snapshot(stream, snap, frame.x_ref(snap.step), scales)
     entities = {"/info", "/world", "/world/reference", "/world/foil/camber", "/world/wake/tev", "/world/wake/lev"}
-    entities.update(f"/{p}" for p in scene.SERIES if "crit" not in p or rec.config_dict.get("lesp_crit") is not None)
+    entities.update(f"/{p}" for p in scene.SERIES if ("crit" not in p or rec.config_dict.get("lesp_crit") is not None)
+                    and (p != scene.GUST_SERIES or "gust" in list(rec.steps)))
+    if has_field:
+        entities.update({"/world/gust/profile", "/world/gust/arrows", "/world/gust/chord"})
     if rec.config_dict.get("hinge") is not None:
         entities.update({"/world/foil/flap", "/world/foil/hinge"})
     return ReplaySummary(rec.steps.n_rows, len(rec.snapshots), tuple(sorted(entities)), rec.complete)
@@ -153,7 +160,7 @@ def replay(source, *, save=None, spawn: bool = False, connect: str | None = None
     stream = rr.RecordingStream(scene.APP_ID, recording_id=_recording_id(Path(rec.path)), send_properties=False)
     frame = scene.FollowFrame.from_recording(rec)
     x_range, z_range = default_bounds(rec, frame)
-    bp = scene.blueprint(x_range, z_range)
+    bp = scene.blueprint(x_range, z_range, gust="gust" in list(rec.steps) and bool(np.any(rec.steps["gust"] != 0.0)))
     sinks = []
     if save is not None:
         Path(save).parent.mkdir(parents=True, exist_ok=True)

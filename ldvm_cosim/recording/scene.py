@@ -12,8 +12,13 @@ frame: x' = x − x_ref(t), z unchanged):
   red for TEVs, orange for LEVs; counter-clockwise, Γ < 0: blue for TEVs, green for LEVs) and by
   strength (grey for |Γ| → 0, full colour at the run's 95th percentile of |Γ| of that kind); LEVs
   are drawn larger;
+* ``/world/gust/profile`` and ``/world/gust/arrows`` the frozen gust field w_g(X) over the chord and
+  the wake, drawn about the z = 0 line (arrows every tenth of a chord, up for w_g > 0, the largest
+  gust of the run half a chord long), ``/world/gust/chord`` the gust that each chord point meets,
+  as arrows from the camber line (only in snapshots that carry a gust field);
 * ``/plots/loads/{cl,cd,cm,ch}``, ``/plots/lesp/{lesp,crit_pos,crit_neg}``,
-  ``/plots/angles/{alpha,beta}`` [deg], ``/plots/heave/h`` [length];
+  ``/plots/angles/{alpha,beta}`` [deg], ``/plots/heave/h`` [length], ``/plots/gust/w`` the gust
+  reaching the leading edge [length/time] (recordings that have the per-step gust);
 * ``/info`` a text legend.
 
 Timelines: ``step`` (sequence: the solver step count) and ``time`` (duration: simulation time,
@@ -35,6 +40,9 @@ __all__ = [
     "log_snapshot",
     "send_step_columns",
     "blueprint",
+    "gust_scale",
+    "gust_profile",
+    "gust_field_at",
     "legend_text",
 ]
 
@@ -61,7 +69,63 @@ SERIES = {
     "plots/angles/alpha": ("alpha [deg]", (240, 120, 60)),
     "plots/angles/beta": ("beta [deg]", (90, 200, 220)),
     "plots/heave/h": ("h", (160, 140, 240)),
+    "plots/gust/w": ("gust w at the LE", (110, 200, 255)),
 }
+#: The series that only recordings with a per-step gust have.
+GUST_SERIES = "plots/gust/w"
+_GUST_COLOUR = (110, 200, 255)
+#: Length of the largest gust arrow of a run, in chords.
+GUST_ARROW_CHORDS = 0.5
+
+
+def gust_scale(values) -> float:
+    """The |w_g| drawn :data:`GUST_ARROW_CHORDS` chords long: the largest |w_g| (1 if there is none).
+
+    Parameters
+    ----------
+    values : iterable of array_like
+        Gust velocities [length/time]; non-finite values are ignored.
+
+    Returns
+    -------
+    float
+        The scale [length/time].
+    """
+    g = np.abs(np.concatenate([np.asarray(x, dtype=float).ravel() for x in values] or [np.empty(0)]))
+    g = g[np.isfinite(g) & (g > 0)]
+    return float(g.max()) if g.size else 1.0
+
+
+def gust_profile(snap, x_lo: float, x_hi: float, spacing: float) -> tuple[np.ndarray, np.ndarray]:
+    """The snapshot's gust field sampled every ``spacing`` from ``x_lo`` to ``x_hi`` (inertial X).
+
+    Parameters
+    ----------
+    snap : WakeSnapshot or protobuf message
+        With ``gust_x``, ``gust_w`` (the field's points) and ``gust_upstream``.
+    x_lo, x_hi, spacing : float
+        The sampled range and spacing [length].
+
+    Returns
+    -------
+    X, w : ndarray
+        The abscissae [length] and w_g there [length/time] (the solver's interpolation rule).
+    """
+    x = np.linspace(x_lo, x_hi, max(2, int(math.ceil((x_hi - x_lo) / spacing)) + 1))
+    return x, gust_field_at(snap, x)
+
+
+def gust_field_at(snap, x) -> np.ndarray:
+    """w_g at inertial ``x`` from a snapshot's gust points (0 without them) [length/time]."""
+    from ..aero.gust import GustHistory
+
+    gx = np.asarray(getattr(snap, "gust_x", ()), dtype=np.float64)
+    x = np.asarray(x, dtype=np.float64)
+    if gx.size == 0:
+        return np.zeros_like(x)
+    gw = np.asarray(snap.gust_w, dtype=np.float64)
+    history = GustHistory(np.zeros(gx.size), gx[::-1].copy(), gw[::-1].copy(), float(snap.gust_upstream), True)
+    return history.velocity_at(x)
 
 
 def strength_scale(gammas) -> float:
@@ -195,6 +259,10 @@ def legend_text(config_dict: dict, version: str | None, scales: dict) -> str:
         f"Grey = weak; full colour from |Γ| = {scales.get(0, 1.0):.3g} (TEV), {scales.get(1, 1.0):.3g} (LEV). "
         "**Foil**: white; flap and hinge: yellow.",
     ]
+    if scales.get("gust") is not None:
+        lines.append(f"**Gust** (light blue): the frozen field w_g(X) about z = 0 and, from the camber line, what "
+                     f"each chord point meets; up for w_g > 0, |w_g| = {scales['gust']:.3g} drawn "
+                     f"{GUST_ARROW_CHORDS:g} chord long.")
     return "\n\n".join(lines)
 
 
@@ -268,6 +336,8 @@ def log_snapshot(stream, snap, x_ref: float, scales: dict) -> None:
     else:
         stream.log(f"{WORLD}/foil/camber", rr.LineStrips2D([np.column_stack([cx, cz])], colors=[(235, 235, 235)],
                                                              radii=_LINE, draw_order=30.0))
+    if len(getattr(snap, "gust_x", ())) and np.asarray(snap.camber_x).size:
+        _log_gust(stream, snap, x_ref, scales)
     kind = np.asarray(snap.kind)
     x = np.asarray(snap.x) - x_ref
     z = np.asarray(snap.z)
@@ -279,6 +349,36 @@ def log_snapshot(stream, snap, x_ref: float, scales: dict) -> None:
             rr.Points2D(np.column_stack([x[sel], z[sel]]), colors=vortex_colors(gamma[sel], k, scales.get(k, 1.0)),
                         radii=_RADIUS[k], draw_order=10.0 + k),
         )
+
+
+def _log_gust(stream, snap, x_ref: float, scales: dict) -> None:
+    """The gust field of a snapshot: its profile about z = 0 over the chord and the wake, and arrows.
+
+    From half a chord ahead of the leading edge to a quarter chord beyond the farthest of the
+    trailing edge and the free vortices; the arrows every tenth of a chord, the profile forty points a
+    chord; and at every fifth chord node the gust that node meets, from the camber line.
+    """
+    import rerun as rr
+
+    cx = np.asarray(snap.camber_x, dtype=np.float64)
+    cz = np.asarray(snap.camber_z, dtype=np.float64)
+    chord = float(math.hypot(cx[-1] - cx[0], cz[-1] - cz[0])) or 1.0
+    k = GUST_ARROW_CHORDS * chord / (scales.get("gust") or 1.0)  # length per unit of w_g
+    wake_x = np.asarray(snap.x, dtype=np.float64)
+    x_hi = max(float(cx.max()), float(wake_x.max()) if wake_x.size else -math.inf) + 0.25 * chord
+    x_lo = float(cx.min()) - 0.5 * chord
+    xs, ws = gust_profile(snap, x_lo, x_hi, chord / 40.0)
+    stream.log(f"{WORLD}/gust/profile", rr.LineStrips2D([np.column_stack([xs - x_ref, k * ws])], colors=[_GUST_COLOUR],
+                                                         radii=-1.0, draw_order=5.0))
+    xa, wa = gust_profile(snap, x_lo, x_hi, chord / 10.0)
+    stream.log(f"{WORLD}/gust/arrows", rr.Arrows2D(origins=np.column_stack([xa - x_ref, np.zeros_like(xa)]),
+                                                   vectors=np.column_stack([np.zeros_like(wa), k * wa]),
+                                                   colors=[_GUST_COLOUR], radii=-0.75, draw_order=4.0))
+    nodes = np.arange(0, cx.size, 5)
+    wn = gust_field_at(snap, cx[nodes])
+    stream.log(f"{WORLD}/gust/chord", rr.Arrows2D(origins=np.column_stack([cx[nodes] - x_ref, cz[nodes]]),
+                                                  vectors=np.column_stack([np.zeros_like(wn), k * wn]),
+                                                  colors=[_GUST_COLOUR], radii=-1.0, draw_order=33.0))
 
 
 def send_step_columns(stream, steps, lesp_crit) -> None:
@@ -309,6 +409,8 @@ def send_step_columns(stream, steps, lesp_crit) -> None:
         "plots/angles/alpha": np.degrees(steps["alpha"]), "plots/angles/beta": np.degrees(steps["beta"]),
         "plots/heave/h": steps["h"],
     }
+    if "gust" in list(steps):
+        series[GUST_SERIES] = steps["gust"]
     if lesp_crit is not None:
         series["plots/lesp/crit_pos"] = np.full(n, float(lesp_crit))
         series["plots/lesp/crit_neg"] = np.full(n, -float(lesp_crit))
@@ -316,13 +418,15 @@ def send_step_columns(stream, steps, lesp_crit) -> None:
         stream.send_columns(path, indexes=indexes, columns=rr.Scalars.columns(scalars=np.asarray(values, dtype=float)))
 
 
-def blueprint(x_range=(-0.75, 6.0), z_range=(-1.5, 1.5)):
-    """The default layout: the wake view and the legend on top, the four plots in a 2 x 2 grid below.
+def blueprint(x_range=(-0.75, 6.0), z_range=(-1.5, 1.5), gust: bool = False):
+    """The default layout: the wake view and the legend on top, the plots in a grid below.
 
     Parameters
     ----------
     x_range, z_range : tuple of float, optional
         The wake view's initial ranges [length].
+    gust : bool, optional
+        Whether to add the plot of the gust at the leading edge (a 3 x 2 grid then; else 2 x 2).
 
     Returns
     -------
@@ -331,6 +435,14 @@ def blueprint(x_range=(-0.75, 6.0), z_range=(-1.5, 1.5)):
     """
     import rerun.blueprint as rrb
 
+    plots = [
+        rrb.TimeSeriesView(name="Loads: Cl, Cd, Cm, Ch", origin="/plots/loads"),
+        rrb.TimeSeriesView(name="LESP and ±LESP_crit", origin="/plots/lesp"),
+        rrb.TimeSeriesView(name="Pitch α and flap β [deg]", origin="/plots/angles"),
+        rrb.TimeSeriesView(name="Heave h", origin="/plots/heave"),
+    ]
+    if gust:
+        plots.append(rrb.TimeSeriesView(name="Gust w at the leading edge", origin="/plots/gust"))
     return rrb.Blueprint(
         rrb.Vertical(
             rrb.Horizontal(
@@ -343,13 +455,7 @@ def blueprint(x_range=(-0.75, 6.0), z_range=(-1.5, 1.5)):
                 rrb.TextDocumentView(name="Legend", origin="/info"),
                 column_shares=[5, 1],
             ),
-            rrb.Grid(
-                rrb.TimeSeriesView(name="Loads: Cl, Cd, Cm, Ch", origin="/plots/loads"),
-                rrb.TimeSeriesView(name="LESP and ±LESP_crit", origin="/plots/lesp"),
-                rrb.TimeSeriesView(name="Pitch α and flap β [deg]", origin="/plots/angles"),
-                rrb.TimeSeriesView(name="Heave h", origin="/plots/heave"),
-                grid_columns=2,
-            ),
+            rrb.Grid(*plots, grid_columns=3 if gust else 2),
             row_shares=[1, 1],
         ),
         rrb.TimePanel(timeline="time", state="collapsed", play_state="following"),

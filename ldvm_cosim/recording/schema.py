@@ -98,6 +98,14 @@ WAKE_FIELDS: tuple[tuple[str, int, str, bool, str], ...] = (
     ("hinge_z", 13, "double", False, "hinge point z [length] (0 if no flap)"),
     ("flap_x", 14, "double", True, "flap as a line: the hinge, then the chord nodes aft of it (empty if no flap)"),
     ("flap_z", 15, "double", True, "flap line z [length]"),
+    ("gust_x", 16, "double", True, "the frozen gust field's points: inertial x [length], increasing (where the leading "
+     "edge was when each input reached it; the solver's gust history, pruned behind the wake); empty in still air "
+     "and in recordings made before gust snapshots"),
+    ("gust_w", 17, "double", True, "the gust's vertical velocity at those points [length/time], positive up; between "
+     "points the field is their shape-preserving cubic Hermite interpolant (docs/formulation.md section 14), "
+     "downstream of the last point that point's value"),
+    ("gust_upstream", 18, "double", False, "the gust upstream of the first point, in fluid the leading edge has not "
+     "reached (the newest input) [length/time]"),
 )
 
 _SCALAR_TYPES = {
