@@ -121,9 +121,9 @@ def test_the_history_is_the_leading_edge_path_and_is_pruned_behind_the_wake():
 
 def test_kussner_sharp_edged_gust_on_a_fixed_flat_plate():
     """Cl / (2π w/U) against Küssner's ψ(s) within 0.01 for s ≥ 2: at dt = 0.0075 up to s = 6
-    (measured 0.0075 at most, at s = 2.025), and at dt = 0.015 from s = 2.1 to 10 (measured 5.6e-4).
-    At dt = 0.015 the two steps in which the front, smeared over one step, leaves the trailing
-    edge are off by 0.0126 and -0.0121 (s = 2.01, 2.04): see docs/formulation.md §14."""
+    (measured 0.0052 at most, at s = 2.025), and at dt = 0.015 from s = 2.1 to 10 (measured 1.5e-4).
+    At dt = 0.015 the two steps in which the front leaves the trailing edge are off by 0.0154 and
+    -0.0133 (s = 2.01, 2.04), from the difference rates of A_n there: see docs/validation/gusts.md."""
     from ldvm_cosim.validation.gusts import kussner_error
 
     assert kussner_error(s_end=6.0, dt=0.0075, s_from=2.0, every=3) < 0.01
@@ -133,7 +133,7 @@ def test_kussner_sharp_edged_gust_on_a_fixed_flat_plate():
 @pytest.mark.parametrize("k", [0.5, 1.0, 2.0])
 def test_sears_first_harmonic(k):
     """First harmonic of Cl in a sinusoidal gust against Sears' function referred to the leading
-    edge, S(k) e^{-ik}: complex amplitude within 2 % (measured 0.30 %, 0.56 %, 0.82 %)."""
+    edge, S(k) e^{-ik}: complex amplitude within 2 % (measured 0.30 %, 0.57 %, 0.84 %)."""
     from ldvm_cosim.validation.gusts import sears_error
 
     err, amp, phase = sears_error(k, cycles=4, dt=0.015)
