@@ -180,6 +180,7 @@ class AeroFmu(_FmuComponent):
         self._open(_inputs(initial or BodyState()), initial or BodyState())
         s = self.session
         self._vr_in = [s.vr(n) for n in MOTION_FIELDS]
+        self._vr_gust = s.vr("gust_velocity")
         self._by_type = {t: ([s.vr(n) for n, _, ty in self._outputs if ty == t],
                              [src for _, src, ty in self._outputs if ty == t]) for t in ("Real", "Integer", "Boolean")}
 
@@ -192,8 +193,8 @@ class AeroFmu(_FmuComponent):
         if self._fresh_at != body:
             self._open(_inputs(body), body)
 
-    def step(self, body: BodyState, dt: float) -> Loads:
-        """Set the body state at the END of the step, doStep(t, dt), return the loads at t + dt.
+    def step(self, body: BodyState, dt: float, gust: float = 0.0) -> Loads:
+        """Set the body state (and the gust) at the END of the step, doStep(t, dt), return the loads at t + dt.
 
         Parameters
         ----------
@@ -201,6 +202,9 @@ class AeroFmu(_FmuComponent):
             The motion at t + dt (``u`` must be None: u_ref applies).
         dt : float
             The communication step.
+        gust : float, optional
+            The input ``gust_velocity``: the vertical gust reaching the leading edge at t + dt,
+            positive up, in the unit of u_ref (``AeroSolver.step``'s ``gust``); default 0, still air.
 
         Returns
         -------
@@ -214,7 +218,7 @@ class AeroFmu(_FmuComponent):
         """
         _check_speed(body)
         fmu = self.session.fmu
-        fmu.setReal(self._vr_in, [float(getattr(body, n)) for n in MOTION_FIELDS])
+        fmu.setReal(self._vr_in + [self._vr_gust], [float(getattr(body, n)) for n in MOTION_FIELDS] + [float(gust)])
         self._do_step(dt)
         fields = {}
         for type_name, getter in (("Real", fmu.getReal), ("Integer", fmu.getInteger), ("Boolean", fmu.getBoolean)):
