@@ -86,7 +86,7 @@ def test_the_aerodynamics_alone_in_harmonic_motion_is_theodorsen(k):
             q = np.array([-2.0 * -1j * 0.01 if h is plunge else 0.0, -0.01j if alpha is pitch else 0.0])
             force = aero_matrix(k, ops, exponential_lift_deficiency(k, terms))[0] @ q
             same_lag = np.array([-force[0], 0.5 * force[1]])
-            np.testing.assert_allclose(got, same_lag, rtol=2e-3)
+            np.testing.assert_allclose(got, same_lag, rtol=5e-4)
             if bound is not None:
                 exact = harmonic_loads(k, alpha0=0.01 if alpha is pitch else 0.0, h0=0.01 if h is plunge else 0.0,
                                        phase_alpha=-math.pi / 2, phase_h=-math.pi / 2, pivot=0.3)
@@ -210,7 +210,8 @@ def test_the_gust_command_runs_the_envelope_with_json_and_a_table(tmp_path, caps
     assert [r["length"] for r in out["rows"]] == [1.0, 1.5] and out["master"] == "explicit"
     assert out["reference"] == "state-space"
     assert out["amplitude"] == 0.005 and png.is_file() and png.stat().st_size > 1000
-    assert main(["gust", str(case), "--envelope", "1", "--settle", "2", "--master", "implicit"]) == 0
+    assert main(["gust", str(case), "--envelope", "1", "--settle", "2", "--master", "implicit",
+                 "--reference", "state-space"]) == 0
     text = capsys.readouterr().out
     assert "implicit master" in text and "|alpha| [deg] LDVM" in text
 
