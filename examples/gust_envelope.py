@@ -19,7 +19,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from flutter_sections import NACA685_2DOF  # noqa: E402
 
-from ldvm_cosim.atmosphere.envelope import envelope_table, gust_envelope, plot_envelope  # noqa: E402
+import numpy as np  # noqa: E402
+
+from ldvm_cosim.atmosphere.envelope import (envelope_table, gust_envelope, linear_envelope,  # noqa: E402
+                                            parse_lengths, plot_envelope)
 
 LENGTHS = (2.5, 5.0, 10.0, 25.0)
 SPEED = 1.2
@@ -33,7 +36,7 @@ def main() -> None:
     p.add_argument("--fmu-dir", help="also run the two FMUs (built into this folder unless there)")
     p.add_argument("--masters", default="explicit,implicit")
     p.add_argument("--json", help="write every path's result here")
-    p.add_argument("--plot", help="the envelope figure (explicit master, Python)")
+    p.add_argument("--plot", help="the envelope figure (the first path; the linear line at 40 H)")
     args = p.parse_args()
     paths = [(m, None) for m in args.masters.split(",")]
     if args.fmu_dir:
@@ -52,7 +55,10 @@ def main() -> None:
         if args.json:
             Path(args.json).write_text(json.dumps(results, indent=2))
     if args.plot:
-        plot_envelope(results[0], args.plot, title=f"NACA-685-type section (2-DOF) at U* = {SPEED:g}, 1 - cos gust "
+        lengths = parse_lengths(args.lengths)
+        curve = linear_envelope(NACA685_2DOF, SPEED, np.geomspace(min(lengths), max(lengths), 40),
+                                amplitude=args.amplitude)
+        plot_envelope(results[0], args.plot, curve=curve, title=f"NACA-685-type section (2-DOF) at U* = {SPEED:g}, 1 - cos gust "
                                                    f"w/U = {args.amplitude:g}: peak response against H")
 
 

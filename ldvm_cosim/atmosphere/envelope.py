@@ -15,7 +15,8 @@ import numpy as np
 
 from .profiles import OneMinusCosine
 
-__all__ = ["REFERENCES", "QUANTITIES", "gust_envelope", "envelope_table", "plot_envelope", "parse_lengths"]
+__all__ = ["REFERENCES", "QUANTITIES", "gust_envelope", "linear_envelope", "envelope_table", "plot_envelope",
+           "parse_lengths"]
 
 #: The linear references: "frequency" (exact C(k) and Sears, FFT) or "state-space" (Wagner–Küssner).
 REFERENCES = ("frequency", "state-space")
@@ -60,13 +61,48 @@ def parse_lengths(text) -> list[float]:
     return out
 
 
-def _linear_peaks(params, speed_index, gust, duration, reference):
+def _linear_peaks(params, speed_index, gust, duration, reference, dt=0.005):
     """The linear reference's |peaks| over [0, duration] (``reference`` in :data:`REFERENCES`)."""
     from ..theory.gust_section import frequency_response, state_space_response
 
     run = frequency_response if reference == "frequency" else state_space_response
-    peaks = run(params, speed_index, gust, duration).peaks()
+    peaks = run(params, speed_index, gust, duration, dt=dt).peaks()
     return {key: abs(peaks[f"{key}_peak"]["value"]) for key, _ in QUANTITIES}
+
+
+def linear_envelope(params, speed_index: float, lengths, *, amplitude: float = 0.01, settle: float = 30.0,
+                    reference: str = "frequency", dt: float = 0.01) -> dict:
+    """The linear reference's peaks alone, for many H (a sizing curve; no LDVM run).
+
+    Parameters
+    ----------
+    params : SectionParameters
+        The 2-DOF section.
+    speed_index : float
+        U* = U/(b ω_α).
+    lengths : sequence of float
+        Gradient lengths H [chords].
+    amplitude, settle, reference
+        As for :func:`gust_envelope`.
+    dt : float, optional
+        The reference's sampling [c/U].
+
+    Returns
+    -------
+    dict
+        ``length`` (list of H) and, per quantity key (``h_over_b``, ``alpha_deg``, ``cl``), the list
+        of peaks; ``reference``.
+    """
+    lengths = parse_lengths(lengths)
+    if reference not in REFERENCES:
+        raise ValueError(f"gust envelope: reference = {reference!r}: expected one of {list(REFERENCES)}")
+    out = {"length": lengths, "reference": reference, **{key: [] for key, _ in QUANTITIES}}
+    for length in lengths:
+        gust = OneMinusCosine(float(amplitude), length)
+        peaks = _linear_peaks(params, speed_index, gust, gust.duration + float(settle), reference, dt)
+        for key, _ in QUANTITIES:
+            out[key].append(peaks[key])
+    return out
 
 
 def gust_envelope(params, speed_index: float, lengths, *, amplitude: float = 0.01, settle: float = 30.0,
@@ -165,8 +201,8 @@ def envelope_table(result: dict) -> str:
     return "\n".join(lines)
 
 
-def plot_envelope(result: dict, path, title: str | None = None):
-    """The envelope as a figure: each peak against H, LDVM markers over the linear curve.
+def plot_envelope(result: dict, path, title: str | None = None, curve: dict | None = None):
+    """The envelope as a figure: each peak against H, LDVM markers over the linear reference.
 
     The peaks are divided by the gust's amplitude w/U (so that they read as gains).
 
@@ -178,6 +214,9 @@ def plot_envelope(result: dict, path, title: str | None = None):
         The image file (PNG, ...).
     title : str, optional
         The figure's title.
+    curve : dict, optional
+        :func:`linear_envelope` at more H, drawn as the reference's line; otherwise the line joins
+        the reference's values at the LDVM's H.
 
     Returns
     -------
@@ -194,12 +233,20 @@ def plot_envelope(result: dict, path, title: str | None = None):
     lengths = np.array([row["length"] for row in result["rows"]])
     amp = abs(result["amplitude"])
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.8), constrained_layout=True)
+    from matplotlib.ticker import NullFormatter, ScalarFormatter
+
     for ax, (key, label) in zip(axes, QUANTITIES, strict=True):
         ldvm = np.array([row[key]["ldvm"] for row in result["rows"]]) / amp
-        linear = np.array([row[key]["linear"] for row in result["rows"]]) / amp
-        ax.plot(lengths, linear, "-", color="0.3", label=f"linear ({result['reference']})")
+        if curve is None:
+            line_h, line = lengths, np.array([row[key]["linear"] for row in result["rows"]]) / amp
+        else:
+            line_h, line = np.array(curve["length"]), np.array(curve[key]) / amp
+        ax.plot(line_h, line, "-", color="0.3", label=f"linear ({result['reference']})")
         ax.plot(lengths, ldvm, "o", color="C0", label=f"LDVM, {result['master']} ({result['path']})")
         ax.set_xscale("log")
+        ax.set_xticks(lengths)
+        ax.xaxis.set_major_formatter(ScalarFormatter())
+        ax.xaxis.set_minor_formatter(NullFormatter())
         ax.set_xlabel("gradient length H [chords]")
         ax.set_ylabel(f"peak {label} / (w/U)")
         ax.grid(True, which="both", alpha=0.3)

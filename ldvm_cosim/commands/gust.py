@@ -111,7 +111,9 @@ def parse_gust_case(text: str, base: Path | None = None) -> dict:
 
 def _envelope(args, case) -> int:
     """``--envelope``: the peak-load envelope against H (``ValueError`` for bad input, naming it)."""
-    from ..atmosphere.envelope import envelope_table, gust_envelope, parse_lengths, plot_envelope
+    import numpy as np
+
+    from ..atmosphere.envelope import envelope_table, gust_envelope, linear_envelope, parse_lengths, plot_envelope
     from ..atmosphere.profiles import OneMinusCosine
 
     lengths = parse_lengths(args.envelope)
@@ -133,7 +135,11 @@ def _envelope(args, case) -> int:
                            reference=args.reference, progress=args.progress, log=log)
     result["case"] = str(args.case)
     if args.plot:
-        result["plot"] = str(plot_envelope(result, args.plot))
+        lo, hi = min(lengths), max(lengths)
+        dense = np.geomspace(lo, hi, 24) if hi > lo else [lo]
+        curve = linear_envelope(case["params"], case["speed_index"], dense, amplitude=case["gust"].amplitude,
+                                settle=args.settle, reference=args.reference)
+        result["plot"] = str(plot_envelope(result, args.plot, curve=curve))
     if args.json:
         print(json.dumps(result, indent=2))
     else:
