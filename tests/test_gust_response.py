@@ -218,8 +218,8 @@ def test_the_gust_command_runs_the_envelope_with_json_and_a_table(tmp_path, caps
 
 @pytest.mark.parametrize("extra, change, word", [
     (["--envelope", "1,zero"], None, "'zero'"),
-    (["--envelope", "1"], ('kind = "one_minus_cosine"\namplitude = 0.005\nlength = 5.0', 'kind = "sharp"\namplitude = 0.005'),
-     "one_minus_cosine"),
+    (["--envelope", "1"], ('kind = "one_minus_cosine"\namplitude = 0.005\nlength = 5.0',
+                           'kind = "sharp"\namplitude = 0.005'), "one_minus_cosine"),
     (["--envelope", "1"], ("dt = 0.03", "dt = 0.03\nlesp_crit = 0.1"), "lesp_crit"),
     (["--envelope", "1", "--settle", "-1"], None, "settle"),
     (["--envelope", "1", "--out", "x.csv"], None, "--out"),

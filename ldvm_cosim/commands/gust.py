@@ -173,8 +173,8 @@ def main(args) -> int:
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
-        print(f"gust response at U* = {summary['speed_index']:g} ({summary['n_steps']} steps, t = {summary['duration']:g}, "
-              f"{summary['master']} master)")
+        print(f"gust response at U* = {summary['speed_index']:g} ({summary['n_steps']} steps, "
+              f"t = {summary['duration']:g}, {summary['master']} master)")
         for key in ("gust_peak", "h_over_b_peak", "alpha_deg_peak", "beta_deg_peak", "cl_peak"):
             if key in summary:
                 print(f"  {key[:-5]:>10}: peak {summary[key]['value']:+.5g} at t = {summary[key]['t']:.4g}")

@@ -9,6 +9,8 @@
   the leading edge.
 * :mod:`.deformation` — Theodorsen's general result: the lift of any harmonic deformation of the
   camber line (modal camber).
+* :mod:`.gust_section` — the linear gust response of the 2-DOF typical section: a Wagner–Küssner
+  state space and the exact Theodorsen–Sears frequency-domain response.
 
 Conventions are the project's (docs/formulation.md §1) unless a name says otherwise; see each module's docstring.
 """

@@ -181,7 +181,7 @@ def aero_lags(wagner_terms=WAGNER_JONES, kussner_terms=KUSSNER_LE_FIT) -> AeroLa
                     d_q=float(1.0 - amp_w.sum()), d_w=float(1.0 - amp_g.sum()))
 
 
-def _project_loads(force, pivot_a: float):
+def _project_loads(force):
     """Theodorsen's F = [P/(ρU²b), M_α/(ρU²b²)] → (Cl up, Cm about the pivot nose-up)."""
     return -force[0], 0.5 * force[1]
 
@@ -226,7 +226,7 @@ def prescribed_motion_loads(s, alpha, h_over_b_up, w=None, a: float = -0.5, wagn
     sys = (lags.a, np.column_stack([lags.b_q, lags.b_w]), lags.c_z[None, :], np.array([[lags.d_q, lags.d_w]]))
     _, effective, _ = lsim(sys, u, s)
     force = -(ops.mass @ qss + ops.damping @ qs + ops.stiffness @ q) + np.outer(ops.r, effective)
-    return _project_loads(force, a)
+    return _project_loads(force)
 
 
 @dataclass(frozen=True)
@@ -353,7 +353,7 @@ def state_space_response(params: SectionParameters, speed_index: float, gust, du
     # F in s-derivatives: q' = q_τ/U*, q'' = q_ττ/U*²
     effective = lags.d_q * (ops.q0 @ q + ops.q1 @ q_tau / us) + lags.c_z @ lag + lags.d_w * w
     force = -(ops.mass @ q_tautau / us**2 + ops.damping @ q_tau / us + ops.stiffness @ q) + np.outer(ops.r, effective)
-    cl, cm = _project_loads(force, params.a)
+    cl, cm = _project_loads(force)
     return GustResponse(t, w, -q[0], q[1], cl, cm, "state-space")
 
 
@@ -414,6 +414,6 @@ def frequency_response(params: SectionParameters, speed_index: float, gust, dura
     force_hat = np.einsum("kij,kj->ki", aero, q_hat) + ops.r[None, :] * (gust_le * w_hat)[:, None]
     q = np.fft.irfft(q_hat, n_fft, axis=0)[: t_out.size].T
     force = np.fft.irfft(force_hat, n_fft, axis=0)[: t_out.size].T
-    cl, cm = _project_loads(force, params.a)
+    cl, cm = _project_loads(force)
     return GustResponse(t_out, w[: t_out.size], -q[0], q[1], cl, cm, "frequency")
 
