@@ -5,6 +5,10 @@
                   Angles given as *_deg keys are converted (alpha_limit_deg, beta_limit_deg).
     [motion]      kind = constant | harmonic | eldredge | tabulated | anderson, and its parameters
                   (see ldvm_cosim.motion.motion_from_dict; *_deg keys are degrees).
+    [motion.modes]  with [solver] modes = [...] (required then): the prescribed modal
+                  coordinates q_j = mean_j + amp_j cos(ωt + phase_j), lists amp, phase_deg (or
+                  phase), mean of one value per mode, and k or omega (default: the motion's own
+                  frequency); see ldvm_cosim.modal_motion.modes_from_dict.
     [run]         duration (time units) or cycles (periodic motions) or n_steps; output (a .csv or
                   .npz path for the time histories, relative to the case file).
     [recording]   path (an .mcap file, relative to the case file) and snapshot_every.
@@ -133,7 +137,7 @@ def parse_case(text: str, base: Path | None = None, name: str = "case") -> Case:
     if "motion" not in raw:
         raise ValueError("case file: a [motion] section is required")
     config = _solver_config(raw.get("solver", {}))
-    motion = motion_from_dict(raw["motion"], config.chord, config.u_ref, config.pivot)
+    motion = motion_from_dict(raw["motion"], config.chord, config.u_ref, config.pivot, config.n_modes)
     run = raw.get("run", {})
     bad = sorted(set(run) - _RUN_KEYS)
     if bad:
@@ -145,7 +149,8 @@ def parse_case(text: str, base: Path | None = None, name: str = "case") -> Case:
         n_steps = int(round(float(run["duration"]) / config.dt))
     elif "cycles" in run:
         if period is None:
-            raise ValueError("case [run]: cycles needs a periodic motion (harmonic or anderson); give duration")
+            raise ValueError("case [run]: cycles needs a periodic motion (harmonic or anderson, and modes, if any, at "
+                         "its frequency); give duration")
         n_steps = int(round(float(run["cycles"]) * period / config.dt))
     else:
         raise ValueError("case [run]: give duration, cycles or n_steps")

@@ -11,6 +11,9 @@ Angles in radians, heave in the solver's length unit (chords by default), time i
   given).
 * :func:`anderson` — the heave–pitch kinematics of Anderson et al. (1998) from (h0/c, α0, ψ, St),
   under either reading of α0.
+
+Prescribed modal coordinates q_j(t) of a flexible camber line (``SolverConfig.modes``), added to any
+of these motions, are in :mod:`ldvm_cosim.modal_motion` (a case file's ``[motion.modes]`` table).
 """
 
 from __future__ import annotations
@@ -533,13 +536,15 @@ def anderson(h0: float, alpha0: float, psi: float, strouhal: float, reading: str
     return AndersonKinematics(h0 * chord, theta0, psi, omega, strouhal, alpha0, reading, strouhal_basis)
 
 
-def motion_from_dict(d: dict, chord: float = 1.0, u_ref: float = 1.0, pivot: float = 1.0 / 3.0) -> Motion:
+def motion_from_dict(d: dict, chord: float = 1.0, u_ref: float = 1.0, pivot: float = 1.0 / 3.0,
+                     n_modes: int | None = None) -> Motion:
     """Build a motion from a case-file table (angles in degrees where the key ends in ``_deg``).
 
     ``kind`` is one of constant, harmonic (``k``, the reduced frequency ωc/2U, or ``omega``),
     eldredge, tabulated (``file``, a CSV) and anderson (``h0``, ``strouhal``, ``alpha0``, ``psi``
     (default 90°), ``reading``, ``strouhal_basis`` and an optional flap ``beta_*``); the other keys are
-    the parameters of the class.
+    the parameters of the class. A ``modes`` sub-table (``[motion.modes]``) prescribes the modal
+    coordinates of a flexible camber line (:func:`ldvm_cosim.modal_motion.modes_from_dict`).
 
     Parameters
     ----------
@@ -549,6 +554,10 @@ def motion_from_dict(d: dict, chord: float = 1.0, u_ref: float = 1.0, pivot: flo
         c and U of the solver.
     pivot : float, optional
         The aerofoil's pivot (fraction of the chord), for the Anderson trailing-edge Strouhal basis.
+    n_modes : int or None, optional
+        The number of modes of the solver (``SolverConfig.n_modes``): with modes, a ``modes``
+        sub-table is required and each of its lists has ``n_modes`` values. None: not checked
+        (a ``modes`` sub-table is then refused).
 
     Returns
     -------
@@ -558,11 +567,20 @@ def motion_from_dict(d: dict, chord: float = 1.0, u_ref: float = 1.0, pivot: flo
     Raises
     ------
     ValueError
-        If ``kind`` is missing or unknown, a required key is missing, or keys are left unknown.
+        If ``kind`` is missing or unknown, a required key is missing, keys are left unknown, the
+        solver has modes and the table no ``modes`` sub-table, or that sub-table is not valid.
     FileNotFoundError
         If a tabulated motion's file does not exist.
     """
     d = dict(d)
+    modes = d.pop("modes", None)
+    if modes is not None and not n_modes:
+        raise ValueError("case [motion.modes]: the solver has no modes; give [solver] modes = [...] "
+                         "or drop [motion.modes]")
+    if modes is None and n_modes:
+        raise ValueError(f"case [motion]: the solver has {n_modes} mode{'s' if n_modes != 1 else ''} "
+                         f"([solver] modes); prescribe them in a [motion.modes] table (amp = [...], "
+                         f"phase_deg = [...]; mean = [0, ...] alone holds the camber line undeformed)")
     kind = d.pop("kind", None)
     if kind is None:
         raise ValueError("motion: missing 'kind' (one of constant, harmonic, eldredge, tabulated, anderson)")
@@ -605,4 +623,8 @@ def motion_from_dict(d: dict, chord: float = 1.0, u_ref: float = 1.0, pivot: flo
         raise ValueError(f"motion: kind = {kind!r}: must be one of constant, harmonic, eldredge, tabulated, anderson")
     if d:
         raise ValueError(f"motion ({kind}): unknown keys {sorted(d)}")
+    if modes is not None:
+        from .modal_motion import modes_from_dict
+
+        m = modes_from_dict(modes, n_modes, m, chord, u_ref)
     return m
