@@ -17,10 +17,26 @@ from .aero.config import SolverConfig
 from .aero.state import BodyState, Loads
 from .timeseries import TimeSeries
 
-__all__ = ["History", "simulate", "INPUT_FIELDS", "LOAD_FIELDS"]
+__all__ = ["History", "simulate", "INPUT_FIELDS", "LOAD_FIELDS", "modal_columns"]
 
 INPUT_FIELDS = ("alpha", "alpha_dot", "h", "h_dot", "beta", "beta_dot")
 LOAD_FIELDS = tuple(f for f in Loads.field_names() if f not in ("time", "step"))
+
+
+def modal_columns(n_modes: int) -> tuple[tuple[str, ...], tuple[str, ...], tuple[str, ...]]:
+    """The history's column names of ``n_modes`` modes: ``(q_j…, q_dot_j…, q_force_j…)``, j from 1.
+
+    Parameters
+    ----------
+    n_modes : int
+        The number of modes (0: three empty tuples).
+
+    Returns
+    -------
+    tuple of tuple of str
+        The names of q_j, of q̇_j and of C_Qj, in mode order.
+    """
+    return tuple(tuple(f"{base}_{j}" for j in range(1, n_modes + 1)) for base in ("q", "q_dot", "q_force"))
 
 
 @dataclass
@@ -29,7 +45,10 @@ class History(TimeSeries):
 
     Columns: t, the inputs (alpha, alpha_dot, h, h_dot, beta, beta_dot) and every field of
     :class:`~ldvm_cosim.aero.state.Loads` (signs and units as there: α nose-up, h up, β trailing-edge
-    down positive), and ``gust`` for a run in a gust. Access as ``hist["cl"]`` or ``hist.cl``.
+    down positive), and ``gust`` for a run in a gust. With modes (``SolverConfig.modes``), for each
+    mode j from 1: ``q_j`` and ``q_dot_j`` (the body state's modal coordinate [dimensionless] and its
+    rate [1/time unit]) and ``q_force_j`` (C_Qj, over ½ρU²c²); without modes there are no such
+    columns. Access as ``hist["cl"]`` or ``hist.cl``.
 
     Attributes
     ----------
@@ -44,10 +63,14 @@ class History(TimeSeries):
 
 
 class _Collector:
-    """Preallocated columns for ``n`` steps, filled one step at a time."""
-    def __init__(self, n):
+    """Preallocated columns for ``n`` steps (and ``n_modes`` modes), filled one step at a time."""
+    def __init__(self, n, n_modes=0):
         self.n = n
-        self.cols = {name: np.empty(n) for name in ("t", *INPUT_FIELDS, *LOAD_FIELDS)}
+        q, qd, qf = modal_columns(n_modes)
+        self.cols = {name: np.empty(n) for name in ("t", *INPUT_FIELDS, *q, *qd, *LOAD_FIELDS, *qf)}
+        # (column, BodyState or Loads field, mode index) of the modal columns
+        self._modal = tuple((c, src, j) for names, src in ((q, "q"), (qd, "q_dot"), (qf, "q_force"))
+                            for j, c in enumerate(names))
         self.k = 0
 
     def add(self, body: BodyState, loads: Loads):
@@ -58,6 +81,8 @@ class _Collector:
             c[name][k] = getattr(body, name)
         for name in LOAD_FIELDS:
             c[name][k] = float(getattr(loads, name))
+        for name, src, j in self._modal:
+            c[name][k] = (loads.q_force if src == "q_force" else getattr(body, src))[j]
         self.k += 1
 
     def columns(self):
@@ -81,7 +106,8 @@ def simulate(config: SolverConfig | None, motion: Callable[[float], BodyState], 
     config : SolverConfig or None
         The solver's configuration (ignored when ``solver`` is given).
     motion : callable
-        ``t -> BodyState`` (see :mod:`ldvm_cosim.motion`).
+        ``t -> BodyState`` (see :mod:`ldvm_cosim.motion`); with modes, its states carry ``q`` and
+        ``q_dot`` (e.g. :class:`ldvm_cosim.modal_motion.WithModes`).
     duration : float, optional
         How long [time unit] (rounded to whole steps); or give ``n_steps``.
     n_steps : int, optional
@@ -134,7 +160,7 @@ def simulate(config: SolverConfig | None, motion: Callable[[float], BodyState], 
     if solver.step_count == 0 and solver.last_body is None:
         solver.reset(motion(t_start))
     step = (stepper or solver).step
-    out = _Collector(n_steps)
+    out = _Collector(n_steps, cfg.n_modes)
     gust_col = np.zeros(n_steps) if gust is not None else None
     bar = None
     if progress:
