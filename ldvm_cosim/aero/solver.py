@@ -314,16 +314,19 @@ class AeroSolver:
         Returns
         -------
         tuple of float or None
-            Inertial (X, Z) of the hinge [length]; None without a flap.
+            Inertial (X, Z) of the hinge [length], on the deformed camber line (modes included);
+            None without a flap.
         """
         if self.config.hinge is None:
             return None
         st = self._st
-        body = st.body or BodyState()
+        body = st.body or _rest(self.n_modes)
         c = self.config.chord
         xb = c * self.config.hinge
-        x, z = to_inertial(xb - c * self.config.pivot, c * float(self.camber.eta(self.config.hinge)),
-                           body.alpha, st.x_pivot, body.h)
+        eta = c * float(self.camber.eta(self.config.hinge))
+        if self.n_modes:  # the modes move the hinge with the camber line (the flap's own part is 0 there)
+            eta += c * float(self.deformation.shape(np.array([self.config.hinge]), body)[0][0])
+        x, z = to_inertial(xb - c * self.config.pivot, eta, body.alpha, st.x_pivot, body.h)
         return float(x), float(z)
 
     def get_state(self) -> bytes:

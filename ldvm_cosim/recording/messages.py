@@ -11,11 +11,13 @@ import numpy as np
 
 from .schema import STEP_FIELDS, STEP_TYPE, WAKE_TYPE, message_classes
 
-__all__ = ["StepFiller", "snapshot_message", "flap_line", "INPUT_FIELDS", "LOAD_FIELDS"]
+__all__ = ["StepFiller", "snapshot_message", "flap_line", "INPUT_FIELDS", "LOAD_FIELDS", "MODAL_FIELDS"]
 
 INPUT_FIELDS = ("alpha", "alpha_dot", "h", "h_dot", "beta", "beta_dot")
+#: The repeated Step fields, one entry per mode: BodyState.q, BodyState.q_dot, Loads.q_force.
+MODAL_FIELDS = ("q", "q_dot", "q_force")
 # Step fields that come from Loads under the same name (everything but the bookkeeping ones).
-_NOT_FROM_LOADS = {"step", "t", "dt", "u", "u_is_reference", "gust", *INPUT_FIELDS}
+_NOT_FROM_LOADS = {"step", "t", "dt", "u", "u_is_reference", "gust", *INPUT_FIELDS, *MODAL_FIELDS}
 LOAD_FIELDS = tuple(name for name, *_ in STEP_FIELDS if name not in _NOT_FROM_LOADS)
 _FIELD_TYPE = {name: ftype for name, _, ftype, _, _ in STEP_FIELDS}
 
@@ -30,6 +32,9 @@ class StepFiller:
     ----------
     u_ref : float
         The reference speed U [length/time], written when the body state has no speed of its own.
+    n_modes : int, optional
+        The solver's number of modes: with modes, ``q``, ``q_dot`` and ``q_force`` are written
+        every step; without, they stay empty (the message's bytes are those of a rigid foil's).
 
     Attributes
     ----------
@@ -37,8 +42,9 @@ class StepFiller:
         The reused protobuf message.
     """
 
-    def __init__(self, u_ref: float):
+    def __init__(self, u_ref: float, n_modes: int = 0):
         self.u_ref = float(u_ref)
+        self.n_modes = int(n_modes)
         self.message = message_classes()[STEP_TYPE]()
         conv = {"double": float, "uint32": int, "uint64": int, "bool": bool}
         self._loads = tuple((name, conv[_FIELD_TYPE[name]]) for name in LOAD_FIELDS)
@@ -83,6 +89,10 @@ class StepFiller:
             m.u_is_reference = False
         for name, cast in self._loads:
             setattr(m, name, cast(getattr(loads, name)))
+        if self.n_modes:
+            m.q[:] = state.q
+            m.q_dot[:] = state.q_dot
+            m.q_force[:] = [float(v) for v in loads.q_force]
         return m
 
 

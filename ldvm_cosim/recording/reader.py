@@ -3,7 +3,9 @@
 * ``rec.steps`` — a :class:`StepTable`: one numpy column per ``Step`` field, in step order,
   ``rec.steps["cl"]`` or ``rec.steps.cl``. Real quantities are float64 (bit for bit what the solver
   returned), ``step``, ``n_tev``, ``n_lev`` int64, ``lev_shed`` and ``u_is_reference`` bool. ``t`` is
-  the simulation time (also available as ``time``).
+  the simulation time (also available as ``time``). A run with modes has the columns ``q_j``,
+  ``q_dot_j`` and ``q_force_j`` (j from 1, as in the history of ``simulate``); ``rec.steps.n_modes``
+  counts them and ``rec.steps.modal("q")`` stacks them.
 * ``rec.snapshots`` — a :class:`Snapshots` sequence of :class:`WakeSnapshot`, in step order, with
   ``at_step(step)`` (exact) and ``at_time(t)`` (the latest at or before ``t``).
 * ``rec.config`` — the run's ``SolverConfig``; ``rec.config_dict`` the plain dict it came from.
@@ -81,6 +83,19 @@ class StepTable(Mapping):
     def __len__(self) -> int:
         """Number of columns (use :attr:`n_rows` for the number of steps)."""
         return len(self._columns)
+
+    @property
+    def n_modes(self) -> int:
+        """The number of modes: of ``q_j`` columns (0 without modes, and for recordings made before)."""
+        n = 0
+        while f"q_{n + 1}" in self._columns:
+            n += 1
+        return n
+
+    def modal(self, name: str) -> np.ndarray:
+        """The columns ``name_1 … name_N`` of ``q``, ``q_dot`` or ``q_force`` as one (steps, modes) array."""
+        return np.column_stack([self._columns[f"{name}_{j}"] for j in range(1, self.n_modes + 1)]) \
+            if self.n_modes else np.empty((self.n_rows, 0))
 
     @property
     def n_rows(self) -> int:
@@ -326,17 +341,46 @@ def _message_class(schema, cache: dict):
     return cache[schema.id]
 
 
+def _is_repeated(field) -> bool:
+    """Whether a protobuf field is repeated (``is_repeated`` in protobuf 6 and later, ``label`` before)."""
+    rep = getattr(field, "is_repeated", None)
+    return bool(rep) if rep is not None else field.label == FieldDescriptor.LABEL_REPEATED
+
+
 def _decode_steps(cls, payloads: list[bytes]) -> StepTable:
-    """The :class:`StepTable` of the ``Step`` messages ``payloads`` (one column per field of ``cls``)."""
+    """The :class:`StepTable` of the ``Step`` messages ``payloads``.
+
+    One column per scalar field of ``cls``; a repeated field ``name`` (the modal ``q``, ``q_dot``,
+    ``q_force``) gives the columns ``name_1 … name_N``, one per entry, and none when it is empty in
+    every message.
+
+    Raises
+    ------
+    ValueError
+        If a repeated field has not the same number of entries in every message.
+    """
     fields = cls.DESCRIPTOR.fields
     names = [f.name for f in fields]
+    repeated = {f.name for f in fields if _is_repeated(f)}
     values = {n: [] for n in names}
-    appenders = [(n, values[n].append) for n in names]
+    appenders = [(n, values[n].append, n in repeated) for n in names]
     for data in payloads:
         m = cls.FromString(data)
-        for n, append in appenders:
-            append(getattr(m, n))
-    return StepTable({f.name: np.array(values[f.name], dtype=_dtype(f)) for f in fields})
+        for n, append, rep in appenders:
+            append(list(getattr(m, n)) if rep else getattr(m, n))
+    columns = {}
+    for f in fields:
+        if f.name not in repeated:
+            columns[f.name] = np.array(values[f.name], dtype=_dtype(f))
+            continue
+        widths = {len(v) for v in values[f.name]}
+        if len(widths) > 1:
+            raise ValueError(f"recording: the step field {f.name!r} has {sorted(widths)} entries in different steps "
+                             f"(one per mode: the same in every step)")
+        table = np.array(values[f.name], dtype=_dtype(f)).reshape(len(payloads), -1) if payloads else np.empty((0, 0))
+        for j in range(table.shape[1]):
+            columns[f"{f.name}_{j + 1}"] = np.ascontiguousarray(table[:, j])
+    return StepTable(columns)
 
 
 def _decode_snapshot(m) -> WakeSnapshot:

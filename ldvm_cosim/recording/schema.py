@@ -2,7 +2,8 @@
 
 Two messages, in the package ``ldvm_cosim.v1``:
 
-* ``Step`` — one call of ``AeroSolver.step`` (inputs at the end of the step, every load, counts);
+* ``Step`` — one call of ``AeroSolver.step`` (inputs at the end of the step, every load, counts;
+  the modal coordinates, rates and generalised forces as repeated fields, empty without modes);
 * ``WakeSnapshot`` — the free vortices as a struct of arrays, and the deformed camber line.
 
 The field tables below are the single source of truth. :func:`file_descriptor` turns them into a
@@ -80,6 +81,12 @@ STEP_FIELDS: tuple[tuple[str, int, str, bool, str], ...] = (
     ("lev_shed", 28, "bool", False, "true if an LEV was shed in this step"),
     ("gust", 29, "double", False, "vertical gust velocity reaching the leading edge at the end of the step "
      "[length/time], positive up (the step's gust; 0 in still air; absent from recordings made before gusts)"),
+    ("q", 30, "double", True, "modal coordinates q_j at the end of the step, one per mode of SolverConfig.modes in "
+     "order (eta_def = c sum_j q_j phi_j(x/c), positive up) [dimensionless]; empty without modes and in recordings "
+     "made before modes"),
+    ("q_dot", 31, "double", True, "their rates dq_j/dt [1/time]; empty without modes"),
+    ("q_force", 32, "double", True, "modal generalised forces C_Qj = integral of dCp phi_j d(x/c) over q c^2 "
+     "(Loads.q_force; positive doing work when q_j grows); empty without modes"),
 )
 
 WAKE_FIELDS: tuple[tuple[str, int, str, bool, str], ...] = (

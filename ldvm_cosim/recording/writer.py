@@ -155,7 +155,7 @@ class Recorder:
         self.snapshot_every = int(snapshot_every or 0)
         self.final_snapshot = bool(final_snapshot)
         self._listeners = list(listeners)
-        self._filler = StepFiller(solver.config.u_ref)
+        self._filler = StepFiller(solver.config.u_ref, getattr(solver.config, "n_modes", 0))
         self._last_snapshot_step: int | None = None
         self._next_snapshot_at = self._first_boundary(int(solver.step_count))
         self.n_steps = 0          # Step messages written
