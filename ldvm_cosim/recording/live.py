@@ -64,7 +64,7 @@ class LiveViewer:
         self._lesp_crit = config.lesp_crit
         if stream is None:
             stream = rr.RecordingStream(scene.APP_ID, recording_id=recording_id)
-            bp = scene.blueprint()
+            bp = scene.blueprint(modes=config.n_modes > 0)
             if connect is not None:
                 stream.connect_grpc(connect, default_blueprint=bp)
             elif spawn is None or spawn:
@@ -73,7 +73,11 @@ class LiveViewer:
         self._scales = {0: 0.0, 1: 0.0}
         c = float(config.chord)
         scene.log_static(stream, self._config, __version__, {0: 1.0, 1: 1.0}, (-0.75 * c, 8.0 * c))
-        self._rows = {k: [] for k in _COLUMNS}
+        # (column, Step field, entry) of the modal series: q_j and q_force_j, j from 1
+        self._modal = tuple((f"{field}_{j + 1}", field, j) for field in ("q", "q_force")
+                            for j in range(config.n_modes))
+        self._columns = _COLUMNS + tuple(name for name, _, _ in self._modal)
+        self._rows = {k: [] for k in self._columns}
         self._travelled = 0.0
         self._c0: float | None = None
 
@@ -82,6 +86,8 @@ class LiveViewer:
         rows = self._rows
         for k in _COLUMNS:
             rows[k].append(getattr(msg, k))
+        for name, field, j in self._modal:
+            rows[name].append(getattr(msg, field)[j])
         self._travelled += msg.u * msg.dt
 
     def _send_rows(self) -> None:
@@ -90,7 +96,7 @@ class LiveViewer:
             return
         cols = {k: np.asarray(v) for k, v in self._rows.items()}
         scene.send_step_columns(self.stream, cols, self._lesp_crit)
-        self._rows = {k: [] for k in _COLUMNS}
+        self._rows = {k: [] for k in self._columns}
 
     def on_snapshot(self, msg) -> None:
         """Send the buffered steps, then the wake snapshot ``msg``.

@@ -3,7 +3,8 @@
 ``replay("run.mcap", save="run.rrd")`` writes a Rerun file holding the foil and flap, the wake in a
 frame that follows the foil, the load, LESP and input time series on a ``step`` and a ``time``
 timeline, the gust (its field in the snapshots, the per-step value as a series) when the run has
-one, and the default blueprint (see :mod:`.scene` for the entities and colours). The same file
+one, the modal coordinates q_j and generalised forces C_Qj when it has modes (its camber line, drawn
+per snapshot, is then the deformed one), and the default blueprint (see :mod:`.scene` for the entities and colours). The same file
 opened directly (``rerun run.mcap``) shows the raw protobuf fields instead, decoded by Rerun.
 
 Requires ``rerun-sdk`` 0.41 (``pip install ldvm-cosim[view]``). The output depends only on the
@@ -106,6 +107,8 @@ def log_recording(rec: Recording, stream) -> ReplaySummary:
                     and (p != scene.GUST_SERIES or "gust" in list(rec.steps)))
     if has_field:
         entities.update({"/world/gust/profile", "/world/gust/arrows", "/world/gust/chord"})
+    if rec.steps.n_modes:
+        entities.update(f"/{p}" for p in scene.modal_series(rec.steps.n_modes))
     if rec.config_dict.get("hinge") is not None:
         entities.update({"/world/foil/flap", "/world/foil/hinge"})
     return ReplaySummary(rec.steps.n_rows, len(rec.snapshots), tuple(sorted(entities)), rec.complete)
@@ -160,7 +163,8 @@ def replay(source, *, save=None, spawn: bool = False, connect: str | None = None
     stream = rr.RecordingStream(scene.APP_ID, recording_id=_recording_id(Path(rec.path)), send_properties=False)
     frame = scene.FollowFrame.from_recording(rec)
     x_range, z_range = default_bounds(rec, frame)
-    bp = scene.blueprint(x_range, z_range, gust="gust" in list(rec.steps) and bool(np.any(rec.steps["gust"] != 0.0)))
+    bp = scene.blueprint(x_range, z_range, gust="gust" in list(rec.steps) and bool(np.any(rec.steps["gust"] != 0.0)),
+                         modes=rec.steps.n_modes > 0)
     sinks = []
     if save is not None:
         Path(save).parent.mkdir(parents=True, exist_ok=True)

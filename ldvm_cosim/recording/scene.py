@@ -19,6 +19,8 @@ frame: x' = x − x_ref(t), z unchanged):
 * ``/plots/loads/{cl,cd,cm,ch}``, ``/plots/lesp/{lesp,crit_pos,crit_neg}``,
   ``/plots/angles/{alpha,beta}`` [deg], ``/plots/heave/h`` [length], ``/plots/gust/w`` the gust
   reaching the leading edge [length/time] (recordings that have the per-step gust);
+  ``/plots/modes/q_j`` the modal coordinates and ``/plots/modal_forces/q_force_j`` the generalised
+  forces C_Qj (j from 1; runs with modes, whose camber line, drawn per snapshot, is the deformed one);
 * ``/info`` a text legend.
 
 Timelines: ``step`` (sequence: the solver step count) and ``time`` (duration: simulation time,
@@ -44,6 +46,8 @@ __all__ = [
     "gust_profile",
     "gust_field_at",
     "legend_text",
+    "modal_series",
+    "n_modes_of",
 ]
 
 APP_ID = "ldvm_cosim"
@@ -76,6 +80,38 @@ GUST_SERIES = "plots/gust/w"
 _GUST_COLOUR = (110, 200, 255)
 #: Length of the largest gust arrow of a run, in chords.
 GUST_ARROW_CHORDS = 0.5
+
+
+#: Colours of the modal series, mode j taking the (j-1)-th (cycled).
+_MODE_COLOURS = ((240, 100, 160), (120, 220, 200), (250, 200, 90), (170, 130, 250), (140, 200, 90), (250, 140, 80))
+
+
+def n_modes_of(config_dict: dict) -> int:
+    """The number of camber modes of a run's configuration dictionary (0 without modes)."""
+    return len(config_dict.get("modes") or ())
+
+
+def modal_series(n_modes: int) -> dict:
+    """``{entity: (label, colour)}`` of the series of ``n_modes`` modes: q_j and C_Qj, j from 1.
+
+    Parameters
+    ----------
+    n_modes : int
+        The number of modes (0: empty).
+
+    Returns
+    -------
+    dict
+        ``plots/modes/q_j`` (label ``q_j``) and ``plots/modal_forces/q_force_j`` (label ``C_Qj``).
+    """
+    out = {}
+    for j in range(1, n_modes + 1):
+        colour = _MODE_COLOURS[(j - 1) % len(_MODE_COLOURS)]
+        out[f"plots/modes/q_{j}"] = (f"q_{j}", colour)
+    for j in range(1, n_modes + 1):
+        colour = _MODE_COLOURS[(j - 1) % len(_MODE_COLOURS)]
+        out[f"plots/modal_forces/q_force_{j}"] = (f"C_Q{j}", colour)
+    return out
 
 
 def gust_scale(values) -> float:
@@ -259,6 +295,12 @@ def legend_text(config_dict: dict, version: str | None, scales: dict) -> str:
         f"Grey = weak; full colour from |Γ| = {scales.get(0, 1.0):.3g} (TEV), {scales.get(1, 1.0):.3g} (LEV). "
         "**Foil**: white; flap and hinge: yellow.",
     ]
+    n_modes = n_modes_of(config_dict)
+    if n_modes:
+        kinds = ", ".join(str(m.get("kind", "?")) + (f" {m['n']}" if "n" in m else "") for m in config_dict["modes"])
+        lines.append(f"**Flexible foil**: {n_modes} camber mode{'s' if n_modes != 1 else ''} ({kinds}); the camber "
+                     "line drawn is the deformed one, η = c Σ q_j φ_j added (up). Plots: q_j, and the generalised "
+                     "forces C_Qj = ∫ ΔC_p φ_j d(x/c).")
     if scales.get("gust") is not None:
         lines.append(f"**Gust** (light blue): the frozen field w_g(X) about z = 0 and, from the camber line, what "
                      f"each chord point meets; up for w_g > 0, |w_g| = {scales['gust']:.3g} drawn "
@@ -290,7 +332,7 @@ def log_static(stream, config_dict: dict, version: str | None, scales: dict, x_r
     stream.log(WORLD, rr.Transform3D(scale=[1.0, -1.0, 1.0]), static=True)
     stream.log(f"{WORLD}/reference", rr.LineStrips2D([[[x_range[0], 0.0], [x_range[1], 0.0]]], colors=[(70, 70, 70)],
                                                       radii=-0.75, draw_order=0.0), static=True)
-    for path, (label, colour) in SERIES.items():
+    for path, (label, colour) in (SERIES | modal_series(n_modes_of(config_dict))).items():
         width = 1.0 if "crit" in path else 2.0
         stream.log(path, rr.SeriesLines(names=label, colors=[colour], widths=width), static=True)
     stream.log("info", rr.TextDocument(legend_text(config_dict, version, scales), media_type=rr.MediaType.MARKDOWN),
@@ -411,6 +453,11 @@ def send_step_columns(stream, steps, lesp_crit) -> None:
     }
     if "gust" in list(steps):
         series[GUST_SERIES] = steps["gust"]
+    j = 1
+    while f"q_{j}" in steps:  # the modal columns, q_j and C_Qj (none without modes)
+        series[f"plots/modes/q_{j}"] = steps[f"q_{j}"]
+        series[f"plots/modal_forces/q_force_{j}"] = steps[f"q_force_{j}"]
+        j += 1
     if lesp_crit is not None:
         series["plots/lesp/crit_pos"] = np.full(n, float(lesp_crit))
         series["plots/lesp/crit_neg"] = np.full(n, -float(lesp_crit))
@@ -418,7 +465,7 @@ def send_step_columns(stream, steps, lesp_crit) -> None:
         stream.send_columns(path, indexes=indexes, columns=rr.Scalars.columns(scalars=np.asarray(values, dtype=float)))
 
 
-def blueprint(x_range=(-0.75, 6.0), z_range=(-1.5, 1.5), gust: bool = False):
+def blueprint(x_range=(-0.75, 6.0), z_range=(-1.5, 1.5), gust: bool = False, modes: bool = False):
     """The default layout: the wake view and the legend on top, the plots in a grid below.
 
     Parameters
@@ -426,7 +473,13 @@ def blueprint(x_range=(-0.75, 6.0), z_range=(-1.5, 1.5), gust: bool = False):
     x_range, z_range : tuple of float, optional
         The wake view's initial ranges [length].
     gust : bool, optional
-        Whether to add the plot of the gust at the leading edge (a 3 x 2 grid then; else 2 x 2).
+        Whether to add the plot of the gust at the leading edge.
+    modes : bool, optional
+        Whether to add the plots of the modal coordinates q_j and of the generalised forces C_Qj.
+
+    Notes
+    -----
+    The grid has two columns for the four plots of every run, three when a gust or modes add more.
 
     Returns
     -------
@@ -443,6 +496,9 @@ def blueprint(x_range=(-0.75, 6.0), z_range=(-1.5, 1.5), gust: bool = False):
     ]
     if gust:
         plots.append(rrb.TimeSeriesView(name="Gust w at the leading edge", origin="/plots/gust"))
+    if modes:
+        plots.append(rrb.TimeSeriesView(name="Modal coordinates q_j", origin="/plots/modes"))
+        plots.append(rrb.TimeSeriesView(name="Generalised forces C_Qj", origin="/plots/modal_forces"))
     return rrb.Blueprint(
         rrb.Vertical(
             rrb.Horizontal(
@@ -455,7 +511,7 @@ def blueprint(x_range=(-0.75, 6.0), z_range=(-1.5, 1.5), gust: bool = False):
                 rrb.TextDocumentView(name="Legend", origin="/info"),
                 column_shares=[5, 1],
             ),
-            rrb.Grid(*plots, grid_columns=3 if gust else 2),
+            rrb.Grid(*plots, grid_columns=3 if len(plots) > 4 else 2),
             row_shares=[1, 1],
         ),
         rrb.TimePanel(timeline="time", state="collapsed", play_state="following"),
