@@ -191,3 +191,12 @@ def test_replay_of_a_modal_run_plots_q_and_the_generalised_forces(tmp_path):
     assert counts["/world/foil/camber"] == 4
     old = replay(ROOT / "tests" / "data" / "pre_gust_recording.mcap", save=tmp_path / "old.rrd")
     assert not any("modes" in e or "modal" in e for e in old.entities)
+
+
+def test_the_example_flexible_foil_case_runs():
+    from ldvm_cosim.case import load_case
+
+    case = load_case(ROOT / "examples" / "cases" / "flexible_foil.toml")
+    assert case.config.n_modes == 2 and case.n_steps == 524
+    hist = simulate(case.config, case.motion, n_steps=3)
+    np.testing.assert_array_equal(hist["q_1"], [case.motion(t).q[0] for t in hist["t"]])
