@@ -10,7 +10,8 @@ Angles in radians, heave in the solver's length unit (chords by default), time i
 * :class:`Tabulated` — time histories from a CSV file (cubic spline; rates from the spline unless
   given).
 * :func:`anderson` — the heave–pitch kinematics of Anderson et al. (1998) from (h0/c, α0, ψ, St),
-  under either reading of α0.
+  under a reading of α0 and of the Strouhal width; :func:`max_aoa` and :func:`lowest_max_aoa`, the
+  true maximum angle of attack of those kinematics and its smallest value over θ0.
 """
 
 from __future__ import annotations
@@ -26,7 +27,8 @@ from scipy.interpolate import CubicSpline
 from .aero.state import BodyState
 
 __all__ = ["Motion", "Constant", "Harmonic", "Eldredge", "Tabulated", "anderson", "AndersonKinematics",
-           "trailing_edge_excursion", "STROUHAL_BASES", "READINGS", "motion_from_dict"]
+           "trailing_edge_excursion", "max_aoa", "lowest_max_aoa", "STROUHAL_BASES", "READINGS",
+           "motion_from_dict"]
 
 
 class Motion:
@@ -331,9 +333,120 @@ class Tabulated(Motion):
 
 
 READINGS = {
-    "max_aoa": "α0 is the maximum angle of attack (Anderson et al. 1998, the paper's reading)",
+    "max_aoa_exact": "α0 is the true maximum over a cycle of α(t) = θ(t) − arctan(ḣ/U) (exact inversion)",
+    "max_aoa": "α0 is the amplitude of the first harmonic of α(t), the maximum angle of attack to first order",
     "pitch_amplitude": "α0 is the pitch amplitude θ0 (the reading of the 2016 flap study)",
 }
+
+
+def _aoa(x, theta0, psi, a):
+    """α = θ0 sin(x + ψ) − arctan(a cos x) at the heave phase x = ωt, a = ωh0/U."""
+    return theta0 * np.sin(x + psi) - np.arctan(a * np.cos(x))
+
+
+def _aoa_max(theta0: float, psi: float, a: float, n: int = 2048) -> tuple[float, float]:
+    """(max over a cycle of α [rad], the phase x = ωt [rad] where it is reached), a = ωh0/U.
+
+    Every local maximum of α on ``n`` phases is refined by Newton's method on dα/dx (analytic first
+    and second derivatives; a bounded scalar search where Newton would leave the sample's interval),
+    and the largest is returned. α(x + π) = −α(x), so the maximum is also the maximum of |α|.
+    """
+    x = np.linspace(0.0, 2.0 * math.pi, n, endpoint=False)
+    v = _aoa(x, theta0, psi, a)
+    peaks = np.flatnonzero((v >= np.roll(v, 1)) & (v >= np.roll(v, -1)))
+    dx = 2.0 * math.pi / n
+    best_v, best_x = -math.inf, 0.0
+    for i in peaks:
+        lo, hi = x[i] - dx, x[i] + dx
+        xi = float(x[i])
+        for _ in range(30):
+            c, s = math.cos(xi), math.sin(xi)
+            q = 1.0 + (a * c) ** 2
+            d1 = theta0 * math.cos(xi + psi) + a * s / q
+            d2 = -theta0 * math.sin(xi + psi) + (a * c * q + 2.0 * a**3 * c * s * s) / q**2
+            if d2 >= 0.0 or not lo <= xi - d1 / d2 <= hi:
+                from scipy.optimize import minimize_scalar
+
+                xi = float(minimize_scalar(lambda t: -_aoa(t, theta0, psi, a), bounds=(lo, hi),
+                                           method="bounded", options={"xatol": 1e-13}).x)
+                break
+            step = d1 / d2
+            xi -= step
+            if abs(step) < 1e-15:
+                break
+        vi = float(_aoa(xi, theta0, psi, a))
+        if vi < v[i]:  # the refinement never loses to the sample
+            xi, vi = float(x[i]), float(v[i])
+        if vi > best_v:
+            best_v, best_x = vi, xi
+    return best_v, best_x % (2.0 * math.pi)
+
+
+def _lowest_max_aoa(psi: float, a: float) -> tuple[float, float]:
+    """(the smallest maximum angle of attack over all θ0 [rad], the θ0 [rad] that gives it).
+
+    max_x α(x; θ0) is a maximum of functions linear in θ0, so it is convex in θ0 and this minimum is
+    unique; |θ0| ≤ π there (max α ≥ |θ0| − π/2, and θ0 = 0 gives at most π/2).
+    """
+    from scipy.optimize import minimize_scalar
+
+    res = minimize_scalar(lambda th: _aoa_max(th, psi, a)[0], bounds=(-math.pi, math.pi), method="bounded",
+                          options={"xatol": 1e-13})
+    return float(res.fun), float(res.x)
+
+
+def lowest_max_aoa(h0: float, psi: float, omega: float, chord: float = 1.0, u_ref: float = 1.0) -> tuple[float, float]:
+    """The smallest maximum angle of attack that any pitch amplitude gives, and that pitch amplitude.
+
+    Under h = h0 sin ωt, θ = θ0 sin(ωt + ψ), α(t) = θ(t) − arctan(ḣ/U). The heave alone gives a
+    non-harmonic α; no θ0 cancels it exactly, except in the limit ωh0/U → 0. An α0 below this value
+    cannot be the maximum angle of attack of these kinematics (the ``max_aoa_exact`` reading of
+    :func:`anderson` raises there).
+
+    Parameters
+    ----------
+    h0 : float
+        Heave amplitude h0/c.
+    psi : float
+        Phase of the pitch ahead of the heave [rad].
+    omega : float
+        ω [rad/time unit].
+    chord, u_ref : float, optional
+        c and U.
+
+    Returns
+    -------
+    alpha_min, theta0 : float
+        min over θ0 of max over a cycle of α(t) [rad], and the θ0 [rad] where it is reached.
+    """
+    return _lowest_max_aoa(psi, omega * h0 * chord / u_ref)
+
+
+def max_aoa(h0: float, theta0: float, psi: float, omega: float, chord: float = 1.0, u_ref: float = 1.0) -> float:
+    """The true maximum over a cycle of the angle of attack α(t) = θ(t) − arctan(ḣ/U) [rad].
+
+    For h = h0 sin ωt, θ = θ0 sin(ωt + ψ) (no pitch-rate term: the angle of the foil to the relative
+    wind at the pivot). Found on 2048 phases and refined by Newton's method to round-off.
+
+    Parameters
+    ----------
+    h0 : float
+        Heave amplitude h0/c.
+    theta0 : float
+        Pitch amplitude [rad], positive nose-up.
+    psi : float
+        Phase of the pitch ahead of the heave [rad].
+    omega : float
+        ω [rad/time unit].
+    chord, u_ref : float, optional
+        c and U.
+
+    Returns
+    -------
+    float
+        max_t α(t) [rad] (= max_t |α(t)|, α being odd over half a period).
+    """
+    return _aoa_max(theta0, psi, omega * h0 * chord / u_ref)[0]
 
 
 @dataclass(frozen=True)
@@ -405,6 +518,8 @@ def _resolve(h0, alpha0, psi, omega, reading, chord, u_ref):
     """
     if reading == "pitch_amplitude":
         return alpha0
+    if reading == "max_aoa_exact":
+        return _theta0_exact(h0, alpha0, psi, omega, chord, u_ref)
     a = math.atan(omega * h0 * chord / u_ref)
     phi = psi - math.pi / 2
     disc = alpha0**2 - (a * math.sin(phi)) ** 2
@@ -413,6 +528,46 @@ def _resolve(h0, alpha0, psi, omega, reading, chord, u_ref):
             f"anderson: α0 = {math.degrees(alpha0):.2f}° is below a|sin φ| = {math.degrees(a * abs(math.sin(phi))):.2f}°: "
             f"no pitch amplitude gives that maximum angle of attack at ωh0/U = {omega * h0 * chord / u_ref:.4g}")
     return a * math.cos(phi) - math.sqrt(disc)
+
+
+def _theta0_exact(h0, alpha0, psi, omega, chord, u_ref):
+    """θ0 [rad] whose true maximum angle of attack over a cycle is α0 (the ``max_aoa_exact`` reading).
+
+    Of the two roots of max_t α(t; θ0) = α0 (a convex function of θ0) the smaller one, which for
+    ψ = 90° is the first-harmonic θ0 = arctan(ωh0/U) − α0 corrected, and on which the pitch feathers
+    the foil against the heave (the other root turns the angle of attack against the motion).
+
+    Raises
+    ------
+    ValueError
+        If α0 is below the smallest maximum angle of attack that any θ0 gives at this ωh0/U.
+    """
+    from scipy.optimize import brentq
+
+    a = omega * h0 * chord / u_ref
+    # Newton's method from the first-harmonic θ0, with dg/dθ0 = sin(x* + ψ) at the maximum's phase x*:
+    # g is convex, so on its falling branch (dg/dθ0 < 0) the iterates converge to the smaller root
+    phi = psi - math.pi / 2
+    th = math.atan(a) * math.cos(phi) - math.sqrt(max(alpha0**2 - (math.atan(a) * math.sin(phi)) ** 2, 0.0))
+    for _ in range(40):
+        g, x = _aoa_max(th, psi, a)
+        slope = math.sin(x + psi)
+        if slope >= -1e-6:
+            break  # at or past the minimum of g: bracket instead
+        if abs(g - alpha0) < 1e-14:
+            return th
+        th -= (g - alpha0) / slope
+    g_min, th_min = _lowest_max_aoa(psi, a)
+    if alpha0 < g_min - 1e-12:
+        raise ValueError(
+            f"anderson (reading max_aoa_exact): α0 = {math.degrees(alpha0):.2f}° cannot be the maximum angle of "
+            f"attack at ωh0/U = {a:.4g}, ψ = {math.degrees(psi):.2f}°: the heave makes α(t) non-harmonic and no "
+            f"pitch amplitude brings its maximum below {math.degrees(g_min):.2f}° (reached at θ0 = "
+            f"{math.degrees(th_min):.2f}°); lower the Strouhal number or raise α0")
+    if alpha0 <= g_min:
+        return th_min
+    lo = -(alpha0 + math.pi / 2.0)  # max α >= |θ0| − π/2 >= α0 there
+    return brentq(lambda th: _aoa_max(th, psi, a)[0] - alpha0, lo, th_min, xtol=1e-15, maxiter=200)
 
 
 def trailing_edge_excursion(h0: float, theta0: float, psi: float, pivot: float, chord: float = 1.0) -> float:
@@ -445,7 +600,7 @@ def trailing_edge_excursion(h0: float, theta0: float, psi: float, pivot: float, 
 
 
 def anderson(h0: float, alpha0: float, psi: float, strouhal: float, reading: str = "max_aoa",
-             chord: float = 1.0, u_ref: float = 1.0, strouhal_basis: str = "heave",
+             chord: float = 1.0, u_ref: float = 1.0, strouhal_basis: str = "trailing_edge",
              pivot: float = 1.0 / 3.0) -> AndersonKinematics:
     """Kinematics of Anderson et al. (1998) from h0/c, α0 [rad], ψ [rad] and St = f A / U.
 
@@ -460,11 +615,12 @@ def anderson(h0: float, alpha0: float, psi: float, strouhal: float, reading: str
     strouhal : float
         St = f A / U, A as ``strouhal_basis``.
     reading : str, optional
-        ``"max_aoa"`` or ``"pitch_amplitude"`` (:data:`READINGS`; see below).
+        ``"max_aoa"`` (the default), ``"max_aoa_exact"`` or ``"pitch_amplitude"`` (:data:`READINGS`;
+        see below).
     chord, u_ref : float, optional
         c and U.
     strouhal_basis : str, optional
-        ``"heave"`` or ``"trailing_edge"`` (see below).
+        ``"trailing_edge"`` (the default) or ``"heave"`` (see below).
     pivot : float, optional
         The pivot, a fraction of the chord in [0, 1] (for the trailing-edge basis).
 
@@ -477,24 +633,37 @@ def anderson(h0: float, alpha0: float, psi: float, strouhal: float, reading: str
     ------
     ValueError
         If ``reading`` or ``strouhal_basis`` is unknown, h0 or St is not finite and > 0, ``pivot`` is
-        outside [0, 1], no pitch amplitude gives α0 as the maximum angle of attack, or no frequency
-        gives St on the trailing-edge basis.
+        outside [0, 1], no pitch amplitude gives α0 as the maximum angle of attack (for
+        ``"max_aoa_exact"`` the message gives the smallest maximum that any θ0 reaches there), or no
+        frequency gives St on the trailing-edge basis.
 
     Notes
     -----
     ``strouhal_basis`` — what the width A of the Strouhal number is:
 
-    * ``"heave"``: A = 2 h0, the heave's peak-to-peak amplitude (the nominal reading of the case
-      table, and of the 2016 flap study);
     * ``"trailing_edge"``: A = the trailing edge's peak-to-peak excursion, heave and pitch together
       (:func:`trailing_edge_excursion`, about the pivot at ``pivot``), the wake width that St stands
-      for. The frequency f is then solved for (with the ``max_aoa`` reading θ0 depends on f). For
-      h0/c = 0.75 the two bases differ by a few per cent; for h0/c = 0.25 by 20–30 %.
+      for. The frequency f is then solved for (θ0 depends on f unless α0 is the pitch amplitude).
+      This is the paper's basis: with it this project's linear theory lies on the paper's
+      linear-theory curves, and the LDVM on its experiment (docs/studies/README.md, section 2).
+    * ``"heave"``: A = 2 h0, the heave's peak-to-peak amplitude (the nominal reading of the case
+      table, of the 2016 flap study, and of the stored sweeps). For h0/c = 0.75 the two bases differ
+      by a few per cent; for h0/c = 0.25 by 20–30 %.
 
-    ``reading="max_aoa"``: α0 is the amplitude of the harmonic angle of attack
-    α(t) ≈ θ0 sin(ωt + ψ) − arctan(ωh0/U) cos ωt, so θ0 = a cos φ − √(α0² − a² sin² φ), a = arctan(ωh0/U)
-    (= arctan(πSt) on the heave basis), φ = ψ − 90° (for ψ = 90°, θ0 = a − α0; negative at low St).
-    ``reading="pitch_amplitude"``: θ0 = α0.
+    ``reading`` — what α0 is, with α(t) = θ(t) − arctan(ḣ/U) the angle of attack at the pivot:
+
+    * ``"max_aoa"``: α0 is the amplitude of the first harmonic of α(t),
+      α(t) ≈ θ0 sin(ωt + ψ) − arctan(ωh0/U) cos ωt, so θ0 = a cos φ − √(α0² − a² sin² φ),
+      a = arctan(ωh0/U), φ = ψ − 90° (for ψ = 90°, θ0 = a − α0; negative at low St). The true
+      maximum of α(t) is larger than α0 where the heave's arctan is far from harmonic (19.4° at
+      the 75° case's St 0.355). This is the θ0 the paper's own linear-theory curves imply, and the
+      default.
+    * ``"max_aoa_exact"``: α0 is the true maximum of α(t) over a cycle; θ0 is the smaller root of
+      max_t α(t; θ0) = α0 (:func:`max_aoa`, to round-off). The heave's arctan cannot be cancelled by
+      a sinusoidal pitch, so above some St no θ0 brings the maximum down to α0
+      (:func:`lowest_max_aoa`); there a ``ValueError`` names the case, the frequency and the
+      smallest maximum reachable, rather than returning kinematics that are not the case asked for.
+    * ``"pitch_amplitude"``: θ0 = α0.
 
     References
     ----------
@@ -524,13 +693,32 @@ def anderson(h0: float, alpha0: float, psi: float, strouhal: float, reading: str
         if reading == "max_aoa" and s_phi > 0 and alpha0 / s_phi < math.pi / 2:
             # above this frequency no pitch amplitude gives the maximum angle of attack α0
             hi = min(hi, math.tan(alpha0 / s_phi) * u_ref / (h0 * chord) * (1.0 - 1e-12))
+        elif reading == "max_aoa_exact":
+            def reach(om):
+                """The smallest maximum angle of attack at ω = ``om``, minus α0 (< 0: reachable)."""
+                return _lowest_max_aoa(psi, om * h0 * chord / u_ref)[0] - alpha0
+
+            if reach(hi) > 0:  # the smallest maximum grows with ω: stop where it reaches α0
+                if reach(lo) > 0:
+                    raise ValueError(_exact_unreachable(h0, alpha0, psi, strouhal, lo * h0 * chord / u_ref))
+                hi = brentq(reach, lo, hi, xtol=1e-14, rtol=1e-13) * (1.0 - 1e-9)
         try:
             omega = brentq(mismatch, lo, hi, xtol=1e-14, rtol=1e-13)
         except ValueError:
+            if reading == "max_aoa_exact":
+                raise ValueError(_exact_unreachable(h0, alpha0, psi, strouhal, hi * h0 * chord / u_ref)) from None
             raise ValueError(f"anderson: no frequency gives St = {strouhal} on the trailing-edge basis "
                              f"(h0 = {h0}, α0 = {math.degrees(alpha0):.2f}°, reading {reading})") from None
     theta0 = _resolve(h0, alpha0, psi, omega, reading, chord, u_ref)
     return AndersonKinematics(h0 * chord, theta0, psi, omega, strouhal, alpha0, reading, strouhal_basis)
+
+
+def _exact_unreachable(h0, alpha0, psi, strouhal, a_limit):
+    """The error message of an St that the ``max_aoa_exact`` reading cannot reach on the TE basis."""
+    return (f"anderson (reading max_aoa_exact, trailing-edge basis): α0 = {math.degrees(alpha0):.2f}° cannot be the "
+            f"maximum angle of attack at St = {strouhal} (h0 = {h0}, ψ = {math.degrees(psi):.2f}°): at every "
+            f"frequency that reaches α0 (ωh0/U < {a_limit:.4g}) the trailing edge's St stays below {strouhal}; "
+            f"lower the Strouhal number or raise α0")
 
 
 def motion_from_dict(d: dict, chord: float = 1.0, u_ref: float = 1.0, pivot: float = 1.0 / 3.0) -> Motion:
@@ -538,8 +726,13 @@ def motion_from_dict(d: dict, chord: float = 1.0, u_ref: float = 1.0, pivot: flo
 
     ``kind`` is one of constant, harmonic (``k``, the reduced frequency ωc/2U, or ``omega``),
     eldredge, tabulated (``file``, a CSV) and anderson (``h0``, ``strouhal``, ``alpha0``, ``psi``
-    (default 90°), ``reading``, ``strouhal_basis`` and an optional flap ``beta_*``); the other keys are
-    the parameters of the class.
+    (default 90°), ``reading`` (default ``max_aoa``), ``strouhal_basis`` and an optional flap
+    ``beta_*``); the other keys are the parameters of the class.
+
+    In a case file ``strouhal_basis`` defaults to ``"heave"`` (A = 2 h0), not to
+    :func:`anderson`'s ``"trailing_edge"``: a sweep point is keyed by its case's text, and the stored
+    sweeps, written without the key, were run on the heave basis. Write
+    ``strouhal_basis = "trailing_edge"`` for the paper's basis.
 
     Parameters
     ----------
@@ -599,6 +792,7 @@ def motion_from_dict(d: dict, chord: float = 1.0, u_ref: float = 1.0, pivot: flo
                 raise ValueError(f"motion (anderson): missing {key!r}")
         kin = anderson(float(d.pop("h0")), ang("alpha0"), ang("psi", math.pi / 2), float(d.pop("strouhal")),
                        reading=d.pop("reading", "max_aoa"), chord=chord, u_ref=u_ref,
+                       # a case file without the key keeps the heave basis its stored results were made on
                        strouhal_basis=d.pop("strouhal_basis", "heave"), pivot=pivot)
         m = kin.motion(beta_amp=ang("beta_amp"), beta_phase=ang("beta_phase"), beta_mean=ang("beta_mean"))
     else:
