@@ -34,7 +34,7 @@ REFERENCE_STEPS = 5 * STEPS_PER_CYCLE - 1
 
 def reference_kinematics():
     """The reference case's :func:`~ldvm_cosim.motion.anderson` kinematics."""
-    return anderson(**REFERENCE, reading="pitch_amplitude")
+    return anderson(**REFERENCE, reading="pitch_amplitude", strouhal_basis="heave")
 
 
 def reference_config(wake: dict | None = None) -> SolverConfig:

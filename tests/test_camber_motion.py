@@ -91,14 +91,14 @@ def test_tabulated_from_csv(tmp_path):
 
 def test_anderson_readings():
     st = 0.3
-    k1 = anderson(0.75, math.radians(15), math.radians(90), st, reading="max_aoa")
+    k1 = anderson(0.75, math.radians(15), math.radians(90), st, reading="max_aoa", strouhal_basis="heave")
     assert k1.theta0 == pytest.approx(math.atan(math.pi * st) - math.radians(15))
-    k2 = anderson(0.75, math.radians(15), math.radians(90), st, reading="pitch_amplitude")
+    k2 = anderson(0.75, math.radians(15), math.radians(90), st, reading="pitch_amplitude", strouhal_basis="heave")
     assert k2.theta0 == pytest.approx(math.radians(15))
     # St = 2 f h0 / U
     assert 2 * (k1.omega / (2 * math.pi)) * 0.75 == pytest.approx(st)
     # the maximum of the harmonic angle of attack θ(t) − arctan(πSt) cos ωt is α0 (ψ = 75° too)
-    k3 = anderson(0.75, math.radians(15), math.radians(75), 0.355)
+    k3 = anderson(0.75, math.radians(15), math.radians(75), 0.355, strouhal_basis="heave")
     m = k3.motion()
     t = np.linspace(0, 2 * math.pi / k3.omega, 4001)
     a = math.atan(math.pi * 0.355)

@@ -82,7 +82,7 @@ def test_merging_keeps_circulation_and_first_moment():
 
 
 def test_managed_run_keeps_kelvin_exact_and_bounds_the_wake():
-    kin = anderson(0.75, math.radians(38.1), math.radians(75), 0.355, reading="pitch_amplitude")
+    kin = anderson(0.75, math.radians(38.1), math.radians(75), 0.355, reading="pitch_amplitude", strouhal_basis="heave")
     m = kin.motion()
     cfg = SolverConfig(pivot=1 / 3, lesp_crit=0.11, wake=WakeManagement(remove_beyond=6.0, merge_beyond=2.0,
                                                                         merge_tolerance=1e-3))
@@ -115,7 +115,7 @@ def test_fast_summation_matches_direct_summation():
 
 
 def test_solver_with_fast_summation_tracks_the_direct_one():
-    kin = anderson(0.75, math.radians(38.1), math.radians(75), 0.355, reading="pitch_amplitude")
+    kin = anderson(0.75, math.radians(38.1), math.radians(75), 0.355, reading="pitch_amplitude", strouhal_basis="heave")
     m = kin.motion()
     a = AeroSolver(SolverConfig(pivot=1 / 3, lesp_crit=0.11))
     b = AeroSolver(SolverConfig(pivot=1 / 3, lesp_crit=0.11, fast_summation=50))
@@ -178,7 +178,7 @@ def test_far_wake_management_leaves_the_loads_of_an_lev_shedding_foil_within_hal
 
     from ldvm_cosim.simulate import simulate
 
-    motion = anderson(0.75, math.radians(30.0), math.radians(90.0), 0.30, reading="pitch_amplitude").motion()
+    motion = anderson(0.75, math.radians(30.0), math.radians(90.0), 0.30, reading="pitch_amplitude", strouhal_basis="heave").motion()
     cfg = SolverConfig(pivot=1 / 3, lesp_crit=0.15, dt=0.015)
     n = 3000
     exact = simulate(cfg, motion, n_steps=n)

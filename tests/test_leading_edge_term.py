@@ -120,7 +120,7 @@ def run_with_impulse(lev_pressure_correction: bool, n_steps: int = 450, dt: floa
     -------
     t, alpha, cn, cl, shed, gx, gz, period : numpy arrays (per step) and the motion's period.
     """
-    kin = anderson(0.75, math.radians(38.1), math.radians(75.0), 0.355, reading="pitch_amplitude")
+    kin = anderson(0.75, math.radians(38.1), math.radians(75.0), 0.355, reading="pitch_amplitude", strouhal_basis="heave")
     motion = kin.motion()
     if core is None:
         scheme = Scheme(lev_pressure_correction=lev_pressure_correction)

@@ -12,7 +12,7 @@ LESP = 0.11
 
 
 def lev_motion():
-    return anderson(0.75, math.radians(38.1), math.radians(75), 0.355, reading="pitch_amplitude").motion()
+    return anderson(0.75, math.radians(38.1), math.radians(75), 0.355, reading="pitch_amplitude", strouhal_basis="heave").motion()
 
 
 @pytest.mark.parametrize("hinge", [None, 0.75])

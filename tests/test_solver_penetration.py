@@ -86,7 +86,7 @@ def test_the_compiled_pass_is_the_numpy_rule_bit_for_bit():
     assert crossings > 1000  # the draws exercise the mirroring, not only the early exits
 
 def heavy_shedding(scheme=None, n_steps=900):
-    kin = anderson(0.75, math.radians(15), math.radians(90), 0.2, reading="pitch_amplitude")
+    kin = anderson(0.75, math.radians(15), math.radians(90), 0.2, reading="pitch_amplitude", strouhal_basis="heave")
     m = kin.motion()
     dt = 2 * math.pi / kin.omega / 200
     kw = {} if scheme is None else {"scheme": scheme}

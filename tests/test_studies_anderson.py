@@ -62,7 +62,7 @@ def test_first_case_label_linear_theory_needs_h0_075():
 
 def test_naca0012_is_a_flat_plate_for_thin_aerofoil_theory():
     """NACA 0012 has no camber: the LDVM, which uses only the camber line, gives bitwise the same run."""
-    kin = anderson(0.75, math.radians(15), math.radians(90), 0.27)
+    kin = anderson(0.75, math.radians(15), math.radians(90), 0.27, strouhal_basis="heave")
     runs = {}
     for foil in ("flat", "NACA0012"):
         cfg = SolverConfig(foil=foil, pivot=1 / 3, lesp_crit=0.11, dt=2 * math.pi / kin.omega / 100)
@@ -75,13 +75,15 @@ def test_naca0012_is_a_flat_plate_for_thin_aerofoil_theory():
 def test_headline_case3_quick():
     """Third case (0.75, 15°, 90°) at St 0.27, α0 as the maximum angle of attack, coarse but quick:
     η within 0.08 of the experiment's 0.77 (the study's target)."""
-    kin = anderson(0.75, math.radians(15), math.radians(90), 0.27, reading="max_aoa")
+    kin = anderson(0.75, math.radians(15), math.radians(90), 0.27, reading="max_aoa",
+                   strouhal_basis="heave")
     period = 2 * math.pi / kin.omega
     hist = simulate(SolverConfig(pivot=1 / 3, dt=period / 100), kin.motion(), n_steps=300)
     res = periodic_analysis(hist, period)
     assert abs(res.eta - 0.770) < 0.08
     # the 2016 reading (α0 as the pitch amplitude) underestimates it
-    kin16 = anderson(0.75, math.radians(15), math.radians(90), 0.27, reading="pitch_amplitude")
+    kin16 = anderson(0.75, math.radians(15), math.radians(90), 0.27, reading="pitch_amplitude",
+                     strouhal_basis="heave")
     h16 = simulate(SolverConfig(pivot=1 / 3, dt=period / 100, lesp_crit=0.19), kin16.motion(), n_steps=300)
     assert periodic_analysis(h16, period).eta < res.eta - 0.1
 
@@ -95,7 +97,7 @@ def test_trailing_edge_excursion_and_the_strouhal_basis():
         kin = anderson(0.25, math.radians(15), math.radians(psi), 0.254, strouhal_basis="trailing_edge")
         f = kin.omega / (2 * math.pi)
         assert f * trailing_edge_excursion(0.25, kin.theta0, kin.psi, 1 / 3) == pytest.approx(0.254, rel=1e-10)
-        assert kin.omega < anderson(0.25, math.radians(15), math.radians(psi), 0.254).omega  # A_TE > 2 h0
+        assert kin.omega < anderson(0.25, math.radians(15), math.radians(psi), 0.254, strouhal_basis="heave").omega  # A_TE > 2 h0
     with pytest.raises(ValueError, match="strouhal_basis"):
         anderson(0.25, 0.2, 1.5, 0.25, strouhal_basis="wake")
 

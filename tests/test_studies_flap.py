@@ -53,7 +53,7 @@ def test_flap_figures_are_written(tmp_path):
 
 def test_zero_flap_deflection_is_the_rigid_foil():
     """β0 = 0 with a hinge gives the rigid foil's loads (the flap terms vanish)."""
-    kin = anderson(0.75, math.radians(15), math.radians(90), 0.27)
+    kin = anderson(0.75, math.radians(15), math.radians(90), 0.27, strouhal_basis="heave")
     dt = 2 * math.pi / kin.omega / 60
     rigid = simulate(SolverConfig(pivot=1 / 3, dt=dt), kin.motion(), n_steps=90)
     hinged = simulate(SolverConfig(pivot=1 / 3, dt=dt, hinge=0.7), kin.motion(0.0, math.radians(45)), n_steps=90)
@@ -67,7 +67,7 @@ def test_flap_power_enters_the_input_power():
     """A flapping flap's hinge power is part of CP: CP = CP_heave + CP_pitch + CP_flap, CP_flap ≠ 0."""
     from ldvm_cosim.studies.cycles import periodic_analysis
 
-    kin = anderson(0.75, math.radians(15), math.radians(90), 0.27)
+    kin = anderson(0.75, math.radians(15), math.radians(90), 0.27, strouhal_basis="heave")
     period = 2 * math.pi / kin.omega
     h = simulate(SolverConfig(pivot=1 / 3, dt=period / 60, hinge=0.7), kin.motion(math.radians(10), math.radians(90)),
                  n_steps=180)
@@ -79,7 +79,7 @@ def test_flap_power_enters_the_input_power():
 def test_wake_picture_from_a_recording(tmp_path):
     from ldvm_cosim.studies.wake import record_case, wake_figure
 
-    kin = anderson(0.75, math.radians(15), math.radians(90), 0.27)
+    kin = anderson(0.75, math.radians(15), math.radians(90), 0.27, strouhal_basis="heave")
     cfg = SolverConfig(pivot=1 / 3, dt=2 * math.pi / kin.omega / 40, hinge=0.7, lesp_crit=0.11)
     rec = record_case(cfg, kin.motion(math.radians(10), math.radians(90)), 60, tmp_path / "r.mcap", snapshot_every=20)
     png = wake_figure([("a test", rec)], tmp_path / "wake.png", x_window=6.0)

@@ -16,7 +16,7 @@ DTS = (0.015, 0.0125, 0.01, 0.0075)
 @pytest.mark.validation
 @pytest.mark.parametrize("lesp_crit", [0.11, 0.19])
 def test_lev_case_converges_with_dt(lesp_crit):
-    kin = anderson(0.75, math.radians(38.1), math.radians(75), 0.355, reading="pitch_amplitude")
+    kin = anderson(0.75, math.radians(38.1), math.radians(75), 0.355, reading="pitch_amplitude", strouhal_basis="heave")
     assert kin.theta0 == pytest.approx(math.radians(38.1))
     motion = kin.motion()
     period = 2 * math.pi / kin.omega

@@ -36,7 +36,7 @@ LONG_DT = 0.015
 def _long_case(name):
     c = LONG_CASES[name]
     kin = anderson(c["h0"], math.radians(c["theta0_deg"]), math.radians(c["psi_deg"]), c["strouhal"],
-                   reading="pitch_amplitude")
+                   reading="pitch_amplitude", strouhal_basis="heave")
     return kin, SolverConfig(pivot=1 / 3, lesp_crit=c["lesp_crit"], dt=LONG_DT)
 
 

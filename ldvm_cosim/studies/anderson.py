@@ -235,7 +235,8 @@ def max_angle_of_attack(case: AndersonCase, st: float, reading: str) -> float:
     """
     from ..motion import anderson as _anderson
 
-    kin = _anderson(case.h0, math.radians(case.alpha0_deg), math.radians(case.psi_deg), st, reading=reading)
+    kin = _anderson(case.h0, math.radians(case.alpha0_deg), math.radians(case.psi_deg), st, reading=reading,
+                    strouhal_basis="heave")
     a = math.atan(math.pi * st)
     return math.degrees(abs(kin.theta0 * np.exp(1j * kin.psi) - 1j * a))
 

@@ -102,7 +102,7 @@ def heave_pitch_linear(k: float, h0: float, theta0: float, psi: float, pivot: fl
 
 
 def anderson_linear(h0: float, alpha0_deg: float, psi_deg: float, strouhal: float, reading: str = "max_aoa",
-                    pivot: float = 1.0 / 3.0) -> LinearPropulsion:
+                    pivot: float = 1.0 / 3.0, strouhal_basis: str = "heave") -> LinearPropulsion:
     """Linear theory of an Anderson case.
 
     Parameters
@@ -114,18 +114,23 @@ def anderson_linear(h0: float, alpha0_deg: float, psi_deg: float, strouhal: floa
     psi_deg : float
         Phase of the pitch ahead of the heave [deg].
     strouhal : float
-        Strouhal number St = 2 f h0 / U.
+        Strouhal number St = f A / U, A as ``strouhal_basis``.
     reading : str, optional
-        How α0 is read (see :func:`ldvm_cosim.motion.anderson`).
+        How α0 is read (see :func:`ldvm_cosim.motion.anderson`). The default is the first-harmonic
+        reading the study's stored tables were made with, not :func:`~ldvm_cosim.motion.anderson`'s.
     pivot : float, optional
-        Pitch axis [chords from the leading edge].
+        Pitch axis [chords from the leading edge] (also the pivot of the trailing-edge basis).
+    strouhal_basis : str, optional
+        ``"heave"`` (A = 2 h0, the default of the stored tables) or ``"trailing_edge"`` (see
+        :func:`ldvm_cosim.motion.anderson`).
 
     Returns
     -------
     LinearPropulsion
         The result of :func:`heave_pitch_linear` for the case's kinematics.
     """
-    kin = anderson(h0, math.radians(alpha0_deg), math.radians(psi_deg), strouhal, reading=reading)
+    kin = anderson(h0, math.radians(alpha0_deg), math.radians(psi_deg), strouhal, reading=reading,
+                   strouhal_basis=strouhal_basis, pivot=pivot)
     return heave_pitch_linear(kin.omega / 2.0, kin.h0, kin.theta0, kin.psi, pivot)
 
 

@@ -322,7 +322,8 @@ def lev_section(out: Path, log, dts=(0.015, 0.0125, 0.01, 0.0075)) -> str:
         The section's markdown.
     """
     plt = pyplot(style=None)
-    kin = anderson(0.75, math.radians(38.1), math.radians(75), 0.355, reading="pitch_amplitude")
+    kin = anderson(0.75, math.radians(38.1), math.radians(75), 0.355, reading="pitch_amplitude",
+                   strouhal_basis="heave")
     motion = kin.motion()
     period = 2 * math.pi / kin.omega
     rows, hist_plot = [], {}
