@@ -1,7 +1,8 @@
 """Post-processing of time histories: first harmonics and cycle-averaged propulsion.
 
 Conventions (docs/formulation.md §1): thrust CT = −mean(Cd); input power by the actuators
-CP = −mean(Cl ḣ/U + Cm α̇ c/U + Ch β̇ c/U) (heave, pitch and flap parts reported separately);
+CP = −mean(Cl ḣ/U + Cm α̇ c/U + Ch β̇ c/U + Σ_j C_Qj q̇_j c/U) (heave, pitch, flap and camber-mode
+parts reported separately);
 propulsive efficiency η = CT / CP.
 
 Uncertainty (:func:`mean_stderr`, :func:`ratio_stderr`): with leading-edge shedding a run is one
@@ -64,28 +65,44 @@ def first_harmonic(t: np.ndarray, y: np.ndarray, omega: float, t_from: float | N
     return complex(c[1], -c[2]), float(c[0])
 
 
+def _modal_columns(hist) -> int:
+    """The number of modes whose ``q_dot_j`` and ``q_force_j`` columns ``hist`` carries (j = 1, 2, …)."""
+    names = hist.names() if hasattr(hist, "names") else tuple(hist)
+    n = 0
+    while f"q_dot_{n + 1}" in names and f"q_force_{n + 1}" in names:
+        n += 1
+    return n
+
+
 def power_coefficients(hist, chord: float = 1.0, u_ref: float = 1.0) -> dict[str, np.ndarray]:
-    """Instantaneous input power coefficients: heave −Cl ḣ/U, pitch −Cm α̇ c/U, flap −Ch β̇ c/U.
+    """Instantaneous input power coefficients: heave −Cl ḣ/U, pitch −Cm α̇ c/U, flap −Ch β̇ c/U,
+    and the camber modes −Σ_j C_Qj q̇_j c/U.
 
     The power the actuators put in, over ½ρU³c (docs/formulation.md §1; moments nose-up / flap
-    trailing-edge-down positive).
+    trailing-edge-down positive). C_Qj has the normalisation of Ch (a flap-shaped mode driven with
+    q = β gives C_Q = Ch), so the modal part is the flap's with C_Qj for Ch and q̇_j for β̇.
 
     Parameters
     ----------
     hist : mapping
-        Time histories with cl, cm, ch, h_dot [length/time], alpha_dot, beta_dot [rad/time].
+        Time histories with cl, cm, ch, h_dot [length/time], alpha_dot, beta_dot [rad/time], and,
+        for a flexible camber line, q_dot_j [1/time] and q_force_j (j = 1 … N).
     chord, u_ref : float, optional
         c [length] and U [length/time].
 
     Returns
     -------
     dict of ndarray
-        ``heave``, ``pitch``, ``flap`` and their sum ``total``.
+        ``heave``, ``pitch``, ``flap``, ``modes`` (zeros without modal columns) and their sum
+        ``total``.
     """
     heave = -np.asarray(hist["cl"]) * np.asarray(hist["h_dot"]) / u_ref
     pitch = -np.asarray(hist["cm"]) * np.asarray(hist["alpha_dot"]) * chord / u_ref
     flap = -np.asarray(hist["ch"]) * np.asarray(hist["beta_dot"]) * chord / u_ref
-    return {"heave": heave, "pitch": pitch, "flap": flap, "total": heave + pitch + flap}
+    modes = np.zeros_like(heave, dtype=float)
+    for j in range(1, _modal_columns(hist) + 1):
+        modes = modes - np.asarray(hist[f"q_force_{j}"]) * np.asarray(hist[f"q_dot_{j}"]) * chord / u_ref
+    return {"heave": heave, "pitch": pitch, "flap": flap, "modes": modes, "total": heave + pitch + flap + modes}
 
 
 def _autocovariances(x: np.ndarray) -> np.ndarray:
@@ -223,6 +240,8 @@ class CycleAnalysis:
     ct_stderr, cp_stderr, eta_stderr : float
         The standard errors of the three means over the cycles (:func:`mean_stderr`,
         :func:`ratio_stderr`; NaN with fewer than 4 cycles).
+    cp_modes : float
+        The camber modes' part of CP, −mean Σ C_Qj q̇_j c/U (0 for a rigid or flapped foil).
     """
 
     ct: float
@@ -237,6 +256,7 @@ class CycleAnalysis:
     ct_stderr: float = math.nan
     cp_stderr: float = math.nan
     eta_stderr: float = math.nan
+    cp_modes: float = 0.0
 
     @property
     def n_cycles(self) -> int:
@@ -250,12 +270,12 @@ class CycleAnalysis:
         -------
         dict
             ``ct``, ``cp``, ``eta``, ``cp_heave``, ``cp_pitch``, ``cp_flap``, ``cycles`` (a list),
-            ``cycle_change``, ``ct_stderr``, ``cp_stderr``, ``eta_stderr``.
+            ``cycle_change``, ``ct_stderr``, ``cp_stderr``, ``eta_stderr``, ``cp_modes``.
         """
         return {"ct": self.ct, "cp": self.cp, "eta": self.eta, "cp_heave": self.cp_heave,
                 "cp_pitch": self.cp_pitch, "cp_flap": self.cp_flap, "cycles": list(self.cycles),
                 "cycle_change": self.cycle_change, "ct_stderr": self.ct_stderr, "cp_stderr": self.cp_stderr,
-                "eta_stderr": self.eta_stderr}
+                "eta_stderr": self.eta_stderr, "cp_modes": self.cp_modes}
 
 
 def _cycle_mean(t, y, t0, t1):
@@ -323,7 +343,7 @@ def cycle_analysis(hist, period: float, cycles: tuple[int, int] | None = None, c
         cp_c.append(_cycle_mean(t, p["total"], a, b))
     a, b = t_start + (first - 1) * period, t_start + last * period
     ct = _cycle_mean(t, thrust, a, b)
-    parts = {k: _cycle_mean(t, p[k], a, b) for k in ("heave", "pitch", "flap", "total")}
+    parts = {k: _cycle_mean(t, p[k], a, b) for k in ("heave", "pitch", "flap", "modes", "total")}
     cp = parts["total"]
     change = {"ct": math.nan, "cp": math.nan}
     if len(ct_c) >= 2:
@@ -332,4 +352,5 @@ def cycle_analysis(hist, period: float, cycles: tuple[int, int] | None = None, c
     ct_c, cp_c = np.array(ct_c), np.array(cp_c)
     return CycleAnalysis(ct, cp, ct / cp if cp != 0 else math.nan, parts["heave"], parts["pitch"], parts["flap"],
                          (first, last), {"ct": ct_c, "cp": cp_c}, change,
-                         mean_stderr(ct_c), mean_stderr(cp_c), ratio_stderr(ct_c, cp_c))
+                         mean_stderr(ct_c), mean_stderr(cp_c), ratio_stderr(ct_c, cp_c),
+                         cp_modes=parts["modes"])

@@ -200,3 +200,29 @@ def test_the_example_flexible_foil_case_runs():
     assert case.config.n_modes == 2 and case.n_steps == 524
     hist = simulate(case.config, case.motion, n_steps=3)
     np.testing.assert_array_equal(hist["q_1"], [case.motion(t).q[0] for t in hist["t"]])
+
+
+def test_cycle_analysis_counts_the_power_of_a_flap_shaped_mode_as_the_flap_power():
+    """A flap-shaped mode driven with q = β puts into the flow the flap's power: the modal part of
+    CP, −mean C_Q q̇ c/U, matches the flapped foil's −mean Ch β̇ c/U (k = 1, 1°, cycles 2-3, within
+    2 %), and a rigid run's modal part is exactly 0."""
+    from ldvm_cosim.analysis import cycle_analysis
+    from ldvm_cosim.modal_motion import ModalHarmonic, WithModes
+    from ldvm_cosim.motion import Harmonic
+    from ldvm_cosim.simulate import simulate
+    from ldvm_cosim.aero.modes import Callable
+
+    k, b0 = 1.0, math.radians(1.0)
+    omega, period = 2.0 * k, math.pi / k
+    mode = Callable(lambda x: np.minimum(0.0, 0.75 - x), lambda x: np.where(x > 0.75, -1.0, 0.0),
+                    name="flap_mode", breaks=(0.75,))
+    rigid = Harmonic.from_k(k, 1.0, 1.0)
+    flexing = WithModes(rigid, ModalHarmonic(amp=(b0,), phase=(0.0,), omega=omega))
+    h_m = simulate(SolverConfig(modes=(mode,), pivot=0.25), flexing, duration=3 * period)
+    h_f = simulate(SolverConfig(pivot=0.25, hinge=0.75), Harmonic.from_k(k, 1.0, 1.0, beta_amp=b0),
+                   duration=3 * period)
+    a_m = cycle_analysis(h_m, period, cycles=(2, 3))
+    a_f = cycle_analysis(h_f, period, cycles=(2, 3))
+    assert a_f.cp_modes == 0.0 and a_m.cp_flap == 0.0
+    assert abs(a_m.cp_modes - a_f.cp_flap) <= 0.02 * abs(a_f.cp_flap), (a_m.cp_modes, a_f.cp_flap)
+    assert a_m.cp == pytest.approx(a_m.cp_heave + a_m.cp_pitch + a_m.cp_modes, rel=1e-12, abs=1e-15)

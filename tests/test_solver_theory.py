@@ -62,10 +62,12 @@ def test_wagner_impulsive_start():
         assert abs(g - WAGNER_EXACT[sv]) <= 0.002 * WAGNER_EXACT[sv], (sv, g)
 
 
-@pytest.mark.parametrize("k,dt", [(0.2, 0.015), (0.5, 0.015), (1.0, 0.0075)])
+@pytest.mark.parametrize("k,dt", [pytest.param(0.2, 0.015, marks=pytest.mark.validation), (0.5, 0.015),
+                                  (1.0, 0.0075)])
 def test_garrick_plunge_propulsion(k, dt):
     """Cycle analysis of a pure plunge against Garrick (1936). At k = 1 the step is 0.0075 (209 steps
-    a cycle at 0.015 leave CP 0.54 % high; 419 give 0.2 %)."""
+    a cycle at 0.015 leave CP 0.54 % high; 419 give 0.2 %). k = 0.2 (four long cycles) is in the
+    validation suite; k = 0.5 and 1 stay in the default one."""
     r = garrick_case(k, h0=0.01, cycles=4, dt=dt)
     for name in ("ct", "cp", "eta"):
         assert abs(r[name] - r[name + "_ref"]) <= 0.005 * abs(r[name + "_ref"]), (name, r[name], r[name + "_ref"])

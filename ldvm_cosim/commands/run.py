@@ -214,7 +214,8 @@ def print_summary(s: dict, file=None) -> None:
         ch = p["cycle_change"]
         ct_e, cp_e, eta_e = p.get("ct_stderr"), p.get("cp_stderr"), p.get("eta_stderr")
         w(f"  cycles {c0}-{c1}: CT = {_pm(p['ct'], ct_e, 4)}, CP = {_pm(p['cp'], cp_e, 4)} (heave "
-          f"{p['cp_heave']:.4f}, pitch {p['cp_pitch']:.4f}, flap {p['cp_flap']:.4f}), "
+          f"{p['cp_heave']:.4f}, pitch {p['cp_pitch']:.4f}, flap {p['cp_flap']:.4f}"
+          + (f", camber modes {p['cp_modes']:.4f}" if p.get("cp_modes") else "") + "), "
           f"efficiency = {_pm(p['eta'], eta_e, 3)}\n")
         if ct_e is not None:
             w(f"  (± one standard error of the mean over cycles {c0}-{c1}, correlation between cycles "
