@@ -3,8 +3,10 @@
 Sections: the five Theodorsen cases of the 2016 flap study (time histories against theory), the
 small-amplitude first-harmonic errors at two time steps and two node counts, the effect of each
 change from the classic formulation to the convergent default, the Wagner curve, Garrick's η(k),
-and the convergence of an LEV-shedding case with the time step. Every number on the page is
-computed by this module when it runs.
+the convergence of an LEV-shedding case with the time step, and gusts: Küssner's function for a
+sharp-edged gust at two time steps, Sears' first harmonic, and the coupled typical section's peak
+response against the 1 − cos gradient length, against a linear reference. Every number on the page
+is computed by this module when it runs.
 """
 
 from __future__ import annotations
@@ -25,7 +27,7 @@ from ..theory.garrick import garrick_plunge
 from ..theory.wagner import wagner
 from .cases import MERCHANT_CASES, WAGNER_S, garrick_case, harmonic_case, wagner_at, wagner_case
 
-__all__ = ["write_report"]
+__all__ = ["write_report", "gust_section"]
 
 DEG = math.radians(1.0)
 
@@ -370,6 +372,276 @@ def lev_section(out: Path, log, dts=(0.015, 0.0125, 0.01, 0.0075)) -> str:
     ])
 
 
+# ------------------------------------------------------------------------------------------ gusts
+#: The coupled gust case of docs/validation/gust_response.md (a case file of ``ldvm-cosim gust``).
+GUST_CASE = Path(__file__).resolve().parents[2] / "examples" / "gusts" / "naca685_envelope.toml"
+
+#: The gradient lengths H [chords] of the coupled envelope: quick and full report.
+GUST_LENGTHS = {True: (2.5, 10.0), False: (2.5, 5.0, 10.0, 25.0)}
+
+KUSSNER_TARGET = 0.01
+SEARS_TARGET = 0.02
+COUPLED_TARGET = 0.03
+
+
+def _sci(x: float) -> str:
+    """A small positive number with three significant digits (scientific below 10⁻³)."""
+    return f"{x:.3g}" if x >= 1e-3 else f"{x:.2e}"
+
+
+def kussner_section(out: Path, log, dts=(0.015, 0.0075), s_end: float = 10.0, froms=(2.0, 2.1)) -> str:
+    """Küssner: a sharp-edged gust on a fixed flat plate, C_l/(2π w/U) against the exact ψ(s).
+
+    Parameters
+    ----------
+    out : Path
+        The report directory (the figure ``kussner.png`` is written there).
+    log : callable
+        Called with a line of text per time step.
+    dts : sequence of float, optional
+        The time steps [c/U].
+    s_end : float, optional
+        The runs' length, s = 2Ut/c.
+    froms : sequence of float, optional
+        The first s of each error column (max over every step from there to ``s_end``).
+
+    Returns
+    -------
+    str
+        The section's markdown.
+    """
+    from ..theory.wagner import kussner
+    from .gusts import kussner_run
+
+    plt = pyplot(style=None)
+    fig, (ax, ax_err) = plt.subplots(1, 2, figsize=(11, 4.2))
+    runs = {}
+    for dt in dts:
+        log(f"Küssner, dt {dt}")
+        runs[dt] = kussner_run(s_end, dt)
+    # the exact ψ is costly (a numerical inversion per point): once per distinct s of all the runs
+    ss = np.unique(np.round(np.concatenate([[0.0], *(s for s, _ in runs.values())]), 12))
+    exact = kussner(ss)
+    ax.plot(ss, exact, "k--", lw=1.2, zorder=3, label="Küssner ψ(s) (exact)")
+    rows, worst, worst_early = [], {}, {}
+    for dt, (s, ratio) in runs.items():
+        err = np.abs(ratio - exact[np.searchsorted(ss, np.round(s, 12))])
+        worst_early[dt] = float(np.max(err[s < froms[0]]))
+        cells = []
+        for s0 in froms:
+            keep = np.flatnonzero(s >= s0)
+            i = keep[np.argmax(err[keep])]
+            worst[(dt, s0)] = (float(err[i]), float(s[i]))
+            cells.append(f"{_sci(err[i])} (s = {s[i]:.3f}) {'✓' if err[i] <= KUSSNER_TARGET else '✗'}")
+        rows.append(f"| {dt:g} | " + " | ".join(cells) + " |")
+        ax.plot(s, ratio, lw=1.0, label=f"LDVM, dt = {dt:g}")
+        ax_err.semilogy(s, np.maximum(err, 1e-7), lw=0.9, label=f"dt = {dt:g}")
+    ax.set_xlabel("s = 2Ut/c")
+    ax.set_ylabel("Cl / (2π w/U)")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    ax_err.axhline(KUSSNER_TARGET, color="k", ls="--", lw=0.8, label=f"target {KUSSNER_TARGET:g}")
+    for s0 in froms:
+        ax_err.axvline(s0, color="0.5", ls=":", lw=0.8)
+    ax_err.set_xlabel("s = 2Ut/c")
+    ax_err.set_ylabel("|Cl / (2π w/U) − ψ(s)|")
+    ax_err.set_ylim(1e-6, 3.0 * max(worst_early.values()))
+    ax_err.grid(alpha=0.3, which="both")
+    ax_err.legend(fontsize=8)
+    fig.suptitle("Sharp-edged gust w/U = 0.001 on a fixed flat plate (s counted from the leading edge)")
+    fig.tight_layout()
+    fig.savefig(out / "kussner.png", dpi=110)
+    plt.close(fig)
+    s0, s1 = froms[0], froms[-1]
+    met = [dt for dt in dts if worst[(dt, s0)][0] <= KUSSNER_TARGET]
+    missed = [dt for dt in dts if dt not in met]
+    prose = [f"While the front crosses the chord (s < {s0:g}) Cl oscillates from step to step about ψ, by up to "
+             + ", ".join(f"{worst_early[dt]:.2f} (dt = {dt:g})" for dt in dts)
+             + ": the front, a ramp one step wide, passes between the chord's quadrature points (these errors shrink "
+               f"with the node count, docs/validation/gusts.md); the comparison starts at s = {s0:g}."]
+    if met:
+        prose.append(f"For s ≥ {s0:g} the target {KUSSNER_TARGET:g} is met at dt = "
+                     + ", ".join(f"{dt:g} ({_sci(worst[(dt, s0)][0])})" for dt in met) + ".")
+    if missed:
+        prose.append(f"It is **not met** for s ≥ {s0:g} at dt = "
+                     + ", ".join(f"{dt:g} ({_sci(worst[(dt, s0)][0])} at s = {worst[(dt, s0)][1]:.3f})"
+                                 for dt in missed)
+                     + ": the step in which the gust front leaves the trailing edge (s = 2), where the "
+                       "differenced added-mass rates jump (docs/validation/gusts.md).")
+    far = max(worst[(dt, s1)][0] for dt in dts)
+    prose.append(f"From s ≥ {s1:g} the largest error over the {len(dts)} time steps is {_sci(far)}"
+                 + (", within the target at each." if far <= KUSSNER_TARGET else "."))
+    return "\n".join([
+        "## Küssner: sharp-edged gust on a fixed flat plate",
+        "",
+        "Flat plate at rest at zero incidence, LEV off, N = 70; the gust w/U = 10⁻³ reaches the leading edge "
+        "at s = 0 (the step's `gust` input, `ldvm_cosim.validation.gusts.kussner_run`). Cells: the largest "
+        f"|Cl/(2π w/U) − ψ(s)| over every step from s to {s_end:g}, where it occurs, and whether it is within "
+        f"the target {KUSSNER_TARGET:g} (✓) or not (✗). ψ is the exact Küssner function.",
+        "",
+        "| dt | " + " | ".join(f"s ≥ {v:g}" for v in froms) + " |",
+        "|---|" + "---|" * len(froms),
+        *rows,
+        "",
+        " ".join(prose),
+        "",
+        "![Küssner](kussner.png)",
+        "",
+    ])
+
+
+def sears_section(out: Path, log, include_k01: bool) -> str:
+    """Sears: the first harmonic of C_l for a harmonic gust on a fixed flat plate, k = 0.5, 1, 2 (and 0.1).
+
+    Parameters
+    ----------
+    out : Path
+        The report directory (no figure).
+    log : callable
+        Called with a line of text per k.
+    include_k01 : bool
+        Add k = 0.1 (last of 3 cycles at dt = 0.05, as the ``validation`` test).
+
+    Returns
+    -------
+    str
+        The section's markdown.
+    """
+    from .gusts import sears_error
+
+    cases = [(0.5, 4, 0.015), (1.0, 4, 0.015), (2.0, 4, 0.015)]
+    if include_k01:
+        cases.insert(0, (0.1, 3, 0.05))
+    rows, worst = [], 0.0
+    for k, cycles, dt in cases:
+        log(f"Sears k = {k}")
+        rel, amp, phase = sears_error(k, cycles=cycles, dt=dt)
+        worst = max(worst, rel)
+        rows.append(f"| {k:g} | {dt:g} | {cycles} | {_pct(rel)} | {100 * amp:+.2f} % | {math.degrees(phase):+.3f}° |")
+    ks = ", ".join(f"{c[0]:g}" for c in cases)
+    verdict = "within" if worst <= SEARS_TARGET else "**outside**"
+    return "\n".join([
+        "## Sears: harmonic gust on a fixed flat plate",
+        "",
+        "Flat plate at rest at zero incidence, LEV off, N = 70; the gust w/U = 10⁻³ sin(ωt) at the **leading "
+        "edge** from t = 0 (`ldvm_cosim.validation.gusts.sears_error`). Reference: Sears referred to the leading "
+        "edge, Cl = 2π(w₀/U) S(k) e^{−ik} (`ldvm_cosim.theory.sears`). First harmonic of Cl over the last "
+        "cycle (fit with a mean and a linear drift); error = |Cl − Cl_ref| / |Cl_ref| of the complex amplitude.",
+        "",
+        "| k | dt | cycles | error | amplitude | phase |",
+        "|---|---|---|---|---|---|",
+        *rows,
+        "",
+        f"The largest error at k = {ks} is {_pct(worst)}, {verdict} the target {100 * SEARS_TARGET:g} %.",
+        "",
+    ])
+
+
+def gust_envelope_section(out: Path, log, quick: bool, case: str | Path = GUST_CASE, lengths=None,
+                          settle: float = 30.0, curve_points: int | None = None) -> str:
+    """The coupled gust response: peak h/b, α and C_l against H, LDVM (explicit master) against linear theory.
+
+    Parameters
+    ----------
+    out : Path
+        The report directory (the figure ``gust_envelope_report.png`` is written there).
+    log : callable
+        Called with a line of text per gradient length.
+    quick : bool
+        Two gradient lengths (:data:`GUST_LENGTHS`) instead of four.
+    case : str or Path, optional
+        The case file (``ldvm-cosim gust`` format, a 1 − cos gust; its amplitude, section, U* and dt
+        are used).
+    lengths : sequence of float, optional
+        The gradient lengths H [chords] instead of :data:`GUST_LENGTHS`.
+    settle : float, optional
+        The window after each gust has passed the leading edge [c/U].
+    curve_points : int, optional
+        The gradient lengths of the reference's line in the figure, spaced geometrically between the
+        smallest and the largest H (12 when quick, 24 otherwise).
+
+    Returns
+    -------
+    str
+        The section's markdown.
+    """
+    from ..atmosphere.envelope import QUANTITIES, gust_envelope, linear_envelope, plot_envelope
+    from ..commands.gust import parse_gust_case
+
+    case = Path(case)
+    c = parse_gust_case(case.read_text(), base=case.parent)
+    lengths = list(GUST_LENGTHS[bool(quick)] if lengths is None else lengths)
+    amp = c["gust"].amplitude
+    if curve_points is None:
+        curve_points = 12 if quick else 24
+    result = gust_envelope(c["params"], c["speed_index"], lengths, amplitude=amp, settle=settle, dt=c["dt"],
+                           master="explicit", log=lambda line: log(f"coupled gust, {line}"))
+    log("coupled gust, the linear reference's line")
+    curve = linear_envelope(c["params"], c["speed_index"], np.geomspace(min(lengths), max(lengths), curve_points),
+                            amplitude=amp, settle=settle)
+    plot_envelope(result, out / "gust_envelope_report.png", curve=curve,
+                  title=f"Typical section at U* = {c['speed_index']:g}, 1 - cos gust w/U = {amp:g}: "
+                        "peak response against H")
+    rows = []
+    for row in result["rows"]:
+        rows.append(f"| {row['length']:g} | " + " | ".join(f"{row[key]['linear']:.5f}" for key, _ in QUANTITIES)
+                    + " | " + " | ".join(f"{100 * row[key]['error']:+.2f} %" for key, _ in QUANTITIES) + " |")
+    worst = {key: max(abs(row[key]["error"]) for row in result["rows"]) for key, _ in QUANTITIES}
+    at = {key: max(result["rows"], key=lambda row: abs(row[key]["error"]))["length"] for key, _ in QUANTITIES}
+    motion = max(worst["h_over_b"], worst["alpha_deg"])
+    verdict = "within" if motion <= COUPLED_TARGET else "**outside**"
+    p = c["params"]
+    try:
+        case_name = case.resolve().relative_to(GUST_CASE.parents[2])
+    except ValueError:
+        case_name = case
+    return "\n".join([
+        "## Coupled gust response: the typical section in a 1 − cos gust",
+        "",
+        f"The 2-DOF section of `{case_name}` (μ = {p.mu:g}, a = {p.a:g}, x_α = {p.x_alpha:g}, "
+        f"r_α² = {p.r_alpha2:g}, ω_h/ω_α = {p.omega_h:g}) at U* = {c['speed_index']:g}, coupled with the LDVM "
+        f"(LEV off, dt = {c['dt']:g}) by the explicit master, in a 1 − cos gust of w/U = {amp:g} with gradient "
+        f"length H; the window is 2H + {result['settle']:g} c/U from rest. Reference: the linear section with "
+        "exact Theodorsen and Sears aerodynamics in the frequency domain (`ldvm_cosim.theory.gust_section`; "
+        "docs/validation/gust_response.md). Peaks of |h/b|, |α| [deg], |Cl| in the window: the reference's, "
+        "and the LDVM's difference from it.",
+        "",
+        "| H [c] | reference: peak h/b | peak α [deg] | peak Cl | LDVM − reference: h/b | α | Cl |",
+        "|---|" + "---|" * (2 * len(QUANTITIES)),
+        *rows,
+        "",
+        f"At H = {', '.join(f'{h:g}' for h in lengths)} the largest differences are "
+        f"{100 * worst['h_over_b']:.2f} % on the plunge (H = {at['h_over_b']:g}), "
+        f"{100 * worst['alpha_deg']:.2f} % on the pitch (H = {at['alpha_deg']:g}) and "
+        f"{100 * worst['cl']:.2f} % on the lift (H = {at['cl']:g}): the peak plunge and pitch are {verdict} "
+        f"the target {100 * COUPLED_TARGET:g} %.",
+        "",
+        "![Coupled gust envelope](gust_envelope_report.png)",
+        "",
+    ])
+
+
+def gust_section(out: Path, log, quick: bool) -> str:
+    """The gust sections: Küssner, Sears and the coupled gust envelope.
+
+    Parameters
+    ----------
+    out : Path
+        The report directory (the figures are written there).
+    log : callable
+        Called with a line of text per run.
+    quick : bool
+        Skip Sears at k = 0.1 and run the envelope at two gradient lengths instead of four.
+
+    Returns
+    -------
+    str
+        The sections' markdown.
+    """
+    return "\n".join([kussner_section(out, log), sears_section(out, log, include_k01=not quick),
+                       gust_envelope_section(out, log, quick)])
+
+
 def write_report(out: str | Path = "docs/validation", quick: bool = False, log=print) -> Path:
     """Run every section and write ``out/README.md`` with its figures.
 
@@ -378,8 +650,8 @@ def write_report(out: str | Path = "docs/validation", quick: bool = False, log=p
     out : str or Path, optional
         The report directory (created if needed).
     quick : bool, optional
-        Skip the slow parts (k = 0.1; the node-count column's 140-node runs stay; the LEV case at two
-        time steps).
+        Skip the slow parts (k = 0.1, for Theodorsen and Sears; the node-count column's 140-node runs
+        stay; the LEV case at two time steps; the coupled gust envelope at two gradient lengths).
     log : callable, optional
         Called with a line of text per run.
 
@@ -407,6 +679,7 @@ def write_report(out: str | Path = "docs/validation", quick: bool = False, log=p
         ablation_section(out, log),
         merchant_section(out, log),
         lev_section(out, log, dts=(0.015, 0.0075) if quick else (0.015, 0.0125, 0.01, 0.0075)),
+        gust_section(out, log, quick),
     ]
     parts.append(f"_Run time: {time.perf_counter() - t0:.0f} s._\n")
     path = out / "README.md"
