@@ -46,6 +46,11 @@ class Scheme:
         across the slope jump (False, classic).
     convection : str, optional
         "ab2" (second-order Adams–Bashforth) or "euler" (classic forward Euler).
+    lev_convection : str or None, optional
+        The convection of the LEVs: None (as ``convection``), "ab2" or "euler". "euler" convects
+        the LEVs by forward Euler while the TEVs keep ``convection``: in LEV-shedding runs the
+        two-level convection of the LEVs is the main source of step-to-step noise in the loads
+        (docs/formulation.md §12), and a run without LEVs is unchanged to the bit.
     lev_pressure_correction : bool, optional
         Include in the unsteady pressure the circulation that the leading-edge shear layer carries
         away (see ``ldvm_cosim.aero.loads``).
@@ -70,6 +75,7 @@ class Scheme:
     cm_a1_coeff: float = 11.0 / 64.0
     split_at_hinge: bool = True
     convection: str = "ab2"
+    lev_convection: str | None = None
     lev_pressure_correction: bool = True
     pressure_loads: bool = True
     keep_sides: bool = True
@@ -82,7 +88,7 @@ class Scheme:
         ValueError
             Naming the field and value: ``tev_first_offset`` not finite and > 0, ``tev_fraction``
             outside (0, 1), a plate core negative or not finite, ``rate_order`` not 1 or 2,
-            ``convection`` not "ab2" or "euler".
+            ``convection`` not "ab2" or "euler", ``lev_convection`` not None, "ab2" or "euler".
         """
         if not (self.tev_first_offset > 0 and math.isfinite(self.tev_first_offset)):
             raise ValueError(f"Scheme.tev_first_offset = {self.tev_first_offset!r}: must be > 0")
@@ -96,6 +102,9 @@ class Scheme:
             raise ValueError(f"Scheme.rate_order = {self.rate_order!r}: must be 1 or 2")
         if self.convection not in ("ab2", "euler"):
             raise ValueError(f"Scheme.convection = {self.convection!r}: must be 'ab2' or 'euler'")
+        if self.lev_convection not in (None, "ab2", "euler"):
+            raise ValueError(f"Scheme.lev_convection = {self.lev_convection!r}: must be None (as convection), "
+                             "'ab2' or 'euler'")
 
 
 CONVERGED = Scheme()

@@ -643,6 +643,7 @@ def _substep_params(cfg: SolverConfig, core4: float, closed_form: bool) -> subst
         lesp_on=cfg.lesp_crit is not None, lesp_crit=float(cfg.lesp_crit or 0.0), rate_order=int(sch.rate_order),
         lev_pressure_correction=bool(sch.lev_pressure_correction), closed_form=bool(closed_form),
         cm_a1_coeff=float(sch.cm_a1_coeff), ab2=sch.convection == "ab2",
+        ab2_lev=(sch.lev_convection or sch.convection) == "ab2",
         remove_on=wm["remove_on"], fade_outer=float(wm["outer"]), fade_width=float(wm["width"]),
         merge_on=wm["merge_on"], merge_start=float(wm["merge_start"]),
         merge_tol=float(wm["merge_tol"]))

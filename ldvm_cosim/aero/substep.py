@@ -64,7 +64,7 @@ Params = namedtuple("Params", [
     "tev_fraction", "tev_first_offset", "keep_sides",
     "plate_core_ratio", "plate_core_tev_c", "plate_core_tev_max_c", "c4_tev_const", "c4_lev", "far_d2", "c4_far",
     "lesp_on", "lesp_crit", "rate_order", "lev_pressure_correction", "closed_form", "cm_a1_coeff",
-    "ab2", "remove_on", "fade_outer", "fade_width", "merge_on", "merge_start", "merge_tol",
+    "ab2", "ab2_lev", "remove_on", "fade_outer", "fade_width", "merge_on", "merge_start", "merge_tol",
 ])
 
 _TEV, _LEV = 0, 1
@@ -736,15 +736,16 @@ def _convect(p, grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, ch
         for i in range(n):
             vz_g[i] = vz[i] + wg[i]
         vz = vz_g
-    if p.ab2:
+    if p.ab2 or p.ab2_lev:
         r = dt / dt_prev if dt_prev > 0 else 0.0
         ex = np.empty(n)
         ez = np.empty(n)
         for i in range(n):
-            if math.isfinite(nvx[i]):  # a velocity from the last step (one mask for x and z)
+            # AB2 with a velocity from the last step (one mask for x and z), for the kinds that use it
+            if math.isfinite(nvx[i]) and (p.ab2_lev if nk[i] == _LEV else p.ab2):
                 ex[i] = (1.0 + 0.5 * r) * vx[i] - 0.5 * r * nvx[i]
                 ez[i] = (1.0 + 0.5 * r) * vz[i] - 0.5 * r * nvz[i]
-            else:  # shed in this step (or merged from one): Euler
+            else:  # shed in this step (or merged from one), or a kind convected by Euler
                 ex[i] = vx[i]
                 ez[i] = vz[i]
     else:

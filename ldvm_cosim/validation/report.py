@@ -374,7 +374,7 @@ def lev_section(out: Path, log, dts=(0.015, 0.0125, 0.01, 0.0075)) -> str:
 
 # ------------------------------------------------------------------------------------------ gusts
 #: The coupled gust case of docs/validation/gust_response.md (a case file of ``ldvm-cosim gust``).
-GUST_CASE = Path(__file__).resolve().parents[2] / "examples" / "gusts" / "naca685_envelope.toml"
+GUST_CASE = Path(__file__).resolve().parents[1] / "cases" / "naca685_gust.toml"
 
 #: The gradient lengths H [chords] of the coupled envelope: quick and full report.
 GUST_LENGTHS = {True: (2.5, 10.0), False: (2.5, 5.0, 10.0, 25.0)}
