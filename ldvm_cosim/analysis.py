@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["first_harmonic", "CycleAnalysis", "cycle_analysis", "power_coefficients", "mean_stderr",
+__all__ = ["first_harmonic", "high_frequency_fraction", "CycleAnalysis", "cycle_analysis", "power_coefficients", "mean_stderr",
            "ratio_stderr", "MIN_STDERR_SAMPLES"]
 
 MIN_STDERR_SAMPLES = 4  # fewer per-cycle values than this: the standard errors are NaN
@@ -72,6 +72,42 @@ def _modal_columns(hist) -> int:
     while f"q_dot_{n + 1}" in names and f"q_force_{n + 1}" in names:
         n += 1
     return n
+
+
+def high_frequency_fraction(y, dt: float, period: float, above: float = 10.0) -> float:
+    """The fraction of the variance of a load history above ``above`` times the motion frequency.
+
+    A measure of step-to-step noise (docs/formulation.md §12): for a smooth periodic load it is
+    the share of high harmonics, for a load that alternates from step to step it is dominated by
+    the alternation. By Parseval, with the one-sided spectrum X_k of the mean-removed samples,
+    Σ_{f_k > above/period} w_k |X_k|² / Σ_{k ≥ 1} w_k |X_k|², where w_k = 2 but 1 at the Nyquist
+    frequency (the bin without a mirror).
+
+    Parameters
+    ----------
+    y : array_like
+        Samples every ``dt``, best over whole periods (else the leakage of the main harmonics
+        counts as noise).
+    dt : float
+        The sampling step [time unit].
+    period : float
+        The motion's period [time unit].
+    above : float, optional
+        The threshold, in multiples of the motion frequency 1/``period``.
+
+    Returns
+    -------
+    float
+        The fraction, in [0, 1] (NaN for a constant series).
+    """
+    y = np.asarray(y, dtype=float)
+    spec = np.abs(np.fft.rfft(y - y.mean())) ** 2
+    weight = np.full(spec.size, 2.0)
+    if y.size % 2 == 0:
+        weight[-1] = 1.0
+    freq = np.fft.rfftfreq(y.size, dt) * period
+    total = float((weight * spec)[1:].sum())
+    return float((weight * spec)[freq > above].sum() / total) if total > 0 else math.nan
 
 
 def power_coefficients(hist, chord: float = 1.0, u_ref: float = 1.0) -> dict[str, np.ndarray]:

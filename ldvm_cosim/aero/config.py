@@ -50,7 +50,9 @@ class Scheme:
         The convection of the LEVs: None (as ``convection``), "ab2" or "euler". "euler" convects
         the LEVs by forward Euler while the TEVs keep ``convection``: in LEV-shedding runs the
         two-level convection of the LEVs is the main source of step-to-step noise in the loads
-        (docs/formulation.md §12), and a run without LEVs is unchanged to the bit.
+        (docs/formulation.md §12), and a run without LEVs is unchanged to the bit. It is first
+        order: with it the cycle means of a heavy-shedding case move more with dt than with AB2
+        (same section), which is why it is not the default.
     lev_pressure_correction : bool, optional
         Include in the unsteady pressure the circulation that the leading-edge shear layer carries
         away (see ``ldvm_cosim.aero.loads``).

@@ -1,0 +1,66 @@
+"""Step-to-step noise of the loads in an LEV-shedding run (docs/formulation.md §12).
+
+The measure: the fraction of a load's variance (cycle 2 of the reference kinematics, h0/c 0.75,
+pitch amplitude 15°, ψ 90°, St 0.27 on the heave basis, pivot c/3, LESP_crit 0.19, dt 0.015) in
+its spectrum above 10 times the motion frequency (:func:`ldvm_cosim.analysis.high_frequency_fraction`). The LEVs' two-level (AB2) convection puts
+about half a percent of Cl's variance there; convecting the LEVs by forward Euler
+(``Scheme(lev_convection="euler")``) with 140 chord nodes takes it below 0.05 %.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from ldvm_cosim import AeroSolver, SolverConfig
+from ldvm_cosim.aero.config import Scheme
+from ldvm_cosim.analysis import high_frequency_fraction
+from ldvm_cosim.motion import anderson
+
+DT = 0.015
+
+
+def cycle_two(scheme: Scheme, n_nodes: int) -> dict:
+    """The loads of cycle 2 of the reference kinematics."""
+    kin = anderson(0.75, math.radians(15.0), math.radians(90.0), 0.27, reading="pitch_amplitude",
+                   strouhal_basis="heave")
+    motion, period = kin.motion(), 2 * math.pi / kin.omega
+    solver = AeroSolver(SolverConfig(pivot=1 / 3, lesp_crit=0.19, dt=DT, scheme=scheme, n_nodes=n_nodes,
+                                     n_fourier=n_nodes // 2))
+    solver.reset(motion(0.0))
+    per = int(round(period / DT))
+    loads = [solver.step(motion((k + 1) * DT), DT) for k in range(2 * per)][per:]
+    assert sum(l.lev_shed for l in loads) > per // 4  # the case sheds LEVs
+    return {name: high_frequency_fraction(np.array([getattr(l, name) for l in loads]), DT, period)
+            for name in ("cl", "cd", "lesp")}
+
+
+@pytest.fixture(scope="module")
+def fractions():
+    """The high-frequency fractions with the default scheme (70 nodes) and with Euler LEVs (140)."""
+    return cycle_two(Scheme(), 70), cycle_two(Scheme(lev_convection="euler"), 140)
+
+
+def test_euler_lev_convection_with_140_nodes_gives_smooth_loads(fractions):
+    """Cl and Cd: at most 0.05 % of the variance above 10× the motion frequency; LESP too."""
+    _, euler = fractions
+    for name, f in euler.items():
+        assert f <= 5e-4, (name, f)
+
+
+def test_the_default_scheme_is_the_noisy_one(fractions):
+    """The measure can fail: the default (AB2 LEVs, 70 nodes) has ten times more in Cl and Cd."""
+    default, euler = fractions
+    for name in ("cl", "cd"):
+        assert default[name] >= 10 * euler[name], (name, default[name], euler[name])
+
+
+def test_the_measure_sees_a_period_two_oscillation():
+    """An alternation of 1 % of the amplitude on a sine puts 1e-4 of the variance above 10×."""
+    dt, period = 0.015, 4.5  # 300 steps a period
+    t = dt * np.arange(600)
+    y = np.sin(2 * np.pi * t / period) + 0.01 * (-1.0) ** np.arange(t.size)
+    f = high_frequency_fraction(y, dt, period)
+    assert f == pytest.approx(2e-4 / (1 + 2e-4), rel=0.05)
