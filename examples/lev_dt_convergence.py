@@ -7,7 +7,8 @@ Each ensemble: ``--replicas`` runs whose pitch amplitude differs by multiples of
 (the replicas' standard deviation / √n) and the replicas' spread (standard deviation of the
 per-run means, relative to the ensemble mean).
 
-    PYTHONPATH=. python examples/lev_dt_convergence.py [--replicas 4] [--cycles 7] [--json out.json]
+    PYTHONPATH=. python examples/lev_dt_convergence.py [--replicas 4] [--cycles 7] [--dts 0.015,0.005]
+        [--schemes 0,1] [--json out.json]
 """
 
 from __future__ import annotations
@@ -20,7 +21,8 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 
 #: (label, Scheme fields, n_nodes)
-SCHEMES = (("default (AB2), 70 nodes", {}, 70), ("Euler LEVs, AB2 TEVs, 140 nodes", {"lev_convection": "euler"}, 140))
+SCHEMES = (("default (AB2), 70 nodes", {}, 70), ("Euler LEVs, AB2 TEVs, 140 nodes", {"lev_convection": "euler"}, 140),
+           ("default (AB2), 140 nodes", {}, 140), ("Euler LEVs, AB2 TEVs, 70 nodes", {"lev_convection": "euler"}, 70))
 
 
 def one_run(args) -> tuple[float, float]:
@@ -49,16 +51,18 @@ def main() -> None:
     ap.add_argument("--cycles", type=int, default=7)
     ap.add_argument("--dts", default="0.015,0.005")
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--schemes", default="0,1", help="indices into SCHEMES (default: 0,1)")
     ap.add_argument("--json")
     args = ap.parse_args()
     dts = [float(x) for x in args.dts.split(",")]
-    jobs = [(dt, s, n, r, args.cycles) for (_, s, n) in SCHEMES for dt in dts for r in range(args.replicas)]
+    schemes = [SCHEMES[int(i)] for i in args.schemes.split(",")]
+    jobs = [(dt, s, n, r, args.cycles) for (_, s, n) in schemes for dt in dts for r in range(args.replicas)]
     with ProcessPoolExecutor(args.workers) as pool:
         results = list(pool.map(one_run, jobs))
     rows, k = [], 0
     print("| scheme | dt | CT | CP | spread CT | spread CP |")
     print("|---|---|---|---|---|---|")
-    for label, _, _ in SCHEMES:
+    for label, _, _ in schemes:
         for dt in dts:
             r = np.array(results[k:k + args.replicas])
             k += args.replicas
