@@ -1,4 +1,4 @@
-"""Linear flutter of the typical section (SPEC §7 anchors) and its structural parameters."""
+"""Linear flutter of the typical section (published anchors) and its structural parameters."""
 
 import math
 from dataclasses import replace

@@ -169,7 +169,7 @@ def test_kernel_asks_for_the_widest_vectors():
 
 
 def test_far_wake_management_leaves_the_loads_of_an_lev_shedding_foil_within_half_a_percent():
-    """Issue 3's criterion on the benchmark's moderate long-run case (benchmarks/sections/long_run.py, LONG_CASES):
+    """The long-run criterion on the benchmark's moderate long-run case (benchmarks/sections/long_run.py, LONG_CASES):
     over 3,000 steps the managed run's Cl is within 0.5 % RMS (relative to the RMS of Cl) of the
     unmanaged run. The case sheds LEVs on about a quarter of its steps, and its Cl is reproducible
     under round-off (a 1e-12 rad change of the pitch angle moves it by far less than the criterion),

@@ -1,4 +1,4 @@
-"""No free vortex passes through the aerofoil, and heavy LEV shedding no longer blows up (issue 7)."""
+"""No free vortex passes through the aerofoil, and heavy LEV shedding no longer blows up."""
 
 import math
 

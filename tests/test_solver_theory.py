@@ -12,7 +12,7 @@ from ldvm_cosim.validation.cases import WAGNER_S, garrick_case, harmonic_case, w
 
 DEG = math.radians(1.0)
 
-# published anchors (SPEC §8), per radian, pitch about c/4
+# published anchors, per radian, pitch about c/4
 PITCH_CL = {0.1: 5.3197 - 0.2457j, 0.5: 3.8377 + 2.5023j, 1.0: 2.4486 + 5.9009j}
 WAGNER_EXACT = {1.0: 0.60061, 2.0: 0.66929, 5.0: 0.78820, 10.0: 0.87504, 20.0: 0.93665}
 
@@ -47,7 +47,7 @@ def test_flap_only_k393_first_order_convergence():
     """Flap only, hinge 0.75c on a chord node (N = 70), moments about 0.2c, k = 3.93."""
     coarse = harmonic_case(3.93, beta0=DEG, pivot=0.2, hinge=0.75, dt=0.015, cycles=6)
     fine = harmonic_case(3.93, beta0=DEG, pivot=0.2, hinge=0.75, dt=0.0075, cycles=6)
-    # Cl anchor of SPEC §8: beta = 5 deg cos wt gives Cl = 0.01233 + 0.42473i
+    # published Cl anchor: beta = 5 deg cos wt gives Cl = 0.01233 + 0.42473i
     assert abs(coarse.ref.cl * math.radians(5.0) / DEG - (0.01233 + 0.42473j)) < 2e-4
     e1, e2 = coarse.errors, fine.errors
     assert e1["cl"] <= 0.015 and e1["cm"] <= 0.02 and e1["ch"] <= 0.035, e1

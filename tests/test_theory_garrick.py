@@ -1,4 +1,4 @@
-"""Garrick's propulsion results and the mean input power / thrust of harmonic motions (SPEC §2, §8)."""
+"""Garrick's propulsion results and the mean input power / thrust of harmonic motions."""
 
 import math
 

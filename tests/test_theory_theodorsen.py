@@ -1,5 +1,5 @@
-"""Theodorsen's theory with a flap: anchors (SPEC §8), limits, kinematic identities, and an independent
-frequency-domain vortex-lattice reference written here in the project's conventions (SPEC §2)."""
+"""Theodorsen's theory with a flap: published anchors, limits, kinematic identities, and an independent
+frequency-domain vortex-lattice reference written here in the project's conventions (docs/formulation.md)."""
 
 import math
 
@@ -91,7 +91,7 @@ def test_theodorsen_function_limits_and_symmetry():
 
 
 # --------------------------------------------------------------------------------------------------
-# Anchors of SPEC §8
+# Published anchors
 # --------------------------------------------------------------------------------------------------
 
 

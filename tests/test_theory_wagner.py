@@ -1,4 +1,4 @@
-"""Wagner and Küssner indicial functions: anchors (SPEC §8), limits, approximations, causality."""
+"""Wagner and Küssner indicial functions: published anchors, limits, approximations, causality."""
 
 import math
 
