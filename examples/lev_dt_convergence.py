@@ -1,14 +1,16 @@
 """Time-step convergence of ensemble-mean CT and CP in a heavy-shedding case, for two schemes.
 
-The validation report's LEV case (h0/c 0.75, pitch amplitude 38.1°, ψ 75°, St 0.355 on the heave
-basis, pivot c/3, LESP_crit 0.11), far wake managed (removed beyond 10 c, merged beyond 3 c).
+``--case report``: the validation report's LEV case (h0/c 0.75, pitch amplitude 38.1°, ψ 75°,
+St 0.355 on the heave basis); ``--case st045``: h0/c 0.75, α0 15° (first-harmonic reading), ψ 90°,
+St 0.45 on the heave basis. Pivot c/3, LESP_crit 0.11, far wake managed (removed beyond 10 c,
+merged beyond 3 c).
 Each ensemble: ``--replicas`` runs whose pitch amplitude differs by multiples of 1e-9 rad,
-``--cycles`` cycles, means over cycles 2 to the last; the ensemble mean ± its standard error
+``--cycles`` cycles, means over cycles ``--first`` (2) to the last; the ensemble mean ± its standard error
 (the replicas' standard deviation / √n) and the replicas' spread (standard deviation of the
 per-run means, relative to the ensemble mean).
 
     PYTHONPATH=. python examples/lev_dt_convergence.py [--replicas 4] [--cycles 7] [--dts 0.015,0.005]
-        [--schemes 0,1] [--json out.json]
+        [--schemes 0,1] [--case report] [--first 2] [--json out.json]
 """
 
 from __future__ import annotations
@@ -25,23 +27,29 @@ SCHEMES = (("default (AB2), 70 nodes", {}, 70), ("Euler LEVs, AB2 TEVs, 140 node
            ("default (AB2), 140 nodes", {}, 140), ("Euler LEVs, AB2 TEVs, 70 nodes", {"lev_convection": "euler"}, 70))
 
 
+#: The cases: (h0/c, amplitude [deg], reading, ψ [deg], St on the heave basis).
+CASES = {"report": (0.75, 38.1, "pitch_amplitude", 75.0, 0.355),  # the validation report's LEV case
+         "st045": (0.75, 15.0, "max_aoa", 90.0, 0.45)}  # α0 15° (first harmonic), St 0.45
+
+
 def one_run(args) -> tuple[float, float]:
-    """CT and CP of one replica: (dt, scheme fields, n_nodes, replica index, cycles)."""
+    """CT and CP of one replica: (dt, scheme fields, n_nodes, replica index, cycles, case, first cycle)."""
     from ldvm_cosim import SolverConfig, WakeManagement
     from ldvm_cosim.aero.config import Scheme
     from ldvm_cosim.analysis import cycle_analysis
     from ldvm_cosim.motion import anderson
     from ldvm_cosim.simulate import simulate
 
-    dt, scheme, n_nodes, replica, cycles = args
-    kin = anderson(0.75, math.radians(38.1) + 1e-9 * replica, math.radians(75.0), 0.355,
-                   reading="pitch_amplitude", strouhal_basis="heave")
+    dt, scheme, n_nodes, replica, cycles, case, first = args
+    h0, amp, reading, psi, st = CASES[case]
+    kin = anderson(h0, math.radians(amp) + 1e-9 * replica, math.radians(psi), st, reading=reading,
+                   strouhal_basis="heave")
     period = 2 * math.pi / kin.omega
     cfg = SolverConfig(pivot=1 / 3, lesp_crit=0.11, dt=dt, scheme=Scheme(**scheme), n_nodes=n_nodes,
                        n_fourier=n_nodes // 2,
                        wake=WakeManagement(remove_beyond=10.0, merge_beyond=3.0, merge_tolerance=1e-3))
     hist = simulate(cfg, kin.motion(), duration=cycles * period)
-    a = cycle_analysis(hist, period, cycles=(2, cycles))
+    a = cycle_analysis(hist, period, cycles=(first, cycles))
     return a.ct, a.cp
 
 
@@ -52,11 +60,13 @@ def main() -> None:
     ap.add_argument("--dts", default="0.015,0.005")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--schemes", default="0,1", help="indices into SCHEMES (default: 0,1)")
+    ap.add_argument("--case", default="report", choices=sorted(CASES))
+    ap.add_argument("--first", type=int, default=2, help="the first cycle of the means")
     ap.add_argument("--json")
     args = ap.parse_args()
     dts = [float(x) for x in args.dts.split(",")]
     schemes = [SCHEMES[int(i)] for i in args.schemes.split(",")]
-    jobs = [(dt, s, n, r, args.cycles) for (_, s, n) in schemes for dt in dts for r in range(args.replicas)]
+    jobs = [(dt, s, n, r, args.cycles, args.case, args.first) for (_, s, n) in schemes for dt in dts for r in range(args.replicas)]
     with ProcessPoolExecutor(args.workers) as pool:
         results = list(pool.map(one_run, jobs))
     rows, k = [], 0
