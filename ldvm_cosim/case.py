@@ -1,7 +1,9 @@
 """Case files: one TOML file describes a run (solver, motion, duration, outputs, recording).
 
     [solver]      any SolverConfig field (foil, pivot, hinge, lesp_crit, dt, chord, u_ref, rho,
-                  n_nodes, n_fourier, core_radius, scheme); [solver.wake] WakeManagement fields.
+                  n_nodes, n_fourier, core_radius, scheme); [solver.wake] WakeManagement fields;
+                  [solver.scheme] Scheme fields (the convergent default with these changed), in
+                  place of a scheme name.
                   Angles given as *_deg keys are converted (alpha_limit_deg, beta_limit_deg).
     [motion]      kind = constant | harmonic | eldredge | tabulated | anderson, and its parameters
                   (see ldvm_cosim.motion.motion_from_dict; *_deg keys are degrees).
@@ -34,7 +36,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
-from .aero.config import SolverConfig, WakeManagement
+from .aero.config import Scheme, SolverConfig, WakeManagement
 from .motion import Motion, motion_from_dict
 
 __all__ = ["Case", "load_case", "parse_case", "demo_case_text"]
@@ -107,6 +109,12 @@ def _solver_config(d: dict) -> SolverConfig:
         if bad:
             raise ValueError(f"case [solver.wake]: unknown keys {bad}; known: {sorted(wk)}")
         d["wake"] = WakeManagement(**wake)
+    if isinstance(d.get("scheme"), dict):
+        sk = {f.name for f in fields(Scheme)}
+        bad = sorted(set(d["scheme"]) - sk)
+        if bad:
+            raise ValueError(f"case [solver.scheme]: unknown keys {bad}; known: {sorted(sk - {'name'})}")
+        d["scheme"] = Scheme(**{"name": "custom", **d["scheme"]})
     return SolverConfig(**d)
 
 

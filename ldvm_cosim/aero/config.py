@@ -33,6 +33,21 @@ class Scheme:
         leading edge to the last LEV (1/3, the published LDVM's rule; the first LEV of an episode
         starts half a step of the relative flow from the leading edge). A regularising choice:
         the validation report measures what it does to the means and their spread.
+    lev_merge_tolerance : float or None, optional
+        Amalgamate the LEVs (None: never, the default). Each LEV merges into its predecessor of the
+        same sign when Spalart's criterion |Γ_a Γ_b|/|Γ_a + Γ_b| · |r_a − r_b| / (c + d)^{3/2} <
+        tol · U c^{1/2} holds, d being the distance of the pair's centroid from the leading edge; the
+        merged LEV keeps the circulation and its first moment (the linear impulse), and the plate's
+        Fourier history is shifted by what the merge changes on it
+        (:mod:`ldvm_cosim.aero.wake_management`). A regularising choice of the LEV sheet: the
+        validation report measures what it does to the smoothness, the means and their spread.
+    core_spreading : float, optional
+        ν_eff / (U c), an effective viscosity that spreads the cores of the free vortices as they
+        age (0, the default: never). As a source of the free vortices' convection, a vortex born at
+        t_b has r_c² = r_0² + 4 ν_eff (t − t_b), r_0 the wake core (``SolverConfig.core_radius``),
+        the growth of a diffusing Lamb–Oseen core. The plate's cores (below) do not spread. A
+        regularising choice of the LEV sheet (the validation report measures it); not with
+        ``SolverConfig.fast_summation``, whose expansion takes one core for every vortex.
     plate_core_tev, plate_core_lev : float, optional
         Vatistas core radius (fraction of chord) of a TEV / an LEV when it induces velocity on the
         plate (0 = point vortex).
@@ -82,6 +97,8 @@ class Scheme:
     tev_first_offset: float = 0.30
     tev_fraction: float = 0.2324
     lev_fraction: float = 1.0 / 3.0
+    lev_merge_tolerance: float | None = None
+    core_spreading: float = 0.0
     plate_core_tev: float = 0.0
     plate_core_lev: float = 0.02
     plate_core_tev_ratio: float = 0.2
@@ -103,7 +120,8 @@ class Scheme:
         ------
         ValueError
             Naming the field and value: ``tev_first_offset`` not finite and > 0, ``tev_fraction``
-            or ``lev_fraction`` outside (0, 1), a plate core negative or not finite, ``rate_order`` not 1 or 2,
+            or ``lev_fraction`` outside (0, 1), ``lev_merge_tolerance`` neither None nor finite and > 0,
+            ``core_spreading`` or a plate core negative or not finite, ``rate_order`` not 1 or 2,
             ``convection`` not "ab2" or "euler", ``lev_convection`` not None, "ab2" or "euler".
         """
         if not (self.tev_first_offset > 0 and math.isfinite(self.tev_first_offset)):
@@ -112,10 +130,16 @@ class Scheme:
             raise ValueError(f"Scheme.tev_fraction = {self.tev_fraction!r}: must lie in (0, 1)")
         if not (0 < self.lev_fraction < 1):
             raise ValueError(f"Scheme.lev_fraction = {self.lev_fraction!r}: must lie in (0, 1)")
-        for name in ("plate_core_tev", "plate_core_lev", "plate_core_tev_ratio", "plate_core_tev_max"):
+        tol = self.lev_merge_tolerance
+        if tol is not None and not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
+            raise ValueError(f"Scheme.lev_merge_tolerance = {tol!r}: must be None (no amalgamation) or a finite "
+                             "number > 0")
+        for name in ("core_spreading", "plate_core_tev", "plate_core_lev", "plate_core_tev_ratio",
+                     "plate_core_tev_max"):
             v = getattr(self, name)
             if not (v >= 0 and math.isfinite(v)):
-                raise ValueError(f"Scheme.{name} = {v!r}: must be >= 0 (fraction of chord)")
+                unit = "ν_eff / (U c)" if name == "core_spreading" else "fraction of chord"
+                raise ValueError(f"Scheme.{name} = {v!r}: must be >= 0 ({unit})")
         if self.rate_order not in (1, 2):
             raise ValueError(f"Scheme.rate_order = {self.rate_order!r}: must be 1 or 2")
         if self.convection not in ("ab2", "euler"):
@@ -342,6 +366,10 @@ class SolverConfig:
         self.scheme.validate()
         if self.fast_summation is not None and (not isinstance(self.fast_summation, int) or self.fast_summation < 2):
             raise ValueError(f"SolverConfig.fast_summation = {self.fast_summation!r}: an integer >= 2 or None")
+        if self.fast_summation is not None and self.scheme.core_spreading > 0:
+            raise ValueError(f"SolverConfig.fast_summation = {self.fast_summation!r} with Scheme.core_spreading = "
+                             f"{self.scheme.core_spreading!r}: the fast summation takes one core for every vortex; "
+                             "use fast_summation = None with spreading cores")
         if not isinstance(self.wake, WakeManagement):
             raise ValueError(f"SolverConfig.wake = {self.wake!r}: must be a WakeManagement")
         self.wake.validate()

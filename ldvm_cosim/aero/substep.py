@@ -65,6 +65,7 @@ Params = namedtuple("Params", [
     "plate_core_ratio", "plate_core_tev_c", "plate_core_tev_max_c", "c4_tev_const", "c4_lev", "far_d2", "c4_far",
     "lesp_on", "lesp_crit", "rate_order", "lev_pressure_correction", "closed_form", "cm_a1_coeff",
     "ab2", "ab2_lev", "remove_on", "fade_outer", "fade_width", "merge_on", "merge_start", "merge_tol",
+    "lev_merge_on", "lev_merge_tol", "core_growth",
 ])
 
 _TEV, _LEV = 0, 1
@@ -258,6 +259,25 @@ def _unit_influence(p, grid, px, pz, c4, xn, zn, ca, sa, etax_q):
 
 
 @njit(cache=True)
+def free_core4(p, birth, t):
+    """r_c⁴ of each free vortex as a source of the free vortices' convection [length⁴].
+
+    The wake core r_0 (``SolverConfig.core_radius``), spread by the age t − t_birth when
+    ``Scheme.core_spreading`` is on: r_c² = r_0² + ``core_growth`` · (t − t_birth), with
+    ``core_growth`` = 4 ν_eff [length²/time] (Lamb–Oseen's growth of a diffusing core)."""
+    n = birth.shape[0]
+    c4 = np.full(n, p.core4)
+    if p.core_growth > 0.0:
+        r2 = math.sqrt(p.core4)
+        for i in range(n):
+            age = t - birth[i]
+            if age > 0.0:
+                q = r2 + p.core_growth * age
+                c4[i] = q * q
+    return c4
+
+
+@njit(cache=True)
 def convection_sources(x, z, g_ind, xp, zp, gp, core4, panel_c4):
     """The sources that convect the free vortices, in one set of arrays.
 
@@ -269,8 +289,8 @@ def convection_sources(x, z, g_ind, xp, zp, gp, core4, panel_c4):
         The circulation each free vortex induces with [length²/time], clockwise positive.
     xp, zp, gp : ndarray
         The bound sheet lumped at the panel midpoints: positions [length] and circulations.
-    core4 : float
-        r_c⁴ of the free vortices [length⁴].
+    core4 : ndarray
+        r_c⁴ of the free vortices [length⁴] (:func:`free_core4`).
     panel_c4 : ndarray
         r_c⁴ of the panel vortices [length⁴].
 
@@ -711,7 +731,7 @@ def _solve(p, grid, geom, wake, body, deform, hist, dt, t1, want_loads, with_vel
     vx = np.zeros(0)
     vz = np.zeros(0)
     if with_velocities and sh.status == OK:  # one pass over all sources: the free vortices, then the panels
-        sx, sz, sg, sc = convection_sources(new.x, new.z, g_ind, xp, zp, gp, p.core4, geom[8])
+        sx, sz, sg, sc = convection_sources(new.x, new.z, g_ind, xp, zp, gp, free_core4(p, new.birth, t1), geom[8])
         vx, vz = induce(new.x, new.z, sx, sz, sg, sc)
     return Solved(sh.status, sh.det, new, sh.a, sh.gamma_tev, sh.gamma_lev, sh.shed, gamma_le, coef,
                   kin.x_nodes, kin.z_nodes, kin.eta_nodes, kin.eta_x_q, xp, zp, gp, g_ind, vx, vz, q_force)
@@ -767,13 +787,13 @@ def _convect(p, grid, new, vx, vz, dt, dt_prev, m_old, x0, z0, before, after, ch
     a_h1 = a_prev
     removed = 0.0
     x, z, g, kind, birth, mvx, mvz = x1, z1, ng, nk, nb_, vx, vz
-    if p.remove_on or p.merge_on:
+    if p.remove_on or p.merge_on or p.lev_merge_on:
         x_te, z_te = xn[xn.shape[0] - 1], zn[zn.shape[0] - 1]
         x, z, g, kind, birth, mvx, mvz, removed, _, was, now = manage(
             x1, z1, ng, nk, nb_, vx, vz, x_te, z_te, p.remove_on, p.fade_outer, p.merge_on, p.merge_start, p.merge_tol,
-            p.chord)
+            p.chord, p.lev_merge_on, p.lev_merge_tol, xn[0], zn[0])
         if was[0].shape[0] > 0:
-            # Merging changed the far wake between two steps; shift the Fourier history by the change
+            # Merging changed the wake between two steps; shift the Fourier history by the change
             # it makes on the plate, so that dA/dt (the added-mass pressure) sees no artificial jump.
             # Removal needs no shift: a vortex is removed only where the fade has already taken
             # what it induces to zero.
@@ -936,7 +956,8 @@ def step(pt, grid, geom, wake, body, deform, hist, dt, t1, want_loads, check_sid
         vz += bz
     else:  # one pass over all sources, the free vortices then the panels (both cores)
         vx, vz = induced_velocity(new.x, new.z, *convection_sources(
-            new.x, new.z, s.gamma_inducing, s.panel_x, s.panel_z, s.panel_gamma, Params(*pt).core4, panel_core4))
+            new.x, new.z, s.gamma_inducing, s.panel_x, s.panel_z, s.panel_gamma, free_core4(Params(*pt), new.birth, t1),
+            panel_core4))
     alpha, ca, sa, ad, h, hd, uf1, x_piv = body
     after = (x_rel_nodes, s.eta_nodes, ca, sa, x_piv, h)
     cv = convect(pt, grid, new, vx, vz, dt, hist[2], wake[0].shape[0], wake[0], wake[1], before, after, check_sides,

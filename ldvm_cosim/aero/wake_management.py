@@ -18,6 +18,12 @@ Both keep Kelvin's theorem exact:
   the circulation-weighted convection velocity (for the Adams–Bashforth history) and the earlier
   birth time. The circulation is unchanged, so nothing enters ``gamma_removed``.
 
+* **Amalgamation of the LEVs** (``Scheme.lev_merge_tolerance``, off by default) — the same
+  criterion applied to the LEVs wherever they are, d measured from the leading edge: the elements
+  of a leading-edge shear layer whose union changes little of what they induce are joined into one,
+  keeping their circulation and its first moment (the linear impulse) exactly. It is a regularising
+  choice of the LEV sheet, not wake management: it runs whenever the scheme asks for it.
+
 Merging is a single pass in shedding order (compiled), so its cost is linear in the wake size.
 :func:`manage` is the compiled entry the sub-step calls; :func:`manage_wake` applies it to a
 :class:`~ldvm_cosim.aero.wake.Wake` from Python (the documented entry for a wake given by hand).
@@ -73,32 +79,35 @@ def fade(gamma, x, x_te, outer, width):
 
 
 @njit(cache=True)
-def _merge_pass(x, z, g, kind, birth, vx, vz, x_te, z_te, start_dx, tol_v, d0):
+def _merge_pass(x, z, g, kind, birth, vx, vz, x_te, on, ref_x, ref_z, start_dx, tol_v, d0):
     """One merging pass in shedding order, in place in (x, z, g, birth, vx, vz); returns (keep, grew).
 
-    Beyond ``start_dx`` downstream of the TE, each vortex is merged into the current accumulator of
-    its kind when the two have the same sign and Spalart's criterion (with ``tol_v`` = tol·U·√c and
-    D0 = ``d0``) holds; otherwise it becomes the accumulator. ``keep`` marks the vortices that remain,
-    ``grew`` the accumulators that took in another vortex. The merged velocity is NaN when either
-    velocity is (no Adams–Bashforth history yet).
+    Settings per kind k (0 TEV, 1 LEV): a vortex of kind k is a candidate when ``on[k]`` and it lies
+    beyond ``start_dx[k]`` downstream of the TE (x − x_TE > start_dx[k]). Each candidate is merged into
+    the current accumulator of its kind when the two have the same sign and Spalart's criterion holds,
+    with ``tol_v[k]`` = tol·U·√c, D0 = ``d0`` and d the distance of the pair's centroid from the
+    reference point (``ref_x[k]``, ``ref_z[k]``): the trailing edge for the far wake, the leading edge
+    for the LEVs' amalgamation. Otherwise it becomes the accumulator. ``keep`` marks the vortices that
+    remain, ``grew`` the accumulators that took in another vortex. The merged velocity is NaN when
+    either velocity is (no Adams–Bashforth history yet).
     """
     n = x.shape[0]
     keep = np.ones(n, dtype=np.bool_)
     grew = np.zeros(n, dtype=np.bool_)  # the accumulators that took in another vortex
     last = np.full(2, -1, dtype=np.int64)  # index of the current accumulator per kind
     for i in range(n):
-        if x[i] - x_te <= start_dx:
-            continue
         k = kind[i]
+        if not on[k] or x[i] - x_te <= start_dx[k]:
+            continue
         j = last[k]
         if j >= 0 and g[j] * g[i] > 0.0:
             gs = g[j] + g[i]
             cx = (g[j] * x[j] + g[i] * x[i]) / gs
             cz = (g[j] * z[j] + g[i] * z[i]) / gs
             dist = math.sqrt((x[j] - x[i]) ** 2 + (z[j] - z[i]) ** 2)
-            d = math.sqrt((cx - x_te) ** 2 + (cz - z_te) ** 2)
+            d = math.sqrt((cx - ref_x[k]) ** 2 + (cz - ref_z[k]) ** 2)
             crit = abs(g[j] * g[i]) / abs(gs) * dist / (d0 + d) ** 1.5
-            if crit < tol_v:
+            if crit < tol_v[k]:
                 if math.isfinite(vx[j]) and math.isfinite(vx[i]):
                     vx[j] = (g[j] * vx[j] + g[i] * vx[i]) / gs
                     vz[j] = (g[j] * vz[j] + g[i] * vz[i]) / gs
@@ -148,7 +157,8 @@ def _kept_wake(mask, x, z, g, kind, birth, vx, vz):
 
 
 @njit(cache=True)
-def manage(x, z, g, kind, birth, vx, vz, x_te, z_te, remove_on, remove_at, merge_on, merge_start, merge_tol, chord):
+def manage(x, z, g, kind, birth, vx, vz, x_te, z_te, remove_on, remove_at, merge_on, merge_start, merge_tol, chord,
+           lev_merge_on=False, lev_merge_tol=0.0, x_le=0.0, z_le=0.0):
     """Removal then merging of the far wake (the compiled entry the sub-step calls).
 
     Parameters
@@ -170,6 +180,14 @@ def manage(x, z, g, kind, birth, vx, vz, x_te, z_te, remove_on, remove_at, merge
         tol·U·√c of Spalart's criterion [length^{3/2}/time].
     chord : float
         c [length], also D0 of the criterion.
+    lev_merge_on : bool, optional
+        Whether the LEVs are amalgamated wherever they are (``Scheme.lev_merge_tolerance``): each LEV
+        merges into its predecessor by the same criterion, with d measured from the leading edge and
+        ``lev_merge_tol`` for tol·U·√c; the far-wake settings then apply to the TEVs alone.
+    lev_merge_tol : float, optional
+        tol·U·√c of the LEVs' criterion [length^{3/2}/time].
+    x_le, z_le : float, optional
+        Inertial position of the leading edge [length].
 
     Returns
     -------
@@ -200,9 +218,15 @@ def manage(x, z, g, kind, birth, vx, vz, x_te, z_te, remove_on, remove_at, merge
             removed = pairwise_sum(g[far])
             x, z, g, kind, birth, vx, vz = _kept_wake(np.logical_not(far), x, z, g, kind, birth, vx, vz)
             changed = True
-    if merge_on and x.shape[0] > 1:
+    if (merge_on or lev_merge_on) and x.shape[0] > 1:
         xm, zm, gm, bm, vxm, vzm = x.copy(), z.copy(), g.copy(), birth.copy(), vx.copy(), vz.copy()
-        keep, grew = _merge_pass(xm, zm, gm, kind, bm, vxm, vzm, x_te, z_te, merge_start, merge_tol, chord)
+        on = np.array([merge_on, merge_on or lev_merge_on])
+        ref_x, ref_z = np.array([x_te, x_te]), np.array([z_te, z_te])
+        start = np.array([merge_start, merge_start])
+        tol = np.array([merge_tol, merge_tol])
+        if lev_merge_on:  # the LEVs: everywhere, from the leading edge, with their own tolerance
+            ref_x[1], ref_z[1], start[1], tol[1] = x_le, z_le, -np.inf, lev_merge_tol
+        keep, grew = _merge_pass(xm, zm, gm, kind, bm, vxm, vzm, x_te, on, ref_x, ref_z, start, tol, chord)
         if not keep.all():
             was = _kept(np.logical_or(np.logical_not(keep), grew), x, z, g, kind)
             now = _kept(grew, xm, zm, gm, kind)
