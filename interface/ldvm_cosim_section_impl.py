@@ -6,8 +6,9 @@ A thin shell, like the aerofoil's ``ldvm_cosim_aero_impl``: every call is forwar
 ever leaves a method called by the host) is :class:`ldvm_cosim.fmu.fmi2_shell.AdapterSlave`'s.
 
 The loads go in (``lift``, ``moment``, ``hinge_moment``: the aerofoil FMU's outputs), the motion
-comes out (``alpha`` … ``beta_dot``: the aerofoil FMU's inputs), so an SSP system connects the two
-name to name. Build with ``ldvm-cosim fmu build --model section``; the variables are documented in
+comes out (``alpha`` … ``beta_dot``: the aerofoil FMU's inputs; ``h_ddot``, ``alpha_ddot``,
+``beta_ddot``: the plate FMU's rigid-acceleration inputs), so an SSP system connects them name to
+name. Build with ``ldvm-cosim fmu build --model section``; the variables are documented in
 ``interface/VARIABLES.md``.
 """
 
@@ -29,7 +30,7 @@ class LdvmSection(AdapterSlave):
     """The typical section (plunge, pitch, flap; Newmark) as an FMI 2.0 co-simulation slave."""
 
     description = ("Typical section (plunge, pitch, optional flap; linear, cubic or freeplay springs; Newmark "
-                   "average acceleration): aerodynamic loads in, motion out")
+                   "average acceleration): aerodynamic loads in, motion and accelerations out")
     default_experiment = DefaultExperiment(start_time=0.0, stop_time=10.0, step_size=0.05)
     adapter_class = SectionAdapter
     variables = VARIABLES

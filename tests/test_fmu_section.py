@@ -14,6 +14,7 @@ import fmpy  # noqa: F401
 
 from ldvm_cosim.fmu.section import variables as sv  # noqa: E402
 from ldvm_cosim.fmu.aero import variables as av  # noqa: E402
+from ldvm_cosim.fmu.plate import variables as pv  # noqa: E402
 from ldvm_cosim.fmu.drive import SlaveSession  # noqa: E402
 from ldvm_cosim.fmu.section.adapter import SectionAdapter  # noqa: E402
 from ldvm_cosim.fmu.section.parameters import typical_section  # noqa: E402
@@ -73,10 +74,15 @@ def test_section_fmu_validates_and_is_name_compatible_with_the_aerofoil(fmu):
         assert (by_name[name].causality, by_name[name].unit) == ("output", av.BY_NAME[name].unit), name
     for name in ("lift", "moment", "hinge_moment"):
         assert (by_name[name].causality, by_name[name].unit) == ("input", av.BY_NAME[name].unit), name
+    # its accelerations are the plate's rigid-acceleration inputs
+    for name in pv.RIGID_INPUTS:
+        assert (by_name[name].causality, by_name[name].unit) == ("output", pv.BY_NAME[name].unit), name
+        assert pv.BY_NAME[name].causality == "input"
     assert [v.name for v in md.modelVariables] == [v.name for v in sv.VARIABLES]
     initial = {u.variable.name: [d.name for d in (u.dependencies or [])] for u in md.initialUnknowns}
     assert initial["alpha"] == ["alpha0"] and initial["beta_dot"] == ["beta_dot0"]
     assert "mu" in initial["energy"] and initial["section_steps"] == []
+    assert initial["alpha_ddot"] == initial["energy"]
     with zipfile.ZipFile(fmu) as z:
         names = set(z.namelist())
         slave = z.read("resources/ldvm_cosim_section_slave.py").decode()
@@ -88,17 +94,19 @@ def test_outputs_show_the_initial_state_during_initialisation(unzipped):
     with session(unzipped, parameters={k: v for k, v in FLAP.items()}) as s:
         s.fmu.setupExperiment(startTime=0.0)
         s.fmu.enterInitializationMode()
-        got = s.get("alpha", "h", "beta", "alpha_dot", "energy")
+        got = s.get("alpha", "h", "beta", "alpha_dot", "energy", *sv.ACCELERATION_NAMES)
         s.fmu.exitInitializationMode()
     want = typical_section(full(FLAP))
     assert got[:4] == [FLAP["alpha0"], FLAP["h0"], FLAP["beta0"], 0.0]
     assert got[4] == pytest.approx(want.energy(), rel=1e-14) and got[4] > 0
+    assert got[5:] == list(want.acceleration) and min(abs(a) for a in got[5:]) > 0   # no force: the springs'
 
 
 @pytest.mark.parametrize("hold", [True, False])
 def test_steps_match_the_python_section_exactly(unzipped, hold):
     """hold_loads = true: set_loads(Q) then step(Q) (the explicit master's step with the 'last'
-    predictor); false: step(Q) only. The FMU passes doubles through unchanged, so: bitwise."""
+    predictor); false: step(Q) only. The FMU passes doubles through unchanged, so: bitwise (the
+    accelerations are TypicalSection.acceleration after the step, under the end-of-step loads)."""
     n = 60
     ref = typical_section(full(FLAP))
     want = []
@@ -106,14 +114,14 @@ def test_steps_match_the_python_section_exactly(unzipped, hold):
         if hold:
             ref.set_loads(loads_at(k))
         body = ref.step(loads_at(k), DT)
-        want.append([getattr(body, m) for m in sv.MOTION_NAMES] + [ref.energy()])
+        want.append([getattr(body, m) for m in sv.MOTION_NAMES] + [ref.energy()] + list(ref.acceleration))
     with session(unzipped, parameters=dict(FLAP, hold_loads=hold)) as s:
         s.initialise(0.0)
         got = []
         for k in range(1, n + 1):
             lift, moment, hinge = loads_at(k)
             assert s.step(DT, lift=lift, moment=moment, hinge_moment=hinge)
-            got.append(list(s.get(*sv.MOTION_NAMES, "energy")))
+            got.append(list(s.get(*sv.MOTION_NAMES, "energy", *sv.ACCELERATION_NAMES)))
         assert s.get("section_steps") == n and s.get("last_error") == ""
     np.testing.assert_array_equal(np.array(got), np.array(want))
     assert np.max(np.abs(np.array(got)[:, 4])) > 1e-3          # the flap moves
@@ -201,6 +209,26 @@ def test_adapter_refuses_parameters_after_initialisation():
     assert adapter.parameters()["mu"] == 100.0
     assert math.isnan(adapter.get("Real", [sv.vr_of("section_steps")])[0])         # wrong type: neutral value
     assert adapter.do_step(0.0, 0.05) and not adapter.do_step(0.0, 0.05)            # not where it is
+
+
+def test_adapter_accelerations_of_a_two_dof_section():
+    """Without a flap beta_ddot is 0; h_ddot, alpha_ddot are the section's own acceleration, also
+    before initialisation (the initial state under no force) and 0 for parameters that build none."""
+    adapter = SectionAdapter()
+    vrs = [sv.vr_of(n) for n in sv.ACCELERATION_NAMES]
+    adapter.set("Real", [sv.vr_of("alpha0"), sv.vr_of("h0")], [0.05, 0.01])
+    ref = typical_section(full({"alpha0": 0.05, "h0": 0.01}))
+    assert adapter.get("Real", vrs) == list(ref.acceleration) + [0.0]
+    assert adapter.exit_initialisation()
+    adapter.set("Real", [sv.vr_of("lift"), sv.vr_of("moment")], [0.3, -0.02])
+    assert adapter.do_step(0.0, 0.05)
+    ref.set_loads([0.3, -0.02])
+    ref.step([0.3, -0.02], 0.05)
+    got = adapter.get("Real", vrs)
+    assert got == list(ref.acceleration) + [0.0] and got[1] != 0.0
+    bad = SectionAdapter()
+    bad.set("Real", [sv.vr_of("mu"), sv.vr_of("alpha0")], [-1.0, 0.05])
+    assert bad.get("Real", vrs + [sv.vr_of("alpha")]) == [0.0, 0.0, 0.0, 0.05]
 
 
 def test_cli_builds_the_section_fmu_and_keeps_the_default(tmp_path, monkeypatch):

@@ -9,7 +9,8 @@ Life cycle (FMI 2.0 co-simulation):
 
 * instantiated / initialisation mode — parameters and inputs can be set; the outputs show the
   initial state given by the parameters ``alpha0`` … ``beta_dot0`` (and its energy), so that a
-  master propagating values during initialisation (libcosim) gives the aerofoil its initial state;
+  master propagating values during initialisation (libcosim) gives the aerofoil its initial state
+  (and the accelerations of that state under no force, the plate FMU's inputs);
 * ``exit_initialisation()`` — the parameters become a :class:`~ldvm_cosim.structure.TypicalSection`
   (:func:`ldvm_cosim.fmu.section.parameters.typical_section`) at the initial state with no force
   acting. A bad parameter is logged there and makes every ``do_step`` fail with the same message;
@@ -20,7 +21,9 @@ Life cycle (FMI 2.0 co-simulation):
   aerofoil's answer at t, then ``step`` with that answer as the prediction at t + h). Without it the
   force at t is the end force of the previous step (an iterating master sets a new end-of-step
   estimate each iteration and rolls back with the FMU state). The outputs become the motion at
-  t + h. A refused step (non-finite load, h ≤ 0, Newton failure) leaves the section as it was;
+  t + h, and the accelerations ``h_ddot``, ``alpha_ddot``, ``beta_ddot`` those at t + h under the
+  force then acting (the input loads): ``TypicalSection.acceleration``. A refused step (non-finite
+  load, h ≤ 0, Newton failure) leaves the section as it was;
 * ``get_state()`` / ``set_state()`` — an :class:`~ldvm_cosim.fmu.fmustate.FmuState` whose blob is
   ``TypicalSection.get_state()``: restoring it makes the next step bitwise identical.
 """
@@ -31,7 +34,7 @@ from ..adapter_base import DISCARD, STEPPING
 from ..adapter_base import describe as _describe
 from ..structure_adapter import StructureAdapter
 from .parameters import typical_section
-from .variables import MOTION_NAMES, VARIABLES, vr_of
+from .variables import ACCELERATION_NAMES, MOTION_NAMES, VARIABLES, vr_of
 
 __all__ = ["SectionAdapter", "STATE_MAGIC"]
 
@@ -39,6 +42,7 @@ STATE_MAGIC = b"LDVMSEC1"   # the 8-byte tag of this FMU's serialized states
 
 _MOTION = slice(vr_of(MOTION_NAMES[0]), vr_of(MOTION_NAMES[-1]) + 1)
 assert [vr_of(n) for n in MOTION_NAMES] == list(range(_MOTION.start, _MOTION.stop))
+_ACCEL = [vr_of(n) for n in ACCELERATION_NAMES]
 _LIFT, _MOMENT, _HINGE = vr_of("lift"), vr_of("moment"), vr_of("hinge_moment")
 _ENERGY, _STEPS, _LAST_ERROR = vr_of("energy"), vr_of("section_steps"), vr_of("last_error")
 
@@ -74,9 +78,15 @@ class SectionAdapter(StructureAdapter):
         return self.component
 
     def _write_outputs(self, section) -> None:
-        """The motion, energy and step count of ``section`` into the outputs."""
+        """The motion, accelerations, energy and step count of ``section`` into the outputs.
+
+        The accelerations are ``section.acceleration`` (under the force acting now; 0 for a missing flap).
+        """
         body = section.body_state()
         self.values[_MOTION] = [body.alpha, body.alpha_dot, body.h, body.h_dot, body.beta, body.beta_dot]
+        accel = section.acceleration
+        for j, vr in enumerate(_ACCEL):
+            self.values[vr] = float(accel[j]) if j < accel.size else 0.0
         self.values[_ENERGY] = section.energy()
         self.values[_STEPS] = section.step_count
 
@@ -84,6 +94,8 @@ class SectionAdapter(StructureAdapter):
         """Before initialisation, parameters that build no section: show the initial motion they give."""
         v = self.values
         v[_MOTION] = [float(v[vr_of(f"{n}0")]) for n in MOTION_NAMES]
+        for vr in _ACCEL:
+            v[vr] = 0.0
         v[_ENERGY] = 0.0
 
     # ------------------------------------------------------------------ stepping

@@ -9,7 +9,10 @@ which is the aerofoil's); the modelDescription completion and the section part o
 **Name-to-name coupling.** The inputs carry exactly the names and units of the aerofoil FMU's load
 outputs (``lift``, ``moment``, ``hinge_moment``) and the outputs exactly those of its inputs
 (``alpha``, ``alpha_dot``, ``h``, ``h_dot``, ``beta``, ``beta_dot``), so that an SSP system connects
-``aero.lift → section.lift``, ``section.alpha → aero.alpha``, and so on.
+``aero.lift → section.lift``, ``section.alpha → aero.alpha``, and so on. The accelerations
+``h_ddot``, ``alpha_ddot``, ``beta_ddot`` (appended to the table) carry the names and units of the
+plate FMU's rigid-acceleration inputs (:mod:`ldvm_cosim.fmu.plate.variables`), for
+``section.h_ddot → plate.h_ddot`` (``interface/systems/aero_section_plate.ssd``).
 
 **Units and signs** are the aerofoil's (docs/formulation.md §1): with chord = u_ref = rho = 1 every value is
 non-dimensional (lengths in chords, time in c/U, forces over ρU²c); α nose-up, h the heave of the
@@ -25,10 +28,12 @@ import math
 from ..aero.variables import FmuVariable
 
 __all__ = ["VARIABLES", "BY_NAME", "INPUT_NAMES", "OUTPUT_NAMES", "PARAMETER_NAMES", "MOTION_NAMES",
-           "INITIAL_DEPENDENCIES", "vr_of"]
+           "ACCELERATION_NAMES", "INITIAL_DEPENDENCIES", "vr_of"]
 
 #: the aerofoil's inputs, in BodyState order: the section's motion outputs
 MOTION_NAMES = ("alpha", "alpha_dot", "h", "h_dot", "beta", "beta_dot")
+#: the plate FMU's rigid-acceleration inputs, in the section's DOF order (h, alpha, beta): outputs too
+ACCELERATION_NAMES = ("h_ddot", "alpha_ddot", "beta_ddot")
 
 _OMEGA_BETA_685 = 0.25 * math.sqrt(1.5)   # NACA Report 685-type section: ω_β = ω_h √1.5, ω_h/ω_α = 0.25
 
@@ -118,6 +123,14 @@ VARIABLES: tuple[FmuVariable, ...] = (
          "the start and are the force at the end: the explicit staggered master with the 'last' predictor, what "
          "a master connecting the aerofoil's loads gives); false: they are the force at the end of the step only "
          "(the force at the start is the end force of the previous step): for iterating masters"),
+    # -- outputs: the rigid accelerations at the end of the last step (the plate FMU's inputs) ------
+    _out("h_ddot", None, "Heave acceleration of the pivot, positive up, at the end of the last step (under the "
+         "force acting then: the step's end loads; before the first step under no force)", unit="m/s2",
+         quantity="Acceleration"),
+    _out("alpha_ddot", None, "Pitch acceleration, positive nose-up, at the end of the last step", unit="rad/s2",
+         quantity="AngularAcceleration"),
+    _out("beta_ddot", None, "Flap acceleration, positive trailing edge down, at the end of the last step (0 "
+         "without a flap)", unit="rad/s2", quantity="AngularAcceleration"),
 )
 
 _VR = {v.name: i for i, v in enumerate(VARIABLES)}
@@ -126,16 +139,20 @@ INPUT_NAMES = tuple(v.name for v in VARIABLES if v.causality == "input")
 OUTPUT_NAMES = tuple(v.name for v in VARIABLES if v.causality == "output")
 PARAMETER_NAMES = tuple(v.name for v in VARIABLES if v.causality == "parameter")
 assert INPUT_NAMES == ("lift", "moment", "hinge_moment")
-assert OUTPUT_NAMES[:6] == MOTION_NAMES
+assert OUTPUT_NAMES[:6] == MOTION_NAMES and OUTPUT_NAMES[-3:] == ACCELERATION_NAMES
 
 
 def vr_of(name: str) -> int:
     """Value reference of the section FMU's variable ``name`` (KeyError if there is none)."""
     return _VR[name]
 
+_WHOLE_SECTION = tuple(v.name for v in VARIABLES if v.causality == "parameter" and v.name != "hold_loads")
+
 #: output -> the parameters its value before the first step depends on (the modelDescription's
-#: InitialUnknowns): the motion shows the initial conditions, the energy depends on the whole section
+#: InitialUnknowns): the motion shows the initial conditions, the energy and the accelerations (those
+#: of the initial state under no force) depend on the whole section
 INITIAL_DEPENDENCIES: dict[str, tuple[str, ...]] = {
     **{n: (f"{n}0",) for n in MOTION_NAMES},
-    "energy": tuple(v.name for v in VARIABLES if v.causality == "parameter" and v.name != "hold_loads"),
+    "energy": _WHOLE_SECTION,
+    **{n: _WHOLE_SECTION for n in ACCELERATION_NAMES},
 }
