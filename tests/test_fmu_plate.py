@@ -1,5 +1,7 @@
 """The flexible-plate FMU (LdvmPlate.fmu): build and validation, name-to-name interface with the
-aerofoil FMU's modal variables, steps bitwise equal to the Python FlexiblePlate, FMU state, failures."""
+aerofoil FMU's modal variables, steps bitwise equal to the Python FlexiblePlate, FMU state, failures;
+the SSP systems aero_plate.ssd (aerofoil + plate) and aero_section_plate.ssd (aerofoil + section +
+plate) under libcosimpy against the same Jacobi schemes in Python."""
 
 import math
 import zipfile
@@ -15,6 +17,7 @@ from ldvm_cosim.fmu.drive import SlaveSession
 from ldvm_cosim.fmu.plate import variables as pv
 from ldvm_cosim.fmu.plate.adapter import rigid_vector
 from ldvm_cosim.fmu.plate.parameters import flexible_plate
+from ldvm_cosim.fmu.section import variables as sv
 from ldvm_cosim.fmu.testing import built_fmu
 
 PLATE = {"n_modes": 3, "mode_1": "beam 1 clamped_le", "mode_2": "beam 2 clamped_le", "mode_3": "chebyshev 2",
@@ -220,3 +223,149 @@ def test_libcosimpy_runs_the_aero_plate_ssd_as_the_python_jacobi_pair(fmu, tmp_p
     assert np.max(np.abs(got[:, 0] - np.asarray(want["q_1"]))) < 1e-10
     assert np.max(np.abs(got[:, 2] - np.asarray(want["q_force_1"]))) < 1e-10
     assert np.ptp(got[:, 0]) > 0.01                                      # it vibrates
+
+
+# -- aero_section_plate.ssd: the aerofoil, the section and the plate ------------------------------
+
+def three_components(params):
+    """The aerofoil, the section and the plate of the system file's parameters, as the FMUs build them."""
+    from ldvm_cosim.aero.solver import AeroSolver
+    from ldvm_cosim.fmu.aero.parameters import solver_config
+    from ldvm_cosim.fmu.section.parameters import typical_section
+
+    def with_defaults(table, given):
+        return {**{v.name: v.start for v in table if v.causality == "parameter"}, **given}
+
+    return (AeroSolver(solver_config(with_defaults(av.VARIABLES, params["aero"]))),
+            typical_section(with_defaults(sv.VARIABLES, params["section"])),
+            flexible_plate(with_defaults(pv.VARIABLES, params["plate"])))
+
+
+def jacobi_three(params, n, dt, accelerations=True):
+    """The three-FMU system's scheme in Python: libcosim's fixed-step (Jacobi) algorithm over the
+    objects the FMUs wrap, each stepped as its FMU's adapter steps it (hold_loads = true).
+
+    Every step starts from the values the components output at t: the aerofoil steps to the section's
+    and the plate's motion at t; the section holds the aerofoil's loads at t (set_loads, then step);
+    the plate holds the aerofoil's q_force at t and the section's accelerations at t (those after the
+    section's previous step, under the loads it held then). The aerofoil's outputs before its first
+    step are 0; the section's accelerations then are those of its initial state under no force (what
+    its FMU shows during initialisation). ``accelerations=False`` leaves the plate's rigid inputs at 0.
+    Returns the rows [alpha, h, alpha_ddot, q_1, q_2, lift, q_force_1] after each step.
+    """
+    aero, section, plate = three_components(params)
+    aero.reset(section.body_state().replace(q=tuple(plate.displacement), q_dot=tuple(plate.velocity)))
+    rigid_loads, cq = np.zeros(section.ndof), np.zeros(plate.n_modes)
+    rows = []
+    for _ in range(n):
+        body = section.body_state().replace(q=tuple(float(x) for x in plate.displacement),
+                                            q_dot=tuple(float(x) for x in plate.velocity))
+        accel = np.concatenate([section.acceleration, np.zeros(3 - section.ndof)]) if accelerations else np.zeros(3)
+        loads = aero.step(body, dt)
+        section.set_loads(rigid_loads)
+        section.step(rigid_loads, dt)
+        forces, rigid = cq * plate.load_scale, rigid_vector(*accel)
+        plate.set_loads(forces)
+        plate.set_rigid(rigid)
+        plate.step(forces, dt, rigid=rigid)
+        rigid_loads = np.array([loads.lift, loads.moment, loads.hinge_moment][: section.ndof])
+        cq = np.array(loads.q_force[: plate.n_modes], dtype=float)
+        rows.append([section.displacement[1], section.displacement[0], section.acceleration[1],
+                     *plate.displacement[:2], loads.lift, loads.q_force[0]])
+    return np.array(rows)
+
+
+def test_aero_section_plate_ssd_connects_name_to_name_and_its_parameters_build():
+    import math
+    import xml.etree.ElementTree as ET
+
+    from ldvm_cosim.fmu.build import interface_dir
+    from ldvm_cosim.fmu.ssp import NAMESPACES, component_parameters, fixed_step_experiment
+
+    ssd = interface_dir() / "systems" / "aero_section_plate.ssd"
+    params = component_parameters(ssd)
+    tables = {"aero": av.BY_NAME, "section": sv.BY_NAME, "plate": pv.BY_NAME}
+    root = ET.parse(ssd).getroot()
+    declared = {(comp.get("name"), c.get("name")): c.get("kind")
+                for comp in root.findall(".//ssd:Component", NAMESPACES)
+                for c in comp.findall("ssd:Connectors/ssd:Connector", NAMESPACES)}
+    connections = root.findall(".//ssd:Connection", NAMESPACES)
+    pairs = set()
+    for c in connections:
+        a, b = (c.get("startElement"), c.get("startConnector")), (c.get("endElement"), c.get("endConnector"))
+        assert a[1] == b[1], (a, b)                                   # name to name
+        start, end = tables[a[0]][a[1]], tables[b[0]][b[1]]
+        assert (start.causality, end.causality) == ("output", "input") and start.unit == end.unit, (a, b)
+        assert (declared[a], declared[b]) == ("output", "input")
+        pairs.add((a[0], b[0], a[1]))
+    assert len(connections) == len(pairs) == 18 and set(declared) == {x for c in connections for x in (
+        (c.get("startElement"), c.get("startConnector")), (c.get("endElement"), c.get("endConnector")))}
+    modal = {f"q_{j}" for j in (1, 2)} | {f"q_dot_{j}" for j in (1, 2)}
+    assert {n for s, e, n in pairs if (s, e) == ("section", "aero")} == set(sv.MOTION_NAMES)
+    assert {n for s, e, n in pairs if (s, e) == ("aero", "section")} == set(sv.INPUT_NAMES)
+    assert {n for s, e, n in pairs if (s, e) == ("plate", "aero")} == modal
+    assert {n for s, e, n in pairs if (s, e) == ("aero", "plate")} == {"q_force_1", "q_force_2"}
+    assert {n for s, e, n in pairs if (s, e) == ("section", "plate")} == set(pv.RIGID_INPUTS)
+
+    aero, section, plate = three_components(params)
+    cfg = aero.config
+    assert cfg.modes == plate.modes and plate.n_modes == 2
+    assert (cfg.chord, cfg.u_ref, cfg.rho, cfg.pivot) == (plate.chord, plate.u_ref, plate.rho, plate.pivot)
+    assert (section.chord, section.u_ref, section.rho) == (cfg.chord, cfg.u_ref, cfg.rho)
+    assert cfg.pivot == pytest.approx((1 + params["section"]["a"]) / 2, abs=1e-12) and section.ndof == 2
+    assert params["aero"]["hinge"] == params["plate"]["hinge"] == 1.0
+    assert params["section"]["alpha0"] == pytest.approx(math.radians(2.0)) and plate.displacement.tolist() == [0, 0]
+    assert params["section"]["hold_loads"] and params["plate"]["hold_loads"]
+    assert plate.natural_frequencies()[0] == pytest.approx(2.8054, abs=1e-4)
+    assert np.all(section.acceleration != 0.0)                       # released: the modes feel it from step 1
+    assert fixed_step_experiment(ssd) == (0.0, 15.0, 0.05) and params["aero"]["dt"] == 0.05
+
+
+@pytest.mark.slow  # builds and precompiles the aerofoil's FMU as well
+def test_libcosimpy_runs_the_aero_section_plate_ssd_as_the_python_jacobi_scheme(fmu, tmp_path):
+    """interface/systems/aero_section_plate.ssd under libcosimpy (next to build/LdvmAero.fmu,
+    build/LdvmSection.fmu and build/LdvmPlate.fmu), 300 steps, against :func:`jacobi_three`. libcosim's
+    clock is integer nanoseconds: the FMUs' step is 0.05 to a few ulps, hence a bound, not bitwise."""
+    import shutil
+
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimObserver import CosimObserver
+
+    from ldvm_cosim.fmu.build import interface_dir
+    from ldvm_cosim.fmu.ssp import component_parameters, fixed_step_experiment
+
+    ssd = interface_dir() / "systems" / "aero_section_plate.ssd"
+    (tmp_path / "systems").mkdir()
+    (tmp_path / "build").mkdir()
+    shutil.copy(ssd, tmp_path / "systems")
+    shutil.copy(fmu, tmp_path / "build" / "LdvmPlate.fmu")
+    for model, name in (("aero", "LdvmAero.fmu"), ("section", "LdvmSection.fmu")):
+        shutil.copy(built_fmu(tmp_path / f"{model}_fmu", model=model), tmp_path / "build" / name)
+    log_output_level(CosimLogLevel.WARNING)
+    execution = CosimExecution.from_ssp_file(str(tmp_path / "systems" / ssd.name))
+    assert execution.num_slaves() == 3
+    index = {name: execution.slave_index_from_instance_name(name) for name in ("aero", "section", "plate")}
+    observer = CosimObserver.create_last_value()
+    execution.add_observer(observer)
+    _, stop, step = fixed_step_experiment(ssd)
+    n = int(round(stop / step))
+    rows = []
+    for _ in range(n):
+        assert execution.step()
+        rows.append(observer.last_real_values(index["section"], [sv.vr_of(v) for v in ("alpha", "h", "alpha_ddot")])
+                    + observer.last_real_values(index["plate"], [pv.vr_of("q_1"), pv.vr_of("q_2")])
+                    + observer.last_real_values(index["aero"], [av.vr_of("lift"), av.vr_of("q_force_1")]))
+    got = np.array(rows)
+
+    params = component_parameters(ssd)
+    want = jacobi_three(params, n, step)
+    assert np.all(np.isfinite(got)) and n == 300
+    diff = np.max(np.abs(got - want), axis=0)
+    assert np.all(diff < 1e-10), dict(zip(("alpha", "h", "alpha_ddot", "q_1", "q_2", "lift", "q_force_1"), diff))
+    # the accelerations reached the plate: without them its response is another one
+    assert np.max(np.abs(got[:, 3] - jacobi_three(params, n, step, accelerations=False)[:, 3])) > 1e-3
+    # the documented behaviour: released from alpha0, the pitch decays; the plate vibrates
+    alpha0 = params["section"]["alpha0"]
+    assert np.max(np.abs(got[: n // 4, 0])) > 0.9 * alpha0 and np.max(np.abs(got[-n // 4:, 0])) < 0.1 * alpha0
+    assert np.ptp(got[:, 3]) > 0.01
