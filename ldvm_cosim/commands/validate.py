@@ -17,7 +17,8 @@ def register(sub) -> None:
                        description="Run the validation cases and write a markdown report with figures.")
     p.add_argument("--out", default="docs/validation", help="output folder (default: docs/validation)")
     p.add_argument("--quick", action="store_true",
-                   help="skip the slowest cases (k = 0.1; the LEV ensembles at two time steps instead of four)")
+                   help="skip the slowest cases (k = 0.1; the deformation cases at k = 1 only; "
+                        "the LEV ensembles at two time steps instead of four)")
     p.set_defaults(func=_main)
 
 

@@ -3,7 +3,8 @@
 Sections: the five Theodorsen cases of the 2016 flap study (time histories against theory), the
 small-amplitude first-harmonic errors at two time steps and two node counts, the effect of each
 change from the classic formulation to the convergent default, the Wagner curve, Garrick's η(k),
-the LEV-shedding regime as ensembles of replicas (the loads' smoothness, the cycle means' convergence
+camber modes and the flap against the linear theory of a harmonic deformation (loads, thrust and
+power), the LEV-shedding regime as ensembles of replicas (the loads' smoothness, the cycle means' convergence
 with the time step and their spread, the regularisation of the vortex sheet), and gusts: Küssner's function for a
 sharp-edged gust at two time steps, Sears' first harmonic, and the coupled typical section's peak
 response against the 1 − cos gradient length, against a linear reference. Every number on the page
@@ -25,7 +26,7 @@ from ..theory.garrick import garrick_plunge
 from ..theory.wagner import wagner
 from .cases import MERCHANT_CASES, WAGNER_S, garrick_case, harmonic_case, wagner_at, wagner_case
 
-__all__ = ["write_report", "gust_section"]
+__all__ = ["write_report", "deformation_section", "gust_section"]
 
 DEG = math.radians(1.0)
 
@@ -302,6 +303,180 @@ def garrick_section(out: Path, log) -> str:
         "![Garrick](garrick.png)",
         "",
     ])
+
+
+# ------------------------------------------------------------------------------------------ deformation
+def _worst(rows, attr: str):
+    """The row of ``rows`` with the largest ``attr``, and that value."""
+    row = max(rows, key=lambda r: getattr(r, attr))
+    return row, getattr(row, attr)
+
+
+def _within(ok: bool) -> str:
+    return "within" if ok else "**outside**"
+
+
+def _deformation_figure(path: Path, modes, cases) -> None:
+    """Bars of each error against its target: the modes' Cl, Cm and C_Q (left), CT and CP (right)."""
+    from .deformation import CL_TARGET, CM_TARGET, MEAN_TARGET, Q_FORCE_TARGET
+
+    plt = pyplot(style=None)
+    fig, (ax_m, ax_p) = plt.subplots(1, 2, figsize=(13, 5.2), gridspec_kw={"width_ratios": [max(len(modes), 1),
+                                                                                            max(len(cases), 1)]})
+    x = np.arange(len(modes))
+    for j, (attr, label) in enumerate((("cl", "Cl"), ("cm", "Cm"), ("q_force", "C_Q"))):
+        ax_m.bar(x + (j - 1) * 0.27, [100 * getattr(r, attr) for r in modes], 0.27, label=label, color=f"C{j}")
+    ax_m.axhline(100 * CL_TARGET, color="C0", ls="--", lw=1.0, label=f"Cl target {100 * CL_TARGET:g} %")
+    ax_m.axhline(100 * CM_TARGET, color="0.3", ls="--", lw=1.0,
+                 label=f"Cm target {100 * CM_TARGET:g} %, C_Q {100 * Q_FORCE_TARGET:g} %")
+    ax_m.set_xticks(x, [f"{r.mode}, k = {r.k:g}" for r in modes], rotation=40, ha="right", fontsize=7)
+    ax_m.set_ylim(0.0, 130 * max([CL_TARGET, CM_TARGET, Q_FORCE_TARGET]
+                                 + [getattr(r, a) for r in modes for a in ("cl", "cm", "q_force")]))
+    ax_m.set_ylabel("first-harmonic error [%]")
+    ax_m.set_title("camber modes alone, q0 = 0.005", fontsize=10)
+    x = np.arange(len(cases))
+    for j, (attr, label) in enumerate((("ct_error", "CT"), ("cp_error", "CP"))):
+        ax_p.bar(x + (j - 0.5) * 0.38, [100 * getattr(r, attr) for r in cases], 0.38, label=label, color=f"C{j + 3}")
+    ax_p.axhline(100 * MEAN_TARGET, color="0.3", ls="--", lw=1.0, label=f"target {100 * MEAN_TARGET:g} %")
+    ax_p.set_xticks(x, [f"{r.case}, k = {r.k:g}" for r in cases], rotation=40, ha="right", fontsize=7)
+    ax_p.set_ylim(0.0, 130 * max([MEAN_TARGET] + [getattr(r, a) for r in cases for a in ("ct_error", "cp_error")]))
+    ax_p.set_ylabel("error of the cycle mean [%]")
+    ax_p.set_title("heave 0.02c with a flap or a mode: mean thrust and power", fontsize=10)
+    for ax in (ax_m, ax_p):
+        ax.grid(alpha=0.3, axis="y")
+        ax.legend(fontsize=7, loc="upper center", ncols=3)
+    fig.suptitle("LDVM against linear thin-aerofoil theory (Küssner–Schwarz): dt = 0.015, N = 70, last of 4 cycles")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def deformation_section(out: Path, log, quick: bool = False, modes=None, mode_ks=None, cases=None, case_ks=None,
+                        with_equivalences: bool = True) -> str:
+    """Camber modes and the flap against the linear theory of a harmonic deformation.
+
+    The runs are :mod:`ldvm_cosim.validation.deformation`'s (the tables of
+    docs/validation/deformation_theory.md): each mode alone (Cl, Cm, C_Q), heave with a flap or a
+    mode (mean CT and CP, and the suction and pressure parts of CT), and the equivalences of a
+    uniform mode with heave, of a flap-shaped mode with the flap and of a table with a callable.
+
+    Parameters
+    ----------
+    out : Path
+        The report directory (the figure ``deformation_theory.png`` is written there).
+    log : callable
+        Called with a line of text per run.
+    quick : bool, optional
+        k = 1 only in both grids (instead of :data:`~ldvm_cosim.validation.deformation.K_MODES` and
+        :data:`~ldvm_cosim.validation.deformation.K_PROPULSION`).
+    modes, cases : sequence of str, optional
+        Keys of :data:`~ldvm_cosim.validation.deformation.MODES` and
+        :data:`~ldvm_cosim.validation.deformation.PROPULSION` (default: all).
+    mode_ks, case_ks : sequence of float, optional
+        The reduced frequencies of each grid, instead of those ``quick`` chooses.
+    with_equivalences : bool, optional
+        Run the equivalences (six runs at k = 1).
+
+    Returns
+    -------
+    str
+        The section's markdown.
+    """
+    from . import deformation as d
+
+    modes = tuple(d.MODES if modes is None else modes)
+    cases = tuple(d.PROPULSION if cases is None else cases)
+    mode_ks = tuple(((1.0,) if quick else d.K_MODES) if mode_ks is None else mode_ks)
+    case_ks = tuple(((1.0,) if quick else d.K_PROPULSION) if case_ks is None else case_ks)
+    mode_rows, case_rows = [], []
+    for name in modes:
+        for k in mode_ks:
+            log(f"deformation: {name}, k = {k:g}")
+            mode_rows.append(d.mode_errors(name, k))
+    for case in cases:
+        for k in case_ks:
+            log(f"deformation: heave + {case}, k = {k:g}")
+            case_rows.append(d.propulsion_case(case, k))
+    equiv = []
+    if with_equivalences:
+        log("deformation: equivalences, k = 1")
+        equiv = d.equivalences(1.0)
+    _deformation_figure(out / "deformation_theory.png", mode_rows, case_rows)
+
+    def ks(values):
+        return ", ".join(f"{k:g}" for k in values)
+
+    quick_note = ("`--quick` runs k = 1 only; the full report adds "
+                  f"k = {ks(k for k in d.K_MODES if k != 1.0)} for the modes and "
+                  f"k = {ks(k for k in d.K_PROPULSION if k != 1.0)} for the thrust and power.")
+    lines = [
+        "## Camber modes and flap against linear theory",
+        "",
+        "Reference: the classical (Küssner–Schwarz) linear pressure jump of a harmonic motion of the camber line "
+        "z = h − α(x − x_p) − β(x − x_b)H(x − x_b) + c Σ q_j φ_j (`ldvm_cosim.theory.thin_aerofoil`; derivation, signs "
+        "and the theory's own checks in [deformation_theory.md](deformation_theory.md)). LDVM: LEV off, N = 70, "
+        "dt = 0.015, pivot 0.25c, 4 cycles from rest, read over the last cycle (`ldvm_cosim.validation.deformation`). "
+        f"This run: k = {ks(mode_ks)} for the modes, k = {ks(case_ks)} for the thrust and power; {quick_note}",
+        "",
+    ]
+    if mode_rows:
+        worst = {attr: _worst(mode_rows, attr) for attr in ("cl", "cm", "q_force")}
+        ok = all(r.met() for r in mode_rows)
+        lines += [
+            "Each mode alone, q0 = 0.005: errors |Y − Y_ref| / |Y_ref| (%) of the first harmonics of Cl, Cm (pivot 0.25c) "
+            "and the generalised force C_Q = ∫ΔC_p φ d(x/c).",
+            "",
+            *d.modes_table(mode_rows),
+            "",
+            "The largest errors are " + ", ".join(
+                f"{label} {100 * v:.2f} % ({r.mode}, k = {r.k:g})"
+                for label, (r, v) in zip(("Cl", "Cm", "C_Q"), worst.values()))
+            + f": {_within(ok)} the targets Cl {100 * d.CL_TARGET:g} %, Cm {100 * d.CM_TARGET:g} % "
+            f"and C_Q {100 * d.Q_FORCE_TARGET:g} %.",
+            "",
+        ]
+    if case_rows:
+        (rt, vt), (rp, vp) = _worst(case_rows, "ct_error"), _worst(case_rows, "cp_error")
+        ok = all(r.met() for r in case_rows)
+        lines += [
+            "Heave h0 = 0.02c with a flap (hinge 0.75c, 2°, the phase by which it leads the heave) or with a mode "
+            "(q0 = 0.01, 90° ahead of the heave): mean thrust CT = −mean Cd and input power CP "
+            "(`analysis.cycle_analysis`: heave, flap and mode power) of the last cycle; errors of the means (%). The "
+            "last column splits the theory's CT into the mean suction and the mean pressure thrust.",
+            "",
+            *d.propulsion_table(case_rows),
+            "",
+            f"The largest errors are CT {100 * vt:.2f} % ({rt.case}, k = {rt.k:g}) and CP {100 * vp:.2f} % "
+            f"({rp.case}, k = {rp.k:g}): {_within(ok)} the target {100 * d.MEAN_TARGET:g} %.",
+            "",
+            "The LDVM's CT in the same two parts (mean suction Cs and mean chordwise pressure thrust "
+            "Cx_p = −Cd − Cs, α = 0), against the theory's; no target, the parts are a diagnosis of the total:",
+            "",
+            "| case | k | Cs LDVM | Cs theory | error % | Cx_p LDVM | Cx_p theory | error % |",
+            "|---|---|---|---|---|---|---|---|",
+            *(f"| {r.case} | {r.k:g} | {r.cs:.6f} | {r.cs_theory:.6f} | {100 * d.relative_error(r.cs, r.cs_theory):.2f} | "
+              f"{r.cx_pressure:.6f} | {r.ct_pressure_theory:.6f} | "
+              f"{100 * d.relative_error(r.cx_pressure, r.ct_pressure_theory):.2f} |" for r in case_rows),
+            "",
+        ]
+    if equiv:
+        ok = all(e.met() for e in equiv)
+        lines += [
+            "Equivalences at k = 1, LDVM against LDVM (first harmonics of the last cycle): a uniform mode φ = 1 with "
+            "q = h/c against the heave h (0.01c, 3 cycles; C_Q against Cn at every step, relative to the largest |Cn|); "
+            "the flap-shaped mode φ = min(0, 0.75 − x/c) with q = β against the flap (1°, hinge 0.75c, 4 cycles); "
+            "φ = (x/c)² as a 41-point spline table against the callable (q0 = 0.01, 3 cycles).",
+            "",
+            "| equivalence | quantity | relative error | target | met |",
+            "|---|---|---|---|---|",
+            *(f"| {e.name} | {e.quantity} | {e.error:.2e} | {e.target:.1e} | {'yes' if e.met() else '**no**'} |"
+              for e in equiv),
+            "",
+            f"Every equivalence is {_within(ok)} its target.",
+            "",
+        ]
+    lines += ["![Camber modes and flap against linear theory](deformation_theory.png)", ""]
+    return "\n".join(lines)
 
 
 #: Targets of the LEV-regime sections: high-frequency share of a load's variance, change of an
@@ -856,7 +1031,8 @@ def write_report(out: str | Path = "docs/validation", quick: bool = False, log=p
         The report directory (created if needed).
     quick : bool, optional
         Skip the slow parts (k = 0.1, for Theodorsen and Sears; the node-count column's 140-node runs
-        stay; the LEV ensembles at two time steps; the coupled gust envelope at two gradient lengths).
+        stay; the camber modes, thrust and power against linear theory at k = 1 only; the LEV
+        ensembles at two time steps; the coupled gust envelope at two gradient lengths).
     log : callable, optional
         Called with a line of text per run.
 
@@ -883,6 +1059,7 @@ def write_report(out: str | Path = "docs/validation", quick: bool = False, log=p
         garrick_section(out, log),
         ablation_section(out, log),
         merchant_section(out, log),
+        deformation_section(out, log, quick=quick),
         lev_section(out, log, quick=quick),
         gust_section(out, log, quick),
     ]
