@@ -149,3 +149,88 @@ def test_recheck_dry_run_and_export_of_a_replica_table(tmp_path, capsys):
 
     text = capsys.readouterr().out
     assert "replica 0" in text and parse_case(text).n_steps == 200
+
+
+# ------------------------------------------------------------------------------ a flexible plate's columns
+FLEXIBLE = """
+[solver]
+pivot = 0.3333333333333333
+
+[motion]
+kind = "harmonic"
+k = 1.5
+h_amp = 0.1
+h_phase_deg = -90
+
+[structure]
+kind = "plate"
+stiffness = 1.0
+mass_ratio = 0.1
+
+[run]
+cycles = 2
+steps_per_cycle = 40
+{replicas}
+
+[sweep]
+structure.stiffness = [1.0]
+"""
+
+PLATE_STATISTICS = ("cp_modes", "tip_amp", "tip_phase_deg", "cp_dissipated")
+PLATE_PARAMETERS = ("stiffness_S", "mass_ratio_R", "frequency_ratio", "structure_code")
+
+
+@pytest.fixture(scope="module")
+def flexible_replicas():
+    """A coupled flexible-plate point with 3 replicas: its combined row and the replicas' own rows."""
+    point = parse_sweep(FLEXIBLE.format(replicas="replicas = 3")).points[0]
+    runs = [evaluate_point(c) for c in replica_cases(point.case)]
+    assert all(r["status"] == "ok" for r in runs), [r["error"] for r in runs]
+    return point, runs, combine_replicas(point.case, runs)
+
+
+def test_a_flexible_plates_statistics_are_combined_over_the_replicas(flexible_replicas):
+    point, runs, row = flexible_replicas
+    assert row["status"] == "ok" and row["n_replicas"] == 3
+    for q in ("cp_modes", "tip_amp", "cp_dissipated", "iterations"):
+        assert row[q] == float(np.mean([r[q] for r in runs])), q
+    for q in PLATE_STATISTICS:
+        values = np.array([r[q] for r in runs])
+        if q == "tip_phase_deg":
+            assert row[q] == pytest.approx(np.mean(values), abs=1e-9)   # no wrap here: the plain mean
+            values = values - row[q]
+        assert row[f"{q}_spread"] == pytest.approx(float(np.std(values, ddof=1)), rel=1e-9, abs=1e-15), q
+        assert row[f"{q}_stderr"] == pytest.approx(row[f"{q}_spread"] / math.sqrt(3), rel=1e-12, abs=1e-18), q
+    assert row["tip_amp_spread"] > 0          # the replicas differ (pitch amplitude raised by k·1e-9 rad)
+    assert row["unconverged_steps"] == max(r["unconverged_steps"] for r in runs)
+    assert isinstance(row["unconverged_steps"], int)
+    assert abs(row["energy_residual"]) == max(abs(r["energy_residual"]) for r in runs)
+    for q in PLATE_PARAMETERS:                 # parameters and the code hash: replica 0's, the same in all
+        assert row[q] == runs[0][q] and all(r[q] == runs[0][q] for r in runs), q
+    # the flexure's share of CP still closes the power balance of the means
+    assert row["cp"] == pytest.approx(row["cp_heave"] + row["cp_pitch"] + row["cp_flap"] + row["cp_modes"],
+                                      rel=1e-12)
+
+
+def test_the_tip_phase_is_averaged_on_the_circle(flexible_replicas):
+    point, runs, _ = flexible_replicas
+    """Phases 179°, −177° and 180° are 180° + (−1°, +3°, 0°): their mean is 180.67°, i.e. −179.33°,
+    not the arithmetic −6°, and their spread that of (−1, 3, 0)."""
+    rows = [dict(runs[0], tip_phase_deg=179.0), dict(runs[1], tip_phase_deg=-177.0),
+            dict(runs[2], tip_phase_deg=180.0)]
+    row = combine_replicas(point.case, rows)
+    assert row["tip_phase_deg"] == pytest.approx(-180.0 + 2.0 / 3.0, abs=1e-3)
+    assert row["tip_phase_deg_spread"] == pytest.approx(np.std([-1.0, 3.0, 0.0], ddof=1), rel=1e-3)
+    assert row["tip_phase_deg_stderr"] == pytest.approx(row["tip_phase_deg_spread"] / math.sqrt(3), rel=1e-12)
+
+
+def test_one_replica_keeps_the_plain_runs_plate_columns(flexible_replicas):
+    """replicas = 1: the plate's columns are the unperturbed run's, bit for bit (spreads NaN)."""
+    point, runs, _ = flexible_replicas
+    one = parse_sweep(FLEXIBLE.format(replicas="replicas = 1")).points[0]
+    row = combine_replicas(one.case, runs[:1])
+    for q in (*PLATE_STATISTICS, *PLATE_PARAMETERS, "iterations", "unconverged_steps", "energy_residual"):
+        assert row[q] == runs[0][q] and type(row[q]) is type(runs[0][q]), q
+    assert all(math.isnan(row[f"{q}_spread"]) for q in PLATE_STATISTICS)
+    # and a plain point (no replicas key) has none of the replica columns
+    assert not any(f"{q}_spread" in runs[0] for q in PLATE_STATISTICS)

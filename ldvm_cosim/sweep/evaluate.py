@@ -28,7 +28,10 @@ Row columns (a tidy table: one run per row):
   flexure's share of ``cp``), ``stiffness_S``, ``mass_ratio_R``, ``frequency_ratio``, ``tip_amp``,
   ``tip_phase_deg``, ``cp_dissipated``, ``iterations``, ``unconverged_steps``, ``energy_residual``
   (:func:`ldvm_cosim.flexible.flexible_row`) and ``structure_code`` (the hash of the plate's and the
-  coupling's sources, :func:`structure_code_hash`); with replicas these are replica 0's;
+  coupling's sources, :func:`structure_code_hash`); with replicas the statistics are combined like
+  the aerodynamic means (the means, a circular mean of the phase, ``tip_amp_spread``,
+  ``tip_amp_stderr`` etc., the worst ``unconverged_steps`` and ``energy_residual``) and the plate's
+  parameters and ``structure_code`` are replica 0's (:mod:`.replicas`);
 * ``n_tev``, ``n_lev`` (free vortices at the end), ``lev_steps`` (fraction of steps that shed an
   LEV), ``max_abs_cl``, ``max_abs_cd`` over the averaged cycles, ``load_spike`` (max |Cl| over the
   median |Cl| there: about 1.4 for a harmonic Cl, a few with LEV bursts; above ``SPIKE_LIMIT`` the

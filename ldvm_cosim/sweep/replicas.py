@@ -27,6 +27,15 @@ means scatter from run to run. ``[run] replicas = N`` in a sweep file (or as a s
     each run's standard error over its cycles; ``n_replicas``;
   - ``cycle_change``, ``cycle_spread``, ``max_abs_cl``, ``max_abs_cd``, ``load_spike``: the largest
     over the replicas; ``periodic``: all replicas periodic; ``wall_s``, ``cpu_s``: the sums;
+  - a flexible plate's columns (a ``[structure]`` case, :func:`ldvm_cosim.flexible.flexible_row`):
+    ``cp_modes``, ``tip_amp``, ``cp_dissipated`` and ``iterations`` the means over the replicas,
+    ``tip_phase_deg`` their circular mean (in (−180°, 180°]); ``cp_modes``, ``tip_amp``,
+    ``tip_phase_deg`` and ``cp_dissipated`` with ``_spread`` (standard deviation over the replicas,
+    of the phase: of its differences from the circular mean) and ``_stderr`` (spread / √N) columns,
+    as ``ct``; ``unconverged_steps`` the largest, ``energy_residual`` the largest in magnitude (with
+    its sign); the plate's parameters ``stiffness_S``, ``mass_ratio_R``, ``frequency_ratio`` and
+    ``structure_code`` (the same for every replica: the perturbation moves only the pitch
+    amplitude) from replica 0;
   - the rest (time step, amplitudes, averaged cycles, code) from replica 0, the unperturbed run.
 
   A replica that fails makes the point's row an error row naming the replica.
@@ -48,10 +57,16 @@ from .spec import case_key
 
 __all__ = ["replica_count", "replica_cases", "combine_replicas", "run_cases", "SPREAD_COLUMNS"]
 
-_MEAN = ("ct", "cp", "eta", "cp_heave", "cp_pitch", "cp_flap", "n_tev", "n_lev", "lev_steps")
-_MAX = ("cycle_change", "cycle_spread", "max_abs_cl", "max_abs_cd", "load_spike")
+_MEAN = ("ct", "cp", "eta", "cp_heave", "cp_pitch", "cp_flap", "n_tev", "n_lev", "lev_steps",
+         "cp_modes", "tip_amp", "cp_dissipated", "iterations")
+_MAX = ("cycle_change", "cycle_spread", "max_abs_cl", "max_abs_cd", "load_spike", "unconverged_steps")
 _SUM = ("wall_s", "cpu_s")
 _SPREAD = ("ct", "cp", "eta")
+#: A flexible plate's statistics that get ``_spread`` and ``_stderr`` columns (written after the last
+#: of them); ``tip_phase_deg`` is an angle [deg].
+_PLATE_SPREAD = ("cp_modes", "tip_amp", "tip_phase_deg", "cp_dissipated")
+_ANGLE_DEG = ("tip_phase_deg",)
+_LARGEST_MAGNITUDE = ("energy_residual",)
 SPREAD_COLUMNS = ("n_replicas", *(f"{q}_spread" for q in _SPREAD), *(f"{q}_cycle_stderr" for q in _SPREAD))
 
 
@@ -147,13 +162,21 @@ def combine_replicas(case: dict, rows: list[dict]) -> dict:
             out[name] = first.get(name)
         out.update(wall_s=float(np.nansum(_values(rows, "wall_s"))), n_replicas=n)
         return out
+    plate = [name for name in first if name in _PLATE_SPREAD]
     for name, value in first.items():
         if name in out or name.startswith(("solver.", "motion.", "run.", "analysis.")):
             continue
         if name in _MEAN:
             value = float(np.mean(_values(rows, name)))
+        elif name in _ANGLE_DEG:
+            value = _circular_mean_deg(_values(rows, name))
+        elif name in _LARGEST_MAGNITUDE:
+            v = _values(rows, name)
+            value = float(v[np.argmax(np.abs(v))])
         elif name in _MAX:
             value = float(np.max(_values(rows, name)))
+            if isinstance(first[name], int) and not isinstance(first[name], bool):
+                value = int(value)
         elif name in _SUM:
             value = float(np.sum(_values(rows, name)))
         elif name == "periodic":
@@ -167,6 +190,8 @@ def combine_replicas(case: dict, rows: list[dict]) -> dict:
         out[name] = value
         if name == "cp_flap":
             out.update(_spread_columns(rows))
+        if plate and name == plate[-1]:
+            out.update(_plate_spread_columns(rows, plate))
     if "ct_spread" not in out:
         out.update(_spread_columns(rows))
     wall = out.get("wall_s", 0.0)
@@ -187,6 +212,39 @@ def _spread_columns(rows: list[dict]) -> dict:
     cols["n_replicas"] = n
     cols.update({f"{q}_spread": spread[q] for q in _SPREAD})
     cols.update({f"{q}_cycle_stderr": float(np.mean(_values(rows, f"{q}_stderr"))) for q in _SPREAD})
+    return cols
+
+
+def _circular_mean_deg(values: np.ndarray) -> float:
+    """The circular mean of angles [deg] in (−180, 180]; the one value itself for a single replica."""
+    if values.size == 1:
+        return float(values[0])
+    z = np.mean(np.exp(1j * np.radians(values)))
+    mean = math.degrees(math.atan2(z.imag, z.real))
+    return 180.0 if mean == -180.0 else mean
+
+
+def _wrapped_deg(values: np.ndarray, about: float) -> np.ndarray:
+    """``values − about`` [deg] wrapped into [−180, 180] (small differences kept to their last bits)."""
+    d = values - about
+    return d - 360.0 * np.round(d / 360.0)
+
+
+def _plate_spread_columns(rows: list[dict], names) -> dict:
+    """``q_spread`` and ``q_stderr`` of a flexible plate's statistics ``names`` over the replicas.
+
+    The spread is the standard deviation over the replicas (N − 1 degrees of freedom; NaN for N = 1),
+    of an angle that of its differences from the circular mean; the standard error spread / √N.
+    """
+    n = len(rows)
+    cols = {}
+    for q in names:
+        v = _values(rows, q)
+        if q in _ANGLE_DEG:
+            v = _wrapped_deg(v, _circular_mean_deg(v))
+        spread = float(np.std(v, ddof=1)) if n > 1 else math.nan
+        cols[f"{q}_spread"] = spread
+        cols[f"{q}_stderr"] = spread / math.sqrt(n)
     return cols
 
 
