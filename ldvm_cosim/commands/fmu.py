@@ -10,7 +10,7 @@ Two FMUs: ``LdvmAero.fmu`` (the LDVM aerofoil, ``--model aero``, the default) an
 * ``ldvm-cosim fmu validate [PATH]`` runs fmpy's validation and the project's own checks (for the
   model the FMU says it is); exit code 1 and one line per problem if any;
 * ``ldvm-cosim fmu variables [--model aero|section] [--write]`` prints a variable table (Markdown),
-  or rewrites the generated parts of ``interface/VARIABLES.md`` (both tables).
+  or rewrites the generated parts of ``interface/VARIABLES.md`` (every variable table).
 
 Needs the ``fmu`` extra (``pip install 'ldvm-cosim[fmu]'``: pythonfmu 0.7.0 and fmpy).
 """
@@ -41,12 +41,13 @@ def register(subparsers) -> None:
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
 
     b = sub.add_parser("build", help="build an FMU",
-                       description="Build LdvmAero.fmu (default), LdvmSection.fmu or both, and validate them.")
+                       description="Build LdvmAero.fmu (default), LdvmSection.fmu, LdvmPlate.fmu or all three, and "
+                                   "validate them.")
     b.add_argument("--model", choices=("aero", "section", "plate", "all"), default="aero",
                    help="which FMU: the aerofoil (default), the typical section, the flexible plate, or all")
     b.add_argument("-o", "--output", metavar="PATH", default=None,
                    help="the .fmu file (or a folder; a folder with --model all) to write; default "
-                        "interface/build/<LdvmAero|LdvmSection>.fmu")
+                        "interface/build/<LdvmAero|LdvmSection|LdvmPlate>.fmu")
     b.add_argument("--no-bundle", action="store_true",
                    help="do not bundle the ldvm_cosim source into the FMU (the host's installed package is used)")
     b.add_argument("--no-validate", action="store_true", help="skip the validation")
@@ -63,7 +64,7 @@ def register(subparsers) -> None:
     t = sub.add_parser("variables", help="print the variable table",
                        description="Print the FMU's variable table as Markdown.")
     t.add_argument("--model", choices=("aero", "section", "plate"), default="aero", help="which FMU's table to print")
-    t.add_argument("--write", action="store_true", help="rewrite both tables in interface/VARIABLES.md")
+    t.add_argument("--write", action="store_true", help="rewrite every variable table in interface/VARIABLES.md")
     t.set_defaults(func=variables)
 
 

@@ -1,7 +1,7 @@
-"""The LDVM aerofoil (``LdvmAero.fmu``) and the typical section (``LdvmSection.fmu``) as FMI 2.0
-co-simulation FMUs, built with pythonfmu 0.7.0.
+"""The LDVM aerofoil (``LdvmAero.fmu``), the typical section (``LdvmSection.fmu``) and the flexible
+plate (``LdvmPlate.fmu``) as FMI 2.0 co-simulation FMUs, built with pythonfmu 0.7.0.
 
-Three rooms:
+Four rooms:
 
 * :mod:`.aero` — the aerofoil FMU: :mod:`.aero.variables` (the variable table: names, types,
   units, value references), :mod:`.aero.parameters` (FMU parameters to a
@@ -9,7 +9,10 @@ Three rooms:
   the slave in ``interface/`` delegates to it);
 * :mod:`.section` — the typical-section FMU, the same three: :mod:`.section.variables`,
   :mod:`.section.parameters`, :mod:`.section.adapter`;
-* the plumbing both share: :mod:`.adapter_base` (the FMI life cycle), :mod:`.slave_support` and
+* :mod:`.plate` — the flexible-plate FMU, the same three: :mod:`.plate.variables`,
+  :mod:`.plate.parameters`, :mod:`.plate.adapter`;
+* the plumbing they share: :mod:`.structure_adapter` (the section's and the plate's life cycle),
+  :mod:`.parameter_values` (their parameter readers), :mod:`.adapter_base` (the FMI life cycle), :mod:`.slave_support` and
   :mod:`.fmi2_shell` (the pythonfmu slaves), :mod:`.fmustate` (the FMU state and its checked byte
   form), :mod:`.model_description` (completing pythonfmu's modelDescription.xml), :mod:`.build`
   and :mod:`.build3` (:func:`build_fmu`; ``status_gate.c``, the FMI status gate), :mod:`.validate`

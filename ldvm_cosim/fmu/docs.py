@@ -5,7 +5,7 @@ The file has hand-written prose around three tables, each between two marker lin
 the flexible plate's (:data:`PLATE_BEGIN` … :data:`PLATE_END`).
 :func:`write_variables_md` replaces what lies between each pair by
 :func:`ldvm_cosim.fmu.aero.variables.markdown_table` of that table, and :func:`variables_md_is_current`
-tells whether the file already holds both (a test checks this).
+tells whether the file already holds them all (a test checks this).
 """
 
 from __future__ import annotations
@@ -55,7 +55,7 @@ def _split(text: str, begin: str = BEGIN, end: str = END) -> tuple[str, str, str
 
 
 def write_variables_md(path: Path | None = None) -> Path:
-    """Rewrite both generated tables of ``path`` (default ``interface/VARIABLES.md``).
+    """Rewrite every generated table of ``path`` (default ``interface/VARIABLES.md``).
 
     Parameters
     ----------
@@ -82,7 +82,7 @@ def write_variables_md(path: Path | None = None) -> Path:
 
 
 def variables_md_is_current(path: Path | None = None) -> bool:
-    """True if both generated tables of ``path`` match the variable tables.
+    """True if every generated table of ``path`` match the variable tables.
 
     Parameters
     ----------
@@ -92,7 +92,7 @@ def variables_md_is_current(path: Path | None = None) -> bool:
     Returns
     -------
     bool
-        Whether both tables are current.
+        Whether every table is current.
 
     Raises
     ------
