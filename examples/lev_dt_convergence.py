@@ -22,7 +22,12 @@ from ldvm_cosim.validation.lev import CASES, ensemble, observed_order
 SCHEMES = (("default (AB2), 70 nodes", {}),
            ("Euler LEVs, AB2 TEVs, 140 nodes", {"scheme": {"lev_convection": "euler"}, "n_nodes": 140}),
            ("default (AB2), 140 nodes", {"n_nodes": 140}),
-           ("Euler LEVs, AB2 TEVs, 70 nodes", {"scheme": {"lev_convection": "euler"}}))
+           ("Euler LEVs, AB2 TEVs, 70 nodes", {"scheme": {"lev_convection": "euler"}}),
+           ("cores spreading, nu_eff 1e-4 Uc", {"scheme": {"core_spreading": 1e-4}}),
+           ("cores spreading, nu_eff 1e-3 Uc", {"scheme": {"core_spreading": 1e-3}}),
+           ("cores spreading, nu_eff 1e-2 Uc", {"scheme": {"core_spreading": 1e-2}}),
+           ("LEVs amalgamated, tolerance 1e-4", {"scheme": {"lev_merge_tolerance": 1e-4}}),
+           ("LEVs amalgamated, tolerance 1e-3", {"scheme": {"lev_merge_tolerance": 1e-3}}))
 
 
 def main() -> None:

@@ -488,7 +488,9 @@ LEV_SPREAD_TARGET = 0.02
 
 #: The load-smoothness variants: (label, Scheme fields, n_nodes).
 LEV_SMOOTH_SCHEMES = (("default (AB2 for all vortices), 70 nodes", {}, 70),
-                      ("Euler for the LEVs, 140 nodes", {"lev_convection": "euler"}, 140))
+                      ("Euler for the LEVs, 140 nodes", {"lev_convection": "euler"}, 140),
+                      ("LEVs amalgamated (tolerance 1e-4), 70 nodes", {"lev_merge_tolerance": 1e-4}, 70),
+                      ("cores spreading (ν_eff 1e-3 Uc), 70 nodes", {"core_spreading": 1e-3}, 70))
 
 #: The regularisation variants at dt 0.015: (label, config overrides).
 LEV_REGULARISATIONS = (
@@ -499,6 +501,10 @@ LEV_REGULARISATIONS = (
     ("new LEV a quarter of the way to the last", {"scheme": {"lev_fraction": 0.25}}),
     ("new LEV half of the way to the last", {"scheme": {"lev_fraction": 0.5}}),
     ("Euler for the LEVs, 140 nodes", {"scheme": {"lev_convection": "euler"}, "n_nodes": 140}),
+    ("LEVs amalgamated, tolerance 1e-4", {"scheme": {"lev_merge_tolerance": 1e-4}}),
+    ("LEVs amalgamated, tolerance 1e-3", {"scheme": {"lev_merge_tolerance": 1e-3}}),
+    ("cores spreading, ν_eff 1e-4 Uc", {"scheme": {"core_spreading": 1e-4}}),
+    ("cores spreading, ν_eff 1e-3 Uc", {"scheme": {"core_spreading": 1e-3}}),
 )
 
 
@@ -573,7 +579,11 @@ def lev_smoothness_section(out: Path, log, dts=(0.015, 0.0075), workers: int = 2
         "The default scheme convects the LEVs with the two-level (AB2) formula, which the newest LEVs' "
         "step-by-step placement makes noisy; Euler convection of the LEVs (`Scheme(lev_convection=\"euler\")`) "
         "with 140 nodes is smooth in Cl, Cd and LESP, not yet in Cm. It is not the default because its "
-        "means converge worse with dt (next section, docs/formulation.md §12).",
+        "means converge worse with dt (next section, docs/formulation.md §12). The two regularisations of "
+        "the sheet do not remove the noise: amalgamating the LEVs (`Scheme.lev_merge_tolerance`) adds to it, "
+        "because each merge moves a vortex near the plate by a jump; spreading cores "
+        "(`Scheme.core_spreading`) act on the free vortices' mutual induction, not on the newest LEVs next "
+        "to the plate where the noise starts, and leave every load above the target.",
         "",
         "![Cl while LEVs are shed](lev_smoothness.png)",
         "",
@@ -712,7 +722,10 @@ def lev_regularisation_section(out: Path, log, dt: float = 0.015, replicas: int 
         f"2–{cycles}), with one regularising choice changed at a time: the Vatistas core of the wake's "
         "vortex–vortex induction, the core of an LEV's induction on the plate, where a continuing "
         "episode's new LEV is placed (`Scheme.lev_fraction`: a third of the way from the leading edge to "
-        "the last LEV by default), and the LEVs' convection. In brackets: the change of the ensemble mean "
+        "the last LEV by default), the LEVs' convection, the amalgamation of the LEVs "
+        "(`Scheme.lev_merge_tolerance`: Spalart's criterion measured from the leading edge, circulation and "
+        "its first moment kept) and cores that spread with age (`Scheme.core_spreading`: r_c² = r_0² + "
+        "4 ν_eff age in the free vortices' mutual induction). In brackets: the change of the ensemble mean "
         "from the default.",
         "",
         "| variant | CT | CP | η | spread CT | spread CP |",
@@ -721,7 +734,10 @@ def lev_regularisation_section(out: Path, log, dt: float = 0.015, replicas: int 
         "",
         "A larger wake core smooths the sheet's roll-up, and the means move with it: the core is part of the "
         "model (it stands for the viscous core of the shed vorticity), not a numerical knob that a converged "
-        "answer is independent of. The default stays at 0.02c, the value of the published LDVM.",
+        "answer is independent of. The default stays at 0.02c, the value of the published LDVM. Neither "
+        "amalgamation nor spreading cores is made the default: in the St 0.45 case of docs/formulation.md §12 "
+        "both converge worse with dt than the default does, and amalgamation makes the loads noisier "
+        "(previous sections).",
         "",
     ])
 
