@@ -67,6 +67,7 @@ import numpy as np
 from ..aero.modes import Builtin, ModeShape, Table, _pivot_mode, beam_eigenvalue, from_spec
 from ..aero.state import BodyState
 from ..aero.statefile import pack, unpack
+from .newmark_state import NewmarkState
 
 __all__ = ["FlexiblePlate", "SectionWithPlate", "mode_curvature", "plate_mass_from_ratio", "CURVATURE_STEP",
            "RIGID_FIELDS"]
@@ -251,7 +252,7 @@ def _real(owner, name, value):
     return v
 
 
-class FlexiblePlate:
+class FlexiblePlate(NewmarkState):
     """An Euler–Bernoulli strip in the aerofoil's mode shapes (see the module docstring).
 
     Parameters
@@ -483,35 +484,10 @@ class FlexiblePlate:
             rigid = np.concatenate([given, np.zeros(3)])
         f = np.zeros(n) if loads is None else self.generalised_force(loads)
         self._t, self._n = 0.0, 0
-        self._q, self._v, self._f, self._r = q, v, f, rigid
+        self._x, self._v, self._f, self._r = q, v, f, rigid
         self._dq = np.zeros(n)
         self._acc = {"work_aero": 0.0, "work_inertial": 0.0, "dissipated": 0.0, "energy0": 0.0}
         self._acc["energy0"] = self.energy()
-
-    @property
-    def time(self) -> float:
-        """The time t now."""
-        return self._t
-
-    @property
-    def step_count(self) -> int:
-        """The number of steps since t = 0."""
-        return self._n
-
-    @property
-    def displacement(self) -> np.ndarray:
-        """q now (a copy)."""
-        return self._q.copy()
-
-    @property
-    def velocity(self) -> np.ndarray:
-        """q̇ now (a copy)."""
-        return self._v.copy()
-
-    @property
-    def force(self) -> np.ndarray:
-        """Q_aero acting now (a copy) [N·m/m]."""
-        return self._f.copy()
 
     @property
     def rigid(self) -> np.ndarray:
@@ -526,7 +502,7 @@ class FlexiblePlate:
     @property
     def acceleration(self) -> np.ndarray:
         """q̈ = M⁻¹(Q_aero + Q_inertial − C q̇ − K q) now."""
-        return self._accel(self._q, self._v, self._f + self.inertial_force())
+        return self._accel(self._x, self._v, self._f + self.inertial_force())
 
     def _accel(self, q, v, f):
         return self._minv @ (f - self.damping_matrix @ v - self.stiffness_matrix @ q)
@@ -536,12 +512,12 @@ class FlexiblePlate:
         r = self._r
         return BodyState(alpha=float(r[1]), alpha_dot=float(r[4]), h=float(r[0]), h_dot=float(r[3]),
                          beta=float(r[2]), beta_dot=float(r[5]),
-                         q=tuple(float(x) for x in self._q), q_dot=tuple(float(x) for x in self._v))
+                         q=tuple(float(x) for x in self._x), q_dot=tuple(float(x) for x in self._v))
 
     def get_state(self) -> bytes:
         """Everything (t, q, q̇, Q, the rigid kinematics, the energy accounts) as bytes; bitwise."""
         return pack(self.description(), {"time": self._t, "step": self._n, **self._acc},
-                    {"q": self._q, "v": self._v, "f": self._f, "rigid": self._r, "dq": self._dq})
+                    {"q": self._x, "v": self._v, "f": self._f, "rigid": self._r, "dq": self._dq})
 
     def set_state(self, blob: bytes) -> None:
         """Restore a state of :meth:`get_state`; ``ValueError`` if it is another plate's."""
@@ -550,7 +526,7 @@ class FlexiblePlate:
             raise ValueError("FlexiblePlate.set_state: the state was made by a different plate")
         self._t, self._n = float(s["time"]), int(s["step"])
         self._acc = {k: float(s[k]) for k in ("work_aero", "work_inertial", "dissipated", "energy0")}
-        self._q, self._v, self._f = arr["q"].copy(), arr["v"].copy(), arr["f"].copy()
+        self._x, self._v, self._f = arr["q"].copy(), arr["v"].copy(), arr["f"].copy()
         self._r, self._dq = arr["rigid"].copy(), arr["dq"].copy()
 
     # ------------------------------------------------------------------ forces
@@ -624,7 +600,7 @@ class FlexiblePlate:
     # ------------------------------------------------------------------ energy
     def energy(self) -> float:
         """½ q̇ᵀM q̇ + ½ qᵀK q now (the relative motion's kinetic and strain energy) [J/m]."""
-        v, q = self._v, self._q
+        v, q = self._v, self._x
         return 0.5 * float(v @ self.mass_matrix @ v) + 0.5 * float(q @ self.stiffness_matrix @ q)
 
     def energy_balance(self) -> dict:
@@ -648,7 +624,7 @@ class FlexiblePlate:
 
     def deflection(self, xc, q=None) -> np.ndarray:
         """η_def(x) = c Σ q_j φ_j(x/c) [m] at chord fractions ``xc`` (default q: now)."""
-        q = self._q if q is None else np.asarray(q, dtype=float)
+        q = self._x if q is None else np.asarray(q, dtype=float)
         xc = np.asarray(xc, dtype=float)
         return self.chord * sum(qj * m.values(xc, self.pivot) for qj, m in zip(q, self.modes))
 
@@ -693,7 +669,7 @@ class FlexiblePlate:
         else:
             r1 = self._check_rigid(rigid)
         g, b = self.gamma, self.beta
-        q0, v0 = self._q, self._v
+        q0, v0 = self._x, self._v
         fi0, fi1 = self.inertial_force(self._r), self.inertial_force(r1)
         a0 = self._accel(q0, v0, self._f + fi0)
         q_hat = q0 + dt * v0 + (0.5 - b) * dt * dt * a0
@@ -711,7 +687,7 @@ class FlexiblePlate:
         acc["work_aero"] += 0.5 * float((self._f + f1) @ dq)
         acc["work_inertial"] += 0.5 * float((fi0 + fi1) @ dq)
         acc["dissipated"] += 0.5 * float((c @ v0 + c @ v1) @ dq)
-        self._q, self._v, self._f, self._r, self._dq, self._acc = q1, v1, f1, r1, dq, acc
+        self._x, self._v, self._f, self._r, self._dq, self._acc = q1, v1, f1, r1, dq, acc
         self._t += dt
         self._n += 1
         return self.body_state()
@@ -724,7 +700,7 @@ class FlexiblePlate:
         return self._eff_cache[1]
 
     def __repr__(self) -> str:
-        return f"FlexiblePlate(n_modes = {self.n_modes}, t = {self._t:.6g}, q = {self._q.tolist()})"
+        return f"FlexiblePlate(n_modes = {self.n_modes}, t = {self._t:.6g}, q = {self._x.tolist()})"
 
 
 class SectionWithPlate:

@@ -53,6 +53,7 @@ import numpy as np
 
 from ..aero.state import BodyState
 from ..aero.statefile import pack, unpack
+from .newmark_state import NewmarkState
 from .parameters import SectionParameters
 
 __all__ = ["Spring", "TypicalSection", "check_aerofoil_matches", "speed_index_to_omega_alpha"]
@@ -176,7 +177,7 @@ def _spring(s, name) -> Spring:
     raise ValueError(f"springs[{name!r}] = {s!r}: give a Spring or a dict(cubic=..., freeplay=...)")
 
 
-class TypicalSection:
+class TypicalSection(NewmarkState):
     """Time-domain typical section (see the module docstring for the equations, signs and units).
 
     Parameters
@@ -330,37 +331,12 @@ class TypicalSection:
             raise ValueError(f"TypicalSection.reset: the initial state must be finite, got {body!r}")
         self._t, self._n = 0.0, 0
         self._x, self._v = x, v
-        self._q = np.zeros(self.ndof) if loads is None else self.generalised_force(loads)
-
-    @property
-    def time(self) -> float:
-        """The time t now [time]."""
-        return self._t
-
-    @property
-    def step_count(self) -> int:
-        """The number of steps taken since t = 0."""
-        return self._n
-
-    @property
-    def displacement(self) -> np.ndarray:
-        """x = [h, α(, β)] now (a copy): h [length] up, α nose-up and β TE down [rad]."""
-        return self._x.copy()
-
-    @property
-    def velocity(self) -> np.ndarray:
-        """ẋ = [ḣ, α̇(, β̇)] now (a copy) [length/time, rad/time]."""
-        return self._v.copy()
-
-    @property
-    def force(self) -> np.ndarray:
-        """Q acting now (a copy): [lift up, moment nose-up, hinge moment] per span."""
-        return self._q.copy()
+        self._f = np.zeros(self.ndof) if loads is None else self.generalised_force(loads)
 
     @property
     def acceleration(self) -> np.ndarray:
         """ẍ = M⁻¹(Q − C ẋ − f(x)) now, derived from the state."""
-        return self._accel(self._x, self._v, self._q)
+        return self._accel(self._x, self._v, self._f)
 
     def body_state(self) -> BodyState:
         """The motion now, as the aerofoil takes it.
@@ -396,7 +372,7 @@ class TypicalSection:
             A sealed state (:mod:`ldvm_cosim.aero.statefile`) holding also :meth:`description`.
         """
         return pack(self.description(), {"time": self._t, "step": self._n},
-                    {"x": self._x, "v": self._v, "q": self._q})
+                    {"x": self._x, "v": self._v, "q": self._f})
 
     def set_state(self, blob: bytes) -> None:
         """Restore a state from :meth:`get_state`.
@@ -415,7 +391,7 @@ class TypicalSection:
         if desc != json.loads(json.dumps(self.description(), sort_keys=True)):
             raise ValueError("TypicalSection.set_state: the state was made by a different section")
         self._t, self._n = float(s["time"]), int(s["step"])
-        self._x, self._v, self._q = arr["x"].copy(), arr["v"].copy(), arr["q"].copy()
+        self._x, self._v, self._f = arr["x"].copy(), arr["v"].copy(), arr["q"].copy()
 
     # ------------------------------------------------------------------ forces
     def generalised_force(self, loads) -> np.ndarray:
@@ -496,7 +472,7 @@ class TypicalSection:
         loads : loads-like or array_like
             As for :meth:`generalised_force`.
         """
-        self._q = self.generalised_force(loads)
+        self._f = self.generalised_force(loads)
 
     def step(self, loads, dt: float) -> BodyState:
         """Advance by ``dt`` with ``loads`` acting at the end of the step.
@@ -533,7 +509,7 @@ class TypicalSection:
         q1 = self.generalised_force(loads)
         g, b = self.gamma, self.beta
         x0, v0 = self._x, self._v
-        a0 = self._accel(x0, v0, self._q)
+        a0 = self._accel(x0, v0, self._f)
         x_hat = x0 + dt * v0 + (0.5 - b) * dt * dt * a0
         v_hat = v0 + (1.0 - g) * dt * a0
         k_eff, k_eff_inv = self._effective(dt)
@@ -548,7 +524,7 @@ class TypicalSection:
         v1 = v_hat + g * dt * a1
         if not (np.all(np.isfinite(x1)) and np.all(np.isfinite(v1))):
             raise ValueError(f"TypicalSection.step: the motion is not finite at t = {self._t + dt!r}")
-        self._x, self._v, self._q = x1, v1, q1
+        self._x, self._v, self._f = x1, v1, q1
         self._t += dt
         self._n += 1
         return self.body_state()

@@ -71,6 +71,7 @@ import numpy as np
 from ..aero.state import BodyState
 from ..aero.statefile import pack, unpack
 from .plate import FlexiblePlate, SectionWithPlate, _evaluate
+from .newmark_state import NewmarkState
 from .section import TypicalSection
 
 __all__ = ["CoupledSectionPlate", "plate_rigid_mass_matrix", "section_plate", "PLATE_RIGID_MASS", "MODELS"]
@@ -110,7 +111,7 @@ def plate_rigid_mass_matrix(plate: FlexiblePlate, ndof: int = 3) -> np.ndarray:
     return 0.5 * (mm + mm.T)
 
 
-class CoupledSectionPlate:
+class CoupledSectionPlate(NewmarkState):
     """A typical section carrying a flexible plate, inertially coupled both ways (module docstring).
 
     The interface is :class:`~ldvm_cosim.structure.plate.SectionWithPlate`'s (that of the masters of
@@ -283,34 +284,9 @@ class CoupledSectionPlate:
         self._acc["energy0"] = self.energy()
 
     @property
-    def time(self) -> float:
-        """The time t now."""
-        return self._t
-
-    @property
-    def step_count(self) -> int:
-        """The number of steps since t = 0."""
-        return self._n
-
-    @property
-    def displacement(self) -> np.ndarray:
-        """x = [h, α(, β), q_1, …, q_N] now (a copy)."""
-        return self._x.copy()
-
-    @property
-    def velocity(self) -> np.ndarray:
-        """ẋ now (a copy)."""
-        return self._v.copy()
-
-    @property
     def acceleration(self) -> np.ndarray:
         """ẍ = M⁻¹(Q − C ẋ − f(x)) now, derived from the state."""
         return self._accel(self._x, self._v, self._f)
-
-    @property
-    def force(self) -> np.ndarray:
-        """[section's Q, plate's Q_aero] acting now (a copy)."""
-        return self._f.copy()
 
     def body_state(self) -> BodyState:
         """The motion now: h, α, β (0 without a flap), their rates and q, q̇."""
