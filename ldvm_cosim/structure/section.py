@@ -54,6 +54,7 @@ import numpy as np
 from ..aero.state import BodyState
 from ..aero.statefile import pack, unpack
 from .newmark_state import NewmarkState
+from .newton import solve_convex
 from .parameters import SectionParameters
 
 __all__ = ["Spring", "TypicalSection", "check_aerofoil_matches", "speed_index_to_omega_alpha"]
@@ -550,30 +551,11 @@ class TypicalSection(NewmarkState):
         def residual(x):
             return k_eff @ (x - x_hat) + self.restoring_force(x) - rhs
 
-        x = x_start.copy()
         scale = np.abs(rhs) + np.abs(k_eff @ x_hat) + self._k_diag * self._unit
-        r = residual(x)
-        phi = potential(x)
-        for it in range(1, self.max_newton + 1):
-            jac = k_eff + np.diag(self._restoring_tangent(x))
-            dx = -np.linalg.solve(jac, r)
-            slope = float(r @ dx)
-            norm_r = float(np.max(np.abs(r)))
-            t = 1.0
-            while True:  # backtrack until the potential or the residual decreases enough
-                x_try = x + t * dx
-                r_try, phi_try = residual(x_try), potential(x_try)
-                if (float(np.max(np.abs(r_try))) <= (1.0 - 1e-4 * t) * norm_r
-                        or phi_try <= phi + 1e-4 * t * slope or t < 1e-10):
-                    break
-                t *= 0.5
-            x, r, phi = x_try, r_try, phi_try
-            small_step = np.all(np.abs(t * dx) <= 1e-14 * (np.abs(x) + self._unit))
-            if np.all(np.abs(r) <= self.newton_tol * scale) or small_step:
-                self.newton_iterations = it
-                return x
-        raise RuntimeError(f"TypicalSection.step: Newton's method did not converge in {self.max_newton} "
-                           f"iterations (residual {r!r})")
+        x, self.newton_iterations = solve_convex(
+            residual, potential, lambda x: k_eff + np.diag(self._restoring_tangent(x)), x_start, scale, self._unit,
+            self.newton_tol, self.max_newton, "TypicalSection.step")
+        return x
 
     def __repr__(self) -> str:
         """U*, ω_α, t and x."""

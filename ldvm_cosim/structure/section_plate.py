@@ -72,6 +72,7 @@ from ..aero.state import BodyState
 from ..aero.statefile import pack, unpack
 from .plate import FlexiblePlate, SectionWithPlate, _evaluate
 from .newmark_state import NewmarkState
+from .newton import solve_convex
 from .section import TypicalSection
 
 __all__ = ["CoupledSectionPlate", "plate_rigid_mass_matrix", "section_plate", "PLATE_RIGID_MASS", "MODELS"]
@@ -490,30 +491,16 @@ class CoupledSectionPlate(NewmarkState):
             return k_eff @ (x - x_hat) + self.restoring_force(x) - rhs
 
         unit = np.concatenate([sec._unit, np.ones(self.n_modes)])
-        x = x_start.copy()
         scale = np.abs(rhs) + np.abs(k_eff @ x_hat) + np.concatenate([sec._k_diag * sec._unit, np.abs(np.diag(k_q))])
-        r, phi = residual(x), potential(x)
-        for it in range(1, sec.max_newton + 1):
+
+        def jacobian(x):
             jac = k_eff.copy()
             jac[:nr, :nr] += np.diag(sec._restoring_tangent(x[:nr]))
             jac[nr:, nr:] += k_q
-            dx = -np.linalg.solve(jac, r)
-            slope = float(r @ dx)
-            norm_r = float(np.max(np.abs(r)))
-            t = 1.0
-            while True:   # backtrack until the potential or the residual decreases enough
-                x_try = x + t * dx
-                r_try, phi_try = residual(x_try), potential(x_try)
-                if (float(np.max(np.abs(r_try))) <= (1.0 - 1e-4 * t) * norm_r
-                        or phi_try <= phi + 1e-4 * t * slope or t < 1e-10):
-                    break
-                t *= 0.5
-            x, r, phi = x_try, r_try, phi_try
-            small_step = np.all(np.abs(t * dx) <= 1e-14 * (np.abs(x) + unit))
-            if np.all(np.abs(r) <= sec.newton_tol * scale) or small_step:
-                return x, it
-        raise RuntimeError(f"CoupledSectionPlate.step: Newton's method did not converge in {sec.max_newton} "
-                           f"iterations (residual {r!r})")
+            return jac
+
+        return solve_convex(residual, potential, jacobian, x_start, scale, unit, sec.newton_tol, sec.max_newton,
+                            "CoupledSectionPlate.step")
 
     def __repr__(self) -> str:
         return (f"CoupledSectionPlate(ndof = {self.ndof}, n_modes = {self.n_modes}, plate_rigid_mass = "
