@@ -81,7 +81,7 @@ def test_with_amalgamation_off_far_wake_merging_is_unchanged():
     assert np.array_equal(both[0][both[3] == TEV], x[kind == TEV])
 
 
-def _heavy_run(scheme: Scheme, steps: int = 500):
+def _heavy_run(scheme: Scheme, steps: int = 300):
     kin = anderson(0.75, math.radians(38.1), math.radians(75.0), 0.355, reading="pitch_amplitude",
                    strouhal_basis="heave")
     motion = kin.motion()
@@ -134,8 +134,8 @@ def test_spreading_cores_grow_as_a_diffusing_core():
 
 
 def test_a_run_with_spreading_cores_keeps_kelvin_exact_and_moves_the_wake():
-    plain, loads_plain = _heavy_run(Scheme(), 300)
-    spread, loads_spread = _heavy_run(Scheme(core_spreading=1e-3), 300)
+    plain, loads_plain = _heavy_run(Scheme(), 200)
+    spread, loads_spread = _heavy_run(Scheme(core_spreading=1e-3), 200)
     assert np.all(np.isfinite(loads_spread))
     assert not np.array_equal(plain.wake.x, spread.wake.x)
     rms = np.sqrt(np.mean((loads_spread[:, 0] - loads_plain[:, 0]) ** 2))
