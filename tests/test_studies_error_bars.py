@@ -42,15 +42,13 @@ def _recording(monkeypatch, module):
 
 def test_the_case_figure_on_a_committed_table_with_and_without_stderr(monkeypatch, tmp_path):
     table = read_results(ROOT / "docs/studies/results/anderson.csv")
-    assert "eta_stderr" not in table  # made before the standard errors were recorded
+    assert "eta_stderr" in table.names()  # the committed sweep runs ensembles (run.replicas)
+    plain = ResultsTable({k: v for k, v in table.columns.items() if not k.endswith("_stderr")})
     drawn = _recording(monkeypatch, anderson_study)
-    anderson_study.case_figure(table, CASES[2], tmp_path / "plain.png")
+    anderson_study.case_figure(plain, CASES[2], tmp_path / "plain.png")
     assert drawn and all(b is None for b in drawn)
-    cols = dict(table.columns)
-    for q in ("ct", "cp", "eta"):
-        cols[f"{q}_stderr"] = 0.02 * np.abs(cols[q])
     drawn.clear()
-    path = anderson_study.case_figure(ResultsTable(cols), CASES[2], tmp_path / "bars.png")
+    path = anderson_study.case_figure(table, CASES[2], tmp_path / "bars.png")
     assert path.stat().st_size > 20_000 and drawn and all(b is not None for b in drawn)
 
 

@@ -76,10 +76,12 @@ def test_bad_replica_settings_are_refused_when_the_file_is_read(line, match):
         parse_sweep(sweep_text(line))
 
 
-def test_the_committed_tables_keep_their_keys():
-    """A sweep file without replicas keys its points as before: the committed table is complete."""
-    spec = load_sweep(ROOT / "examples/sweeps/anderson_headline.toml", check=False)
-    table = read_results(ROOT / "docs/studies/results/anderson_headline.csv")
+@pytest.mark.parametrize("name", sorted(p.stem for p in (ROOT / "examples/sweeps").glob("*.toml")
+                                       if (ROOT / "docs/studies/results" / f"{p.stem}.csv").is_file()))
+def test_every_committed_table_holds_every_point_of_its_sweep_file(name):
+    """The committed results are those of the sweep files as they are (keys from the case text)."""
+    spec = load_sweep(ROOT / "examples/sweeps" / f"{name}.toml", check=False)
+    table = read_results(ROOT / "docs/studies/results" / f"{name}.csv")
     assert {p.key for p in spec.points} <= set(table["key"])
 
 

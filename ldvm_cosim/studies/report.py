@@ -127,6 +127,9 @@ def anderson_report(sweep: ResultsTable, headline: ResultsTable, out, naca: Resu
             f"Runs with a load spike (max |Cl| over the median |Cl| > {SPIKE_LIMIT:g}, a singular step "
             f"during LEV shedding) are left out: {n_spiked} of {len(sweep)} in the St sweep, "
             f"{n_spiked_h} of {len(headline)} at the headline points.", ""]
+    text += _uncertainty_lines({"St sweep": sweep, "headline points": headline, "NACA 0012": naca,
+                                "time step and cycles": convergence, "St sweep, trailing-edge basis": te,
+                                "headline points, trailing-edge basis": te_headline})
 
     # -- the h0/c label of the first case
     text += ["## Which h0/c is the first case?", "",
@@ -248,6 +251,34 @@ at full amplitude the 75° case's CT falls 20–41 % below it (St 0.3–0.4), ha
 the leading-edge suction, which the exact kinematics (sin θ, cos θ of θ0 = 32–41°, ḣ/U up to 1.2) halve already in the
 motion's own quasi-steady A0. With cos θ → 1, sin θ → θ in the solver (a diagnostic) the LDVM lands on
 the paper's inviscid model instead."""
+
+
+def _uncertainty_lines(tables: dict) -> list[str]:
+    """How uncertain the tables' means are: per results table with replicas, the largest standard
+    error of the ensemble mean of CT, CP and η, with LEVs off and on (the figures draw ± one of them)."""
+    lines = []
+    for name, t in tables.items():
+        if t is None or "eta_stderr" not in t.names() or len(t) == 0:
+            continue
+        n = np.asarray(t["n_replicas"], dtype=float)
+        lev = np.array([v not in (None, "", "none") and not (isinstance(v, float) and math.isnan(v))
+                        for v in t["solver.lesp_crit"]]) if "solver.lesp_crit" in t.names() else np.zeros(len(t), bool)
+        parts = []
+        for label, m in (("LEVs off", ~lev), ("LEVs on", lev)):
+            if m.any():
+                big = [np.nanmax(np.asarray(t[f"{q}_stderr"], dtype=float)[m]) for q in ("ct", "cp", "eta")]
+                parts.append(f"{label} CT {big[0]:.1e}, CP {big[1]:.1e}, η {big[2]:.1e}")
+        lo, hi = int(np.nanmin(n)), int(np.nanmax(n))
+        count = f"{lo}" if lo == hi else f"{lo}–{hi}"
+        lines.append(f"- {name}: {count} replicas a point; the largest standard errors of a row's mean: "
+                     + "; ".join(parts) + ".")
+    if not lines:
+        return []
+    return ["Each point of these tables is an ensemble of replicas whose pitch amplitudes differ by 1e-9 rad "
+            "(`run.replicas`); the results tables carry the standard error of every mean (`ct_stderr`, "
+            "`cp_stderr`, `eta_stderr`) and the replicas' spread, and the figures draw ± one standard error. "
+            "The largest are in the strongest motions (h0/c 0.25 at St 0.45–0.5, where CP reaches 10–30); "
+            "in η they stay below 0.01, under the differences this page discusses:", "", *lines, ""]
 
 
 def _lev_counts(rows, key) -> str:
