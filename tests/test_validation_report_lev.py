@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from ldvm_cosim.validation.lev import Ensemble, ensemble, observed_order
-from ldvm_cosim.validation.report import (lev_convergence_section, lev_regularisation_section,
+from ldvm_cosim.validation.report import (LEV_REGULARISATIONS, LEV_SMOOTH_SCHEMES, lev_convergence_section,
+                                          lev_regularisation_section,
                                           lev_smoothness_section)
 
 
@@ -51,7 +52,7 @@ def test_convergence_section_tabulates_each_dt_fits_the_order_and_draws(tmp_path
 def test_smoothness_section_measures_every_variant_and_draws(tmp_path):
     md = lev_smoothness_section(tmp_path, lambda *_: None, dts=(0.03,))
     table = [line for line in md.splitlines() if line.startswith("| 0.03 |")]
-    assert len(table) == 5                           # 2 LESP_crit × 2 schemes, and no LEVs
+    assert len(table) == 2 * len(LEV_SMOOTH_SCHEMES) + 1   # 2 LESP_crit × the schemes, and no LEVs
     no_lev = [line for line in table if "no LEVs" in line][0]
     assert no_lev.count("| 0.000 ") == 4             # no shedding, no noise
     assert (tmp_path / "lev_smoothness.png").stat().st_size > 10_000
@@ -60,5 +61,5 @@ def test_smoothness_section_measures_every_variant_and_draws(tmp_path):
 def test_regularisation_section_has_a_row_per_variant():
     md = lev_regularisation_section(None, lambda *_: None, dt=0.04, replicas=2, cycles=3)
     rows = [line for line in md.splitlines() if line.startswith("| ") and "±" in line]
-    assert len(rows) == 7
-    assert sum(("(+" in r) or ("(-" in r) for r in rows) == 6   # every variant against the default
+    assert len(rows) == len(LEV_REGULARISATIONS)
+    assert sum(("(+" in r) or ("(-" in r) for r in rows) == len(rows) - 1   # every variant against the default
