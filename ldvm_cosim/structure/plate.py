@@ -651,12 +651,7 @@ class FlexiblePlate(NewmarkState):
         ValueError
             For bad input (naming it), or a non-finite motion; the state is then unchanged.
         """
-        try:
-            dt = float(dt)
-        except (TypeError, ValueError):
-            raise ValueError(f"FlexiblePlate.step: dt = {dt!r}: not a real number") from None
-        if not (math.isfinite(dt) and dt > 0):
-            raise ValueError(f"FlexiblePlate.step: dt = {dt!r}: must be finite and > 0")
+        dt = self._step_size(dt)
         f1 = self.generalised_force(loads)
         if self.motion is not None:
             if rigid is not None:
@@ -668,17 +663,13 @@ class FlexiblePlate(NewmarkState):
             r1 = self._r.copy()
         else:
             r1 = self._check_rigid(rigid)
-        g, b = self.gamma, self.beta
         q0, v0 = self._x, self._v
         fi0, fi1 = self.inertial_force(self._r), self.inertial_force(r1)
-        a0 = self._accel(q0, v0, self._f + fi0)
-        q_hat = q0 + dt * v0 + (0.5 - b) * dt * dt * a0
-        v_hat = v0 + (1.0 - g) * dt * a0
+        q_hat, v_hat = self._predict(dt, self._accel(q0, v0, self._f + fi0))
         k_eff = self._effective(dt)
         rhs = f1 + fi1 - self.damping_matrix @ v_hat
         q1 = np.linalg.solve(k_eff + self.stiffness_matrix, rhs + k_eff @ q_hat)
-        a1 = (q1 - q_hat) / (b * dt * dt)
-        v1 = v_hat + g * dt * a1
+        _, v1 = self._correct(dt, q1, q_hat, v_hat)
         if not (np.all(np.isfinite(q1)) and np.all(np.isfinite(v1))):
             raise ValueError(f"FlexiblePlate.step: the motion is not finite at t = {self._t + dt!r}")
         dq = q1 - q0
@@ -691,13 +682,6 @@ class FlexiblePlate(NewmarkState):
         self._t += dt
         self._n += 1
         return self.body_state()
-
-    def _effective(self, dt):
-        """K_eff = M/(β dt²) + γ C/(β dt), cached for the last dt."""
-        if self._eff_cache is None or self._eff_cache[0] != dt:
-            k_eff = self.mass_matrix / (self.beta * dt * dt) + self.gamma * self.damping_matrix / (self.beta * dt)
-            self._eff_cache = (dt, k_eff)
-        return self._eff_cache[1]
 
     def __repr__(self) -> str:
         return f"FlexiblePlate(n_modes = {self.n_modes}, t = {self._t:.6g}, q = {self._x.tolist()})"

@@ -266,7 +266,7 @@ class TypicalSection(NewmarkState):
         self._unit = np.array([b] + [1.0] * (self.ndof - 1))   # s: heave in semichords
         self._linear = all(s.is_linear for s in self.springs)
         self._minv = np.linalg.inv(self.mass_matrix)
-        self._eff_cache: tuple[float, np.ndarray, np.ndarray] | None = None
+        self._eff_cache: tuple[float, np.ndarray] | None = None
         q_ref = 0.5 * self.rho * self.u_ref**2
         #: reference magnitudes of Q: ½ρU²c for the lift, ½ρU²c² for the moments (Q / load_scale
         #: are the coefficients Cl, Cm, Ch)
@@ -501,19 +501,11 @@ class TypicalSection(NewmarkState):
         -----
         The state is only changed when the step succeeds (both errors leave the state as it was).
         """
-        try:
-            dt = float(dt)
-        except (TypeError, ValueError):
-            raise ValueError(f"TypicalSection.step: dt = {dt!r}: not a real number") from None
-        if not (math.isfinite(dt) and dt > 0):
-            raise ValueError(f"TypicalSection.step: dt = {dt!r}: must be finite and > 0")
+        dt = self._step_size(dt)
         q1 = self.generalised_force(loads)
-        g, b = self.gamma, self.beta
         x0, v0 = self._x, self._v
-        a0 = self._accel(x0, v0, self._f)
-        x_hat = x0 + dt * v0 + (0.5 - b) * dt * dt * a0
-        v_hat = v0 + (1.0 - g) * dt * a0
-        k_eff, k_eff_inv = self._effective(dt)
+        x_hat, v_hat = self._predict(dt, self._accel(x0, v0, self._f))
+        k_eff = self._effective(dt)
         rhs = q1 - self.damping_matrix @ v_hat
         if self._linear:
             # K_eff (x − x̂) + K x = rhs  →  (K_eff + K) x = rhs + K_eff x̂
@@ -521,21 +513,13 @@ class TypicalSection(NewmarkState):
             self.newton_iterations = 0
         else:
             x1 = self._newton(k_eff, x_hat, rhs, x0 + dt * v0)
-        a1 = (x1 - x_hat) / (b * dt * dt)
-        v1 = v_hat + g * dt * a1
+        _, v1 = self._correct(dt, x1, x_hat, v_hat)
         if not (np.all(np.isfinite(x1)) and np.all(np.isfinite(v1))):
             raise ValueError(f"TypicalSection.step: the motion is not finite at t = {self._t + dt!r}")
         self._x, self._v, self._f = x1, v1, q1
         self._t += dt
         self._n += 1
         return self.body_state()
-
-    def _effective(self, dt):
-        """K_eff = M/(β dt²) + γ C/(β dt) (symmetric positive definite), cached for the last dt."""
-        if self._eff_cache is None or self._eff_cache[0] != dt:
-            k_eff = self.mass_matrix / (self.beta * dt * dt) + self.gamma * self.damping_matrix / (self.beta * dt)
-            self._eff_cache = (dt, k_eff, np.linalg.inv(k_eff))
-        return self._eff_cache[1], self._eff_cache[2]
 
     def _newton(self, k_eff, x_hat, rhs, x_start):
         """Solve R(x) = K_eff (x − x̂) + f(x) − rhs = 0, R = ∇Φ, Φ strictly convex (κ ≥ 0).

@@ -64,7 +64,6 @@ the modes, and the cross kinetic term returns it).
 from __future__ import annotations
 
 import json
-import math
 
 import numpy as np
 
@@ -429,18 +428,11 @@ class CoupledSectionPlate(NewmarkState):
         -----
         The state is only changed when the step succeeds.
         """
-        try:
-            dt = float(dt)
-        except (TypeError, ValueError):
-            raise ValueError(f"CoupledSectionPlate.step: dt = {dt!r}: not a real number") from None
-        if not (math.isfinite(dt) and dt > 0):
-            raise ValueError(f"CoupledSectionPlate.step: dt = {dt!r}: must be finite and > 0")
+        dt = self._step_size(dt)
         f1 = self.generalised_force(loads)
-        g, b = self.gamma, self.beta
         x0, v0, f0 = self._x, self._v, self._f
         a0 = self._accel(x0, v0, f0)
-        x_hat = x0 + dt * v0 + (0.5 - b) * dt * dt * a0
-        v_hat = v0 + (1.0 - g) * dt * a0
+        x_hat, v_hat = self._predict(dt, a0)
         k_eff = self._effective(dt)
         c = self.damping_matrix
         rhs = f1 - c @ v_hat
@@ -449,8 +441,7 @@ class CoupledSectionPlate(NewmarkState):
             iterations = 0
         else:
             x1, iterations = self._newton(k_eff, x_hat, rhs, x0 + dt * v0)
-        a1 = (x1 - x_hat) / (b * dt * dt)
-        v1 = v_hat + g * dt * a1
+        a1, v1 = self._correct(dt, x1, x_hat, v_hat)
         if not (np.all(np.isfinite(x1)) and np.all(np.isfinite(v1))):
             raise ValueError(f"CoupledSectionPlate.step: the motion is not finite at t = {self._t + dt!r}")
         nr = self.ndof
@@ -465,13 +456,6 @@ class CoupledSectionPlate(NewmarkState):
         self._n += 1
         self.newton_iterations = iterations
         return self.body_state()
-
-    def _effective(self, dt):
-        """K_eff = M/(β dt²) + γ C/(β dt), cached for the last dt."""
-        if self._eff_cache is None or self._eff_cache[0] != dt:
-            k_eff = self.mass_matrix / (self.beta * dt * dt) + self.gamma * self.damping_matrix / (self.beta * dt)
-            self._eff_cache = (dt, k_eff)
-        return self._eff_cache[1]
 
     def _newton(self, k_eff, x_hat, rhs, x_start):
         """Solve R(x) = K_eff (x − x̂) + f(x) − rhs = 0 (R = ∇Φ, Φ strictly convex), as the section does.
