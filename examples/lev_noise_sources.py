@@ -15,8 +15,15 @@ The reference kinematics of :mod:`ldvm_cosim.validation.lev` (h0/c 0.75, pitch a
   back over the plate: the flow at the TE is reversed and the TEV placement falls back to a spot
   behind the TE), and the share of Σ(Δ²Cl)² in those steps.
 
+* with ``--replicas N`` (N ≥ 2), for each time step and scheme an ensemble of N runs whose pitch
+  amplitudes are 1e-9 rad apart (:data:`ldvm_cosim.validation.lev.PERTURBATION`): the band shares as
+  the ensemble mean ± its standard error, so that two time steps are compared as ensembles, not as
+  one run against another; ``--cycles`` sets the cycles run (the shares are over cycles 2 to the
+  last).
+
     PYTHONPATH=. python examples/lev_noise_sources.py [--dts 0.015,0.0075,0.005] [--lesp 0.19]
         [--schemes '{}' '{"lev_convection": "euler"}'] [--accelerations] [--bursts]
+        [--replicas 4] [--cycles 4] [--workers 2]
 
 ``--schemes`` takes JSON objects of ``Scheme`` fields, plus ``n_nodes`` and ``core_radius``.
 """
@@ -27,6 +34,7 @@ import argparse
 import json
 import math
 from collections import defaultdict
+from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
@@ -35,6 +43,7 @@ from ldvm_cosim.aero.config import Scheme
 from ldvm_cosim.aero.wake import LEV
 from ldvm_cosim.analysis import period_two_bursts
 from ldvm_cosim.motion import anderson
+from ldvm_cosim.validation.lev import PERTURBATION
 
 BANDS = ((10.0, 30.0), (30.0, 100.0), (100.0, math.inf))
 DISTANCES = ((0.0, 0.01), (0.01, 0.03), (0.03, 0.1), (0.1, math.inf))
@@ -62,14 +71,16 @@ def te_flow_reversed(solver) -> bool:
     return float((np.array([w.x[i], w.z[i]]) - te) @ chord) <= 0.0
 
 
-def run(dt: float, lesp: float, overrides: dict, accelerations: bool, bursts: bool = False) -> dict:
-    """One run of the reference kinematics; the band shares and (optionally) the LEV accelerations
-    and the period-2 bursts."""
+def run(dt: float, lesp: float, overrides: dict, accelerations: bool, bursts: bool = False,
+        replica: int = 0, cycles: int = 4) -> dict:
+    """One run of the reference kinematics (pitch amplitude raised by ``replica`` × 1e-9 rad),
+    ``cycles`` cycles; the band shares over cycles 2 to the last and (optionally) the LEV
+    accelerations over the last cycle and the period-2 bursts."""
     kw = dict(overrides)
     n_nodes = kw.pop("n_nodes", 70)
     core = kw.pop("core_radius", 0.02)
-    kin = anderson(0.75, math.radians(15.0), math.radians(90.0), 0.27, reading="pitch_amplitude",
-                   strouhal_basis="heave")
+    kin = anderson(0.75, math.radians(15.0) + PERTURBATION * replica, math.radians(90.0), 0.27,
+                   reading="pitch_amplitude", strouhal_basis="heave")
     motion, period = kin.motion(), 2.0 * math.pi / kin.omega
     cfg = SolverConfig(pivot=1 / 3, lesp_crit=lesp, dt=dt, n_nodes=n_nodes, n_fourier=n_nodes // 2,
                        core_radius=core, scheme=Scheme(**kw),
@@ -80,11 +91,11 @@ def run(dt: float, lesp: float, overrides: dict, accelerations: bool, bursts: bo
     loads = []
     reversed_te = []
     tracks = defaultdict(list)  # an LEV (by birth time) -> (step, x, z, distance from the plate, chord station)
-    for k in range(4 * per):
+    for k in range(cycles * per):
         if bursts:
             reversed_te.append(te_flow_reversed(solver))
         loads.append(solver.step(motion((k + 1) * dt), dt))
-        if accelerations and k >= 3 * per:
+        if accelerations and k >= (cycles - 1) * per:
             x_c, z_c = solver.camber_line()
             le = np.array([x_c[0], z_c[0]])
             chord = np.array([x_c[-1], z_c[-1]]) - le
@@ -130,7 +141,17 @@ def main() -> None:
     ap.add_argument("--schemes", nargs="+", default=["{}", '{"lev_convection": "euler"}'])
     ap.add_argument("--accelerations", action="store_true")
     ap.add_argument("--bursts", action="store_true")
+    ap.add_argument("--replicas", type=int, default=1)
+    ap.add_argument("--cycles", type=int, default=4)
+    ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
+    if args.replicas < 1:
+        ap.error(f"--replicas must be at least 1, got {args.replicas}")
+    if args.cycles < 2:
+        ap.error(f"--cycles must be at least 2 (the shares skip the first), got {args.cycles}")
+    if args.replicas > 1:
+        ensembles(args)
+        return
     bands = " | ".join(f"{lo:g}–{hi:g}×" for lo, hi in BANDS)
     head = f"| dt | scheme | Cl: {bands} | Γ_b: {bands} |"
     if args.accelerations:
@@ -150,6 +171,35 @@ def main() -> None:
                 b = r["bursts"]
                 line += f" {b[0]:.0f} | {b[1]:.0f} | {b[2]:.0f} | {b[3]:.0f} | {b[4]:.2f} |"
             print(line, flush=True)
+
+
+def _one_thread() -> None:
+    """A worker's wake kernels on one thread: the workers share the cores."""
+    import numba
+
+    numba.set_num_threads(1)
+
+
+def _job(job) -> list[float]:
+    dt, lesp, overrides, replica, cycles = job
+    r = run(dt, lesp, overrides, False, False, replica, cycles)
+    return r["cl"] + [sum(r["cl"])]
+
+
+def ensembles(args) -> None:
+    """The Cl band shares per (time step, scheme) as ensemble mean ± standard error over replicas."""
+    cases = [(float(dt), s) for dt in args.dts.split(",") for s in args.schemes]
+    jobs = [(dt, args.lesp, json.loads(s), r, args.cycles) for dt, s in cases for r in range(args.replicas)]
+    with ProcessPoolExecutor(max_workers=args.workers, initializer=_one_thread) as pool:
+        shares = np.array(list(pool.map(_job, jobs))).reshape(len(cases), args.replicas, -1)
+    bands = " | ".join(f"Cl {lo:g}–{hi:g}×" for lo, hi in BANDS)
+    head = f"| dt | scheme | {bands} | Cl above 10× | replicas' range above 10× |"
+    print(head)
+    print("|" + "---|" * (head.count("|") - 1))
+    for (dt, s), sh in zip(cases, shares):
+        m, se = sh.mean(axis=0), sh.std(axis=0, ddof=1) / math.sqrt(sh.shape[0])
+        cells = " | ".join(f"{a:.3f} ± {b:.3f}" for a, b in zip(m, se))
+        print(f"| {dt:g} | {s} | {cells} | {sh[:, -1].min():.3f}–{sh[:, -1].max():.3f} |", flush=True)
 
 
 if __name__ == "__main__":

@@ -17,8 +17,8 @@ from ldvm_cosim.fmu.aero.variables import BY_NAME, OUTPUT_NAMES, VARIABLES  # no
 
 
 @pytest.fixture(scope="module")
-def fmu(tmp_path_factory):
-    return built_fmu(tmp_path_factory.mktemp("fmu"))
+def fmu(fmu_folder):
+    return built_fmu(fmu_folder)
 
 
 def _md(fmu):

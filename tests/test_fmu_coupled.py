@@ -68,8 +68,8 @@ def python_pair():
 
 
 @pytest.fixture(scope="module")
-def fmus(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("coupled_fmus")
+def fmus(fmu_folder):
+    folder = fmu_folder
     return built_fmu(folder, model="aero"), built_fmu(folder, model="section")
 
 

@@ -27,8 +27,8 @@ CONFIG = SolverConfig(hinge=0.75, pivot=0.3, dt=0.015)
 
 
 @pytest.fixture(scope="module")
-def fmu(tmp_path_factory):
-    return built_fmu(tmp_path_factory.mktemp("fmu"))
+def fmu(fmu_folder):
+    return built_fmu(fmu_folder)
 
 
 def _simulate(fmu, times, table, params=PARAMS):

@@ -47,8 +47,8 @@ DISCARD, ERROR = 2, 3
 
 
 @pytest.fixture(scope="module")
-def fmu(tmp_path_factory):
-    return built_fmu(tmp_path_factory.mktemp("fmu"))
+def fmu(fmu_folder):
+    return built_fmu(fmu_folder)
 
 
 @pytest.fixture(scope="module")
@@ -202,8 +202,8 @@ def test_setup_experiment_with_non_finite_start_is_fmi2Error(fmu, start):
         assert math.isfinite(s.get("Cl"))
 
 
-def test_section_fmu_refuses_corrupt_state_with_fmi2Error(tmp_path_factory):
-    fmu = built_fmu(tmp_path_factory.mktemp("section"), model="section")
+def test_section_fmu_refuses_corrupt_state_with_fmi2Error(fmu_folder):
+    fmu = built_fmu(fmu_folder, model="section")
     with SlaveSession(fmu, instance_name="section") as s:
         s.initialise()
         assert s.step(0.015)

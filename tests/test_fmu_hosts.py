@@ -22,8 +22,8 @@ from ldvm_cosim.fmu.aero.variables import vr_of  # noqa: E402
 
 
 @pytest.fixture(scope="module")
-def fmu(tmp_path_factory):
-    return built_fmu(tmp_path_factory.mktemp("fmu"))
+def fmu(fmu_folder):
+    return built_fmu(fmu_folder)
 
 
 @pytest.fixture

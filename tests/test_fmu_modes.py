@@ -21,8 +21,8 @@ PARAMS = {"n_modes": 2, "mode_1": "chebyshev 2", "mode_2": "beam 1 clamped_le", 
 
 
 @pytest.fixture(scope="module")
-def fmu(tmp_path_factory):
-    return built_fmu(tmp_path_factory.mktemp("fmu"))
+def fmu(fmu_folder):
+    return built_fmu(fmu_folder)
 
 
 def _q(t):

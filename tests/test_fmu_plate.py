@@ -40,8 +40,8 @@ def inputs_at(k):
 
 
 @pytest.fixture(scope="module")
-def fmu(tmp_path_factory):
-    return built_fmu(tmp_path_factory.mktemp("plate_fmu"), model="plate")
+def fmu(fmu_folder):
+    return built_fmu(fmu_folder, model="plate")
 
 
 @pytest.fixture(scope="module")
@@ -178,7 +178,7 @@ def test_aero_plate_ssd_connects_name_to_name_and_its_parameters_build():
 
 
 @pytest.mark.slow  # builds and precompiles the aerofoil's FMU as well
-def test_libcosimpy_runs_the_aero_plate_ssd_as_the_python_jacobi_pair(fmu, tmp_path):
+def test_libcosimpy_runs_the_aero_plate_ssd_as_the_python_jacobi_pair(fmu, fmu_folder, tmp_path):
     """interface/systems/aero_plate.ssd under libcosimpy (next to build/LdvmAero.fmu and
     build/LdvmPlate.fmu): the plate released from q_1 = 0.02 in still air, the aerofoil's generalised
     forces and the plate's deflections exchanged every 0.05 — the parallel (Jacobi) explicit scheme,
@@ -200,7 +200,7 @@ def test_libcosimpy_runs_the_aero_plate_ssd_as_the_python_jacobi_pair(fmu, tmp_p
     (tmp_path / "build").mkdir()
     shutil.copy(ssd, tmp_path / "systems")
     shutil.copy(fmu, tmp_path / "build" / "LdvmPlate.fmu")
-    shutil.copy(built_fmu(tmp_path / "aero_fmu", model="aero"), tmp_path / "build" / "LdvmAero.fmu")
+    shutil.copy(built_fmu(fmu_folder, model="aero"), tmp_path / "build" / "LdvmAero.fmu")
     log_output_level(CosimLogLevel.WARNING)
     execution = CosimExecution.from_ssp_file(str(tmp_path / "systems" / ssd.name))
     plate_i = execution.slave_index_from_instance_name("plate")
@@ -322,7 +322,7 @@ def test_aero_section_plate_ssd_connects_name_to_name_and_its_parameters_build()
 
 
 @pytest.mark.slow  # builds and precompiles the aerofoil's FMU as well
-def test_libcosimpy_runs_the_aero_section_plate_ssd_as_the_python_jacobi_scheme(fmu, tmp_path):
+def test_libcosimpy_runs_the_aero_section_plate_ssd_as_the_python_jacobi_scheme(fmu, fmu_folder, tmp_path):
     """interface/systems/aero_section_plate.ssd under libcosimpy (next to build/LdvmAero.fmu,
     build/LdvmSection.fmu and build/LdvmPlate.fmu), 300 steps, against :func:`jacobi_three`. libcosim's
     clock is integer nanoseconds: the FMUs' step is 0.05 to a few ulps, hence a bound, not bitwise."""
@@ -341,7 +341,7 @@ def test_libcosimpy_runs_the_aero_section_plate_ssd_as_the_python_jacobi_scheme(
     shutil.copy(ssd, tmp_path / "systems")
     shutil.copy(fmu, tmp_path / "build" / "LdvmPlate.fmu")
     for model, name in (("aero", "LdvmAero.fmu"), ("section", "LdvmSection.fmu")):
-        shutil.copy(built_fmu(tmp_path / f"{model}_fmu", model=model), tmp_path / "build" / name)
+        shutil.copy(built_fmu(fmu_folder, model=model), tmp_path / "build" / name)
     log_output_level(CosimLogLevel.WARNING)
     execution = CosimExecution.from_ssp_file(str(tmp_path / "systems" / ssd.name))
     assert execution.num_slaves() == 3

@@ -25,8 +25,8 @@ RSS_BOUND_MIB = 16.0
 
 
 @pytest.fixture(scope="module")
-def fmu(tmp_path_factory):
-    return built_fmu(tmp_path_factory.mktemp("fmu"))
+def fmu(fmu_folder):
+    return built_fmu(fmu_folder)
 
 
 @pytest.fixture(scope="module")

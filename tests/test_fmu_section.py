@@ -41,8 +41,8 @@ def loads_at(k):
 
 
 @pytest.fixture(scope="module")
-def fmu(tmp_path_factory):
-    return built_fmu(tmp_path_factory.mktemp("section_fmu"), model="section")
+def fmu(fmu_folder):
+    return built_fmu(fmu_folder, model="section")
 
 
 @pytest.fixture(scope="module")

@@ -250,10 +250,10 @@ def test_the_peak_envelope_over_h_is_within_3_percent(master):
 
 
 @pytest.fixture(scope="module")
-def fmus(tmp_path_factory):
+def fmus(fmu_folder):
     from ldvm_cosim.fmu.testing import built_fmu
 
-    folder = tmp_path_factory.mktemp("gust_fmus")
+    folder = fmu_folder
     return built_fmu(folder, model="aero"), built_fmu(folder, model="section")
 
 

@@ -1,13 +1,17 @@
 """Shared pieces of the FMU tests and benchmarks: one build per process, the Python reference run.
 
-:func:`built_fmu` builds ``LdvmAero.fmu`` (or ``LdvmSection.fmu``) once per process into a folder
-of the caller's choosing (pytest's ``tmp_path_factory``) and returns the same path on later calls,
-so several test modules share one build. :func:`reference_run` runs the Python API over the same
+:func:`built_fmu` builds ``LdvmAero.fmu`` (or ``LdvmSection.fmu``) into a folder of the caller's
+choosing and returns the same path on later calls, so several test modules share one build. The
+folder may be shared by several processes (pytest-xdist's workers): the first one to ask builds, under
+a file lock, and the others wait for it and use its FMU. :func:`reference_run` runs the Python API over the same
 motion the way the FMU does (reset to the initial state, then one ``step`` per communication step).
 """
 
 from __future__ import annotations
 
+import os
+import shutil
+import tempfile
 from pathlib import Path
 
 from ..aero.state import BodyState
@@ -21,31 +25,42 @@ _BUILT: dict[str, Path] = {}
 def built_fmu(folder, *, bundle_package: bool = True, model: str = "aero") -> Path:
     """``LdvmAero.fmu`` (``model="section"``: ``LdvmSection.fmu``) built into ``folder``.
 
-    Once per process, model and option; later calls return the same path.
+    Once per folder, model and option, across processes: a process that finds the FMU already built
+    in ``folder`` (by itself or by another process) uses it. The build runs under a file lock and
+    lands in ``folder`` by an atomic rename, so a waiting process never sees half an FMU.
 
     Parameters
     ----------
     folder : str or Path
-        Where to build (e.g. from pytest's ``tmp_path_factory``); the FMU goes into its ``bundled/`` or
-        ``plain/`` subfolder.
+        Where to build (e.g. a folder that pytest-xdist's workers share); the FMU goes into its
+        ``bundled/`` or ``plain/`` subfolder.
     bundle_package : bool, optional
         As for :func:`~.build.build_fmu`.
     model : str, optional
-        "aero" or "section".
+        "aero", "section" or "plate".
 
     Returns
     -------
     Path
         The FMU.
     """
+    from filelock import FileLock
+
     from .build import MODELS, build_fmu
 
-    key = f"{model}:bundle={bundle_package}"
+    key = f"{Path(folder).resolve()}:{model}:bundle={bundle_package}"
     path = _BUILT.get(key)
     if path is None or not path.is_file():
-        name = f"{MODELS[model].identifier}.fmu"
-        path = build_fmu(Path(folder) / ("bundled" if bundle_package else "plain") / name, model=model,
-                         bundle_package=bundle_package)
+        path = Path(folder) / ("bundled" if bundle_package else "plain") / f"{MODELS[model].identifier}.fmu"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with FileLock(str(path) + ".lock"):
+            if not path.is_file():
+                scratch = Path(tempfile.mkdtemp(prefix=".building-", dir=path.parent))
+                try:
+                    built = build_fmu(scratch / path.name, model=model, bundle_package=bundle_package)
+                    os.replace(built, path)
+                finally:
+                    shutil.rmtree(scratch, ignore_errors=True)
         _BUILT[key] = path
     return path
 
