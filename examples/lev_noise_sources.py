@@ -15,6 +15,12 @@ The reference kinematics of :mod:`ldvm_cosim.validation.lev` (h0/c 0.75, pitch a
   back over the plate: the flow at the TE is reversed and the TEV placement falls back to a spot
   behind the TE), and the share of Σ(Δ²Cl)² in those steps.
 
+* with ``--impulse``, every vortex kept (no far-wake management) and, beside the pressure Cl, the
+  band shares of the lift from the vortex impulse (:mod:`ldvm_cosim.aero.impulse`: from where the
+  vorticity is and how strong, not through the pressure) and of the pressure Cl filtered by
+  (1, 2, 1)/4 (the impulse's central difference cancels a step-to-step alternation, so this is the
+  like-for-like comparison): a band the impulse lift shares is in the vortex system's motion, not in
+  the evaluation of the pressure;
 * with ``--replicas N`` (N ≥ 2), for each time step and scheme an ensemble of N runs whose pitch
   amplitudes are 1e-9 rad apart (:data:`ldvm_cosim.validation.lev.PERTURBATION`): the band shares as
   the ensemble mean ± its standard error, so that two time steps are compared as ensembles, not as
@@ -23,7 +29,7 @@ The reference kinematics of :mod:`ldvm_cosim.validation.lev` (h0/c 0.75, pitch a
 
     PYTHONPATH=. python examples/lev_noise_sources.py [--dts 0.015,0.0075,0.005] [--lesp 0.19]
         [--schemes '{}' '{"lev_convection": "euler"}'] [--accelerations] [--bursts]
-        [--replicas 4] [--cycles 4] [--workers 2]
+        [--impulse] [--replicas 4] [--cycles 4] [--workers 2]
 
 ``--schemes`` takes JSON objects of ``Scheme`` fields, plus ``n_nodes`` and ``core_radius``.
 """
@@ -40,6 +46,7 @@ import numpy as np
 
 from ldvm_cosim import AeroSolver, SolverConfig, WakeManagement
 from ldvm_cosim.aero.config import Scheme
+from ldvm_cosim.aero.impulse import impulse_force, vorticity_moments
 from ldvm_cosim.aero.wake import LEV
 from ldvm_cosim.analysis import period_two_bursts
 from ldvm_cosim.motion import anderson
@@ -72,10 +79,11 @@ def te_flow_reversed(solver) -> bool:
 
 
 def run(dt: float, lesp: float, overrides: dict, accelerations: bool, bursts: bool = False,
-        replica: int = 0, cycles: int = 4) -> dict:
+        replica: int = 0, cycles: int = 4, impulse: bool = False) -> dict:
     """One run of the reference kinematics (pitch amplitude raised by ``replica`` × 1e-9 rad),
     ``cycles`` cycles; the band shares over cycles 2 to the last and (optionally) the LEV
-    accelerations over the last cycle and the period-2 bursts."""
+    accelerations over the last cycle, the period-2 bursts and the impulse lift's bands (then with
+    every vortex kept)."""
     kw = dict(overrides)
     n_nodes = kw.pop("n_nodes", 70)
     core = kw.pop("core_radius", 0.02)
@@ -84,17 +92,23 @@ def run(dt: float, lesp: float, overrides: dict, accelerations: bool, bursts: bo
     motion, period = kin.motion(), 2.0 * math.pi / kin.omega
     cfg = SolverConfig(pivot=1 / 3, lesp_crit=lesp, dt=dt, n_nodes=n_nodes, n_fourier=n_nodes // 2,
                        core_radius=core, scheme=Scheme(**kw),
-                       wake=WakeManagement(remove_beyond=10, merge_beyond=3, merge_tolerance=1e-4))
+                       wake=WakeManagement() if impulse else WakeManagement(remove_beyond=10, merge_beyond=3,
+                                                                merge_tolerance=1e-4))
     solver = AeroSolver(cfg)
     solver.reset(motion(0.0))
     per = int(round(period / dt))
     loads = []
     reversed_te = []
     tracks = defaultdict(list)  # an LEV (by birth time) -> (step, x, z, distance from the plate, chord station)
+    moments = []
     for k in range(cycles * per):
         if bursts:
             reversed_te.append(te_flow_reversed(solver))
-        loads.append(solver.step(motion((k + 1) * dt), dt))
+        before = solver.wake
+        body = motion((k + 1) * dt)
+        loads.append(solver.step(body, dt))
+        if impulse:
+            moments.append(vorticity_moments(solver, before, loads[-1], dt, body.alpha))
         if accelerations and k >= (cycles - 1) * per:
             x_c, z_c = solver.camber_line()
             le = np.array([x_c[0], z_c[0]])
@@ -106,9 +120,17 @@ def run(dt: float, lesp: float, overrides: dict, accelerations: bool, bursts: bo
             for i in np.flatnonzero(w.kind == LEV):
                 r = np.array([w.x[i], w.z[i]]) - le
                 tracks[float(w.birth[i])].append((k, w.x[i], w.z[i], abs(r @ n), (r @ t) / length))
+    if impulse:
+        _, f_z = impulse_force(*np.array(moments).T, dt)  # steps 1 … n−2
+        cl_all = np.array([ld.cl for ld in loads])
+        window = slice(per - 1, None)  # from the step after the first cycle
+        out_impulse = {"cl_filtered": band_shares(np.convolve(cl_all, [0.25, 0.5, 0.25], "valid")[window], dt, period),
+                       "cl_impulse": band_shares(f_z[window] / 0.5, dt, period)}
     loads = loads[per:]
     out = {"cl": band_shares([ld.cl for ld in loads], dt, period),
            "gamma_bound": band_shares([ld.gamma_bound for ld in loads], dt, period)}
+    if impulse:
+        out.update(out_impulse)
     if bursts:
         cl = np.array([ld.cl for ld in loads])
         d2 = np.diff(cl, 2)
@@ -141,6 +163,7 @@ def main() -> None:
     ap.add_argument("--schemes", nargs="+", default=["{}", '{"lev_convection": "euler"}'])
     ap.add_argument("--accelerations", action="store_true")
     ap.add_argument("--bursts", action="store_true")
+    ap.add_argument("--impulse", action="store_true")
     ap.add_argument("--replicas", type=int, default=1)
     ap.add_argument("--cycles", type=int, default=4)
     ap.add_argument("--workers", type=int, default=2)
@@ -159,17 +182,22 @@ def main() -> None:
     if args.bursts:
         head += (" period-2 bursts | top 1 % of steps: % of Σ(Δ²Cl)² | TE flow reversed: % of steps | "
                  "% of Σ(Δ²Cl)² | max abs Δ²Cl |")
+    if args.impulse:
+        head += f" Cl (1,2,1)/4: {bands} | impulse Cl: {bands} |"
     print(head)
     print("|" + "---|" * (head.count("|") - 1))
     for dt in (float(x) for x in args.dts.split(",")):
         for s in args.schemes:
-            r = run(dt, args.lesp, json.loads(s), args.accelerations, args.bursts)
+            r = run(dt, args.lesp, json.loads(s), args.accelerations, args.bursts, cycles=args.cycles,
+                    impulse=args.impulse)
             line = f"| {dt:g} | {s} | " + " | ".join(f"{v:.3f}" for v in r["cl"] + r["gamma_bound"]) + " |"
             if args.accelerations:
                 line += " " + " | ".join(f"{v:.1f}" for v in r["accelerations"]) + " |"
             if args.bursts:
                 b = r["bursts"]
                 line += f" {b[0]:.0f} | {b[1]:.0f} | {b[2]:.0f} | {b[3]:.0f} | {b[4]:.2f} |"
+            if args.impulse:
+                line += " " + " | ".join(f"{v:.3f}" for v in r["cl_filtered"] + r["cl_impulse"]) + " |"
             print(line, flush=True)
 
 
@@ -180,26 +208,36 @@ def _one_thread() -> None:
     numba.set_num_threads(1)
 
 
-def _job(job) -> list[float]:
-    dt, lesp, overrides, replica, cycles = job
-    r = run(dt, lesp, overrides, False, False, replica, cycles)
-    return r["cl"] + [sum(r["cl"])]
+SERIES = (("cl", "Cl"), ("cl_filtered", "Cl (1,2,1)/4"), ("cl_impulse", "impulse Cl"))
+
+
+def _job(job) -> list[list[float]]:
+    """Per series (pressure Cl; with the impulse also the filtered and the impulse Cl): the band
+    shares and their sum."""
+    dt, lesp, overrides, replica, cycles, impulse = job
+    r = run(dt, lesp, overrides, False, False, replica, cycles, impulse)
+    return [r[key] + [sum(r[key])] for key, _ in SERIES if key in r]
 
 
 def ensembles(args) -> None:
     """The Cl band shares per (time step, scheme) as ensemble mean ± standard error over replicas."""
     cases = [(float(dt), s) for dt in args.dts.split(",") for s in args.schemes]
-    jobs = [(dt, args.lesp, json.loads(s), r, args.cycles) for dt, s in cases for r in range(args.replicas)]
+    jobs = [(dt, args.lesp, json.loads(s), r, args.cycles, args.impulse)
+            for dt, s in cases for r in range(args.replicas)]
     with ProcessPoolExecutor(max_workers=args.workers, initializer=_one_thread) as pool:
-        shares = np.array(list(pool.map(_job, jobs))).reshape(len(cases), args.replicas, -1)
-    bands = " | ".join(f"Cl {lo:g}–{hi:g}×" for lo, hi in BANDS)
-    head = f"| dt | scheme | {bands} | Cl above 10× | replicas' range above 10× |"
+        shares = np.array(list(pool.map(_job, jobs)))  # (job, series, band)
+    shares = shares.reshape(len(cases), args.replicas, *shares.shape[1:])
+    bands = " | ".join(f"{lo:g}–{hi:g}×" for lo, hi in BANDS)
+    head = f"| dt | scheme | load | {bands} | above 10× | each replica above 10× |"
     print(head)
     print("|" + "---|" * (head.count("|") - 1))
-    for (dt, s), sh in zip(cases, shares):
-        m, se = sh.mean(axis=0), sh.std(axis=0, ddof=1) / math.sqrt(sh.shape[0])
-        cells = " | ".join(f"{a:.3f} ± {b:.3f}" for a, b in zip(m, se))
-        print(f"| {dt:g} | {s} | {cells} | {sh[:, -1].min():.3f}–{sh[:, -1].max():.3f} |", flush=True)
+    for (dt, s), per_case in zip(cases, shares):
+        for k in range(per_case.shape[1]):
+            sh = per_case[:, k, :]
+            m, se = sh.mean(axis=0), sh.std(axis=0, ddof=1) / math.sqrt(sh.shape[0])
+            cells = " | ".join(f"{a:.3f} ± {b:.3f}" for a, b in zip(m, se))
+            each = ", ".join(f"{v:.3f}" for v in sh[:, -1])
+            print(f"| {dt:g} | {s} | {SERIES[k][1]} | {cells} | {each} |", flush=True)
 
 
 if __name__ == "__main__":

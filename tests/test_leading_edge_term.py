@@ -24,6 +24,7 @@ import pytest
 from ldvm_cosim import AeroSolver, BodyState, SolverConfig
 from ldvm_cosim.aero.chord import ChordGrid
 from ldvm_cosim.aero.config import Scheme
+from ldvm_cosim.aero.impulse import impulse_force, vorticity_moments
 from ldvm_cosim.aero.kernels import induced_velocity
 from ldvm_cosim.aero.loads import pressure_loads
 from ldvm_cosim.motion import anderson
@@ -70,36 +71,6 @@ def impulsive_normal_force(grid, a_after, a_dot, gamma_le_dot, alpha, pivot=0.25
     with_rates = pressure_loads(grid, a_after, a_dot, gamma_le_dot, v_t, zeros, zeros, alpha, 1.0, 1.0, pivot)
     no_rates = pressure_loads(grid, a_after, np.zeros_like(a_dot), 0.0, v_t, zeros, zeros, alpha, 1.0, 1.0, pivot)
     return with_rates.cn - no_rates.cn
-
-
-def vorticity_moments(solver: AeroSolver, previous_wake, loads, dt: float, alpha: float) -> tuple[float, float]:
-    """(Σ Γ_k x_k, Σ Γ_k z_k) of all the vorticity at the time of ``loads`` [length³/time].
-
-    The solver evaluates the loads of a step with the old free vortices where they were at the start
-    of the step (``previous_wake``), the vortices shed in the step at their placement points and the
-    bound sheet at the end of the step, and only then convects. A vortex shed in the step was
-    convected by forward Euler with the velocity stored in ``wake.vx, wake.vz``, so its placement
-    point is (x − dt·vx, z − dt·vz). The bound sheet of a flat plate, γ(x) dx with x from the leading
-    edge at inertial (X_LE, Z_LE), contributes Γ_b (X_LE, Z_LE) + M_1 (cos α, −sin α), with
-    Γ_b = πcU(A_0 + A_1/2) and M_1 = ∫_0^c γ x dx = πUc²(A_0/4 + A_1/4 − A_2/8).
-    """
-    wake = solver.wake
-    n_new = 2 if loads.lev_shed else 1
-    m_old = len(wake.x) - n_new
-    assert len(previous_wake.x) == m_old  # no far-wake management in these runs
-    gx = float(np.sum(previous_wake.gamma * previous_wake.x))
-    gz = float(np.sum(previous_wake.gamma * previous_wake.z))
-    new = slice(m_old, None)
-    gx += float(np.sum(wake.gamma[new] * (wake.x[new] - dt * wake.vx[new])))
-    gz += float(np.sum(wake.gamma[new] * (wake.z[new] - dt * wake.vz[new])))
-    a = solver.fourier
-    c, u = solver.config.chord, solver.config.u_ref
-    gamma_b = math.pi * c * u * (a[0] + 0.5 * a[1])
-    m1 = math.pi * u * c * c * (0.25 * a[0] + 0.25 * a[1] - 0.125 * a[2])
-    x_cl, z_cl = solver.camber_line()
-    gx += gamma_b * float(x_cl[0]) + m1 * math.cos(alpha)
-    gz += gamma_b * float(z_cl[0]) - m1 * math.sin(alpha)
-    return gx, gz
 
 
 def run_with_impulse(lev_pressure_correction: bool, n_steps: int = 450, dt: float = 0.015, core: float | None = None):
@@ -210,7 +181,7 @@ def test_pressure_force_matches_vortex_impulse_force_with_lev_shedding():
     infinity, the plate has no volume and the total circulation is zero (Kelvin), so the force on the
     plate is F = −dI/dt (Wu 1981): F_x = ρ d/dt Σ Γ z, F_z = −ρ d/dt Σ Γ x. Lift is F_z, the normal force
     F·n with n = (sin α, cos α). dI/dt is the central difference of the moments
-    (:func:`vorticity_moments`) over two steps.
+    (:func:`ldvm_cosim.aero.impulse.vorticity_moments`) over two steps.
 
     Comparison. The pressure integral takes dA_n/dt by BDF2 and so passes on the step-to-step
     (odd–even) alternation that LEV shedding gives the Fourier coefficients; the central
@@ -238,8 +209,7 @@ def test_pressure_force_matches_vortex_impulse_force_with_lev_shedding():
     t, alpha, cn, cl, shed, gx, gz, period = run_with_impulse(lev_pressure_correction=True)
     dt = t[1] - t[0]
     q_c = 0.5  # ½ρU²c, non-dimensional
-    f_x = (gz[2:] - gz[:-2]) / (2.0 * dt)
-    f_z = -(gx[2:] - gx[:-2]) / (2.0 * dt)
+    f_x, f_z = impulse_force(gx, gz, dt)
     a_mid = alpha[1:-1]
     cn_impulse = (f_x * np.sin(a_mid) + f_z * np.cos(a_mid)) / q_c
     cl_impulse = f_z / q_c
@@ -262,8 +232,7 @@ def test_pressure_force_matches_vortex_impulse_force_with_lev_shedding():
 
     # the same comparison without the leading-edge term fails by far
     t0, alpha0, cn0, _, _, gx0, gz0, _ = run_with_impulse(lev_pressure_correction=False)
-    f_x0 = (gz0[2:] - gz0[:-2]) / (2.0 * dt)
-    f_z0 = -(gx0[2:] - gx0[:-2]) / (2.0 * dt)
+    f_x0, f_z0 = impulse_force(gx0, gz0, dt)
     cn_impulse0 = (f_x0 * np.sin(alpha0[1:-1]) + f_z0 * np.cos(alpha0[1:-1])) / q_c
     d_cn0 = (np.convolve(cn0, smooth, mode="valid") - cn_impulse0)[t0[1:-1] > period]
     assert rms(d_cn0) > 10 * 0.03

@@ -10,6 +10,7 @@ One concern a module:
 * :mod:`.chord`, :mod:`.camber`, :mod:`.deformation`, :mod:`.kinematics` — the chord's
   discretisation, camber lines, time-varying camber (the flap), the body's motion;
 * :mod:`.lesp`, :mod:`.loads` — the Kelvin/LESP solve, the loads;
+* :mod:`.impulse` — the vortex-impulse force, a check of the loads that bypasses the pressure;
 * :mod:`.gust` — the frozen vertical gust: the history of inputs at the leading edge that defines
   its field (``AeroSolver.step``'s ``gust``);
 * :mod:`.wake`, :mod:`.penetration`, :mod:`.wake_management` — the free vortices, no vortex
