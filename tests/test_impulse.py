@@ -39,3 +39,41 @@ def test_a_managed_wake_is_refused_by_name():
     config = SolverConfig(dt=0.05, wake=WakeManagement(remove_beyond=2.0))
     with pytest.raises(ValueError, match="far-wake management"):
         _run(config, 200, 0.05)
+
+
+def test_the_lev_loads_ripple_at_10_to_30_times_the_motion_frequency_is_in_the_impulse_too():
+    """With LEVs (the reference kinematics, LESP_crit 0.19, dt 0.015, 140 nodes, cycles 2–3), the
+    share of the lift's variance between 10 and 30 times the motion frequency is the same, within
+    15 %, whether the lift comes from the pressure (filtered by (1, 2, 1)/4, as the impulse's central
+    difference filters) or from the vortex impulse: that ripple is the vortices' own motion, not the
+    pressure evaluation's (docs/formulation.md §12). Measured here: 0.106 % and 0.100 % (501 LEVs).
+    Can fail: any part of the band that came from the pressure evaluation (the rates Ȧ_n, the
+    leading-edge term) would be missing from the impulse lift."""
+    from ldvm_cosim.analysis import high_frequency_fraction
+    from ldvm_cosim.motion import anderson
+
+    kin = anderson(0.75, math.radians(15.0), math.radians(90.0), 0.27, reading="pitch_amplitude",
+                   strouhal_basis="heave")
+    motion, period, dt = kin.motion(), 2 * math.pi / kin.omega, 0.015
+    config = SolverConfig(pivot=1 / 3, lesp_crit=0.19, dt=dt, n_nodes=140, n_fourier=70)
+    solver = AeroSolver(config)
+    solver.reset(motion(0.0))
+    per = int(round(period / dt))
+    cl, moments, n_lev = [], [], 0
+    for k in range(3 * per):
+        before, body = solver.wake, motion((k + 1) * dt)
+        loads = solver.step(body, dt)
+        n_lev += bool(loads.lev_shed)
+        cl.append(loads.cl)
+        moments.append(vorticity_moments(solver, before, loads, dt, body.alpha))
+    _, f_z = impulse_force(*np.array(moments).T, dt)
+    window = slice(per - 1, None)
+    pressure = np.convolve(cl, [0.25, 0.5, 0.25], "valid")[window]
+    impulse = f_z[window] / 0.5
+
+    def band(y):
+        return high_frequency_fraction(y, dt, period, 10.0) - high_frequency_fraction(y, dt, period, 30.0)
+
+    assert n_lev > 50  # LEVs are shed
+    assert band(pressure) > 5e-4  # the ripple is there
+    assert band(impulse) == pytest.approx(band(pressure), rel=0.15)
