@@ -1,14 +1,16 @@
-"""Shared pieces of the FMU tests and benchmarks: one build per process, the Python reference run.
+"""Shared pieces of the FMU tests and benchmarks: one build per folder, the Python reference run.
 
 :func:`built_fmu` builds ``LdvmAero.fmu`` (or ``LdvmSection.fmu``) into a folder of the caller's
 choosing and returns the same path on later calls, so several test modules share one build. The
 folder may be shared by several processes (pytest-xdist's workers): the first one to ask builds, under
-a file lock, and the others wait for it and use its FMU. :func:`reference_run` runs the Python API over the same
+a file lock (``filelock``, from the test extras; without it, no lock: one process per folder), and
+the others wait for it and use its FMU. :func:`reference_run` runs the Python API over the same
 motion the way the FMU does (reset to the initial state, then one ``step`` per communication step).
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
 import tempfile
@@ -44,16 +46,19 @@ def built_fmu(folder, *, bundle_package: bool = True, model: str = "aero") -> Pa
     Path
         The FMU.
     """
-    from filelock import FileLock
-
     from .build import MODELS, build_fmu
+
+    try:
+        from filelock import FileLock
+    except ImportError:  # outside the test extras: one process per folder
+        FileLock = None
 
     key = f"{Path(folder).resolve()}:{model}:bundle={bundle_package}"
     path = _BUILT.get(key)
     if path is None or not path.is_file():
         path = Path(folder) / ("bundled" if bundle_package else "plain") / f"{MODELS[model].identifier}.fmu"
         path.parent.mkdir(parents=True, exist_ok=True)
-        with FileLock(str(path) + ".lock"):
+        with FileLock(str(path) + ".lock") if FileLock else contextlib.nullcontext():
             if not path.is_file():
                 scratch = Path(tempfile.mkdtemp(prefix=".building-", dir=path.parent))
                 try:
