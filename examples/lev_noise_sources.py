@@ -22,10 +22,10 @@ The reference kinematics of :mod:`ldvm_cosim.validation.lev` (h0/c 0.75, pitch a
   like-for-like comparison): a band the impulse lift shares is in the vortex system's motion, not in
   the evaluation of the pressure;
 * with ``--replicas N`` (N ≥ 2), for each time step and scheme an ensemble of N runs whose pitch
-  amplitudes are 1e-9 rad apart (:data:`ldvm_cosim.validation.lev.PERTURBATION`): the band shares as
-  the ensemble mean ± its standard error, so that two time steps are compared as ensembles, not as
-  one run against another; ``--cycles`` sets the cycles run (the shares are over cycles 2 to the
-  last).
+  amplitudes are 1e-9 rad apart (:data:`ldvm_cosim.validation.lev.PERTURBATION`): the band shares
+  of Cl, Cd and Cm as the ensemble mean ± its standard error, so that two time steps are compared
+  as ensembles, not as one run against another; ``--cycles`` sets the cycles run (the shares are
+  over cycles 2 to the last).
 
     PYTHONPATH=. python examples/lev_noise_sources.py [--dts 0.015,0.0075,0.005] [--lesp 0.19]
         [--schemes '{}' '{"lev_convection": "euler"}'] [--accelerations] [--bursts]
@@ -128,6 +128,8 @@ def run(dt: float, lesp: float, overrides: dict, accelerations: bool, bursts: bo
                        "cl_impulse": band_shares(f_z[window] / 0.5, dt, period)}
     loads = loads[per:]
     out = {"cl": band_shares([ld.cl for ld in loads], dt, period),
+           "cd": band_shares([ld.cd for ld in loads], dt, period),
+           "cm": band_shares([ld.cm for ld in loads], dt, period),
            "gamma_bound": band_shares([ld.gamma_bound for ld in loads], dt, period)}
     if impulse:
         out.update(out_impulse)
@@ -208,11 +210,12 @@ def _one_thread() -> None:
     numba.set_num_threads(1)
 
 
-SERIES = (("cl", "Cl"), ("cl_filtered", "Cl (1,2,1)/4"), ("cl_impulse", "impulse Cl"))
+SERIES = (("cl", "Cl"), ("cd", "Cd"), ("cm", "Cm"), ("cl_filtered", "Cl (1,2,1)/4"),
+          ("cl_impulse", "impulse Cl"))
 
 
 def _job(job) -> list[list[float]]:
-    """Per series (pressure Cl; with the impulse also the filtered and the impulse Cl): the band
+    """Per series (Cl, Cd, Cm; with the impulse also the filtered and the impulse Cl): the band
     shares and their sum."""
     dt, lesp, overrides, replica, cycles, impulse = job
     r = run(dt, lesp, overrides, False, False, replica, cycles, impulse)
@@ -220,7 +223,8 @@ def _job(job) -> list[list[float]]:
 
 
 def ensembles(args) -> None:
-    """The Cl band shares per (time step, scheme) as ensemble mean ± standard error over replicas."""
+    """The band shares of Cl, Cd and Cm per (time step, scheme) as ensemble mean ± standard error
+    over the replicas."""
     cases = [(float(dt), s) for dt in args.dts.split(",") for s in args.schemes]
     jobs = [(dt, args.lesp, json.loads(s), r, args.cycles, args.impulse)
             for dt, s in cases for r in range(args.replicas)]
