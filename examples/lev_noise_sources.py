@@ -29,7 +29,7 @@ The reference kinematics of :mod:`ldvm_cosim.validation.lev` (h0/c 0.75, pitch a
 
     PYTHONPATH=. python examples/lev_noise_sources.py [--dts 0.015,0.0075,0.005] [--lesp 0.19]
         [--schemes '{}' '{"lev_convection": "euler"}'] [--accelerations] [--bursts]
-        [--impulse] [--replicas 4] [--cycles 4] [--workers 2]
+        [--impulse] [--replicas 4 | --replica K] [--cycles 4] [--workers 2]
 
 ``--schemes`` takes JSON objects of ``Scheme`` fields, plus ``n_nodes`` and ``core_radius``.
 """
@@ -167,6 +167,8 @@ def main() -> None:
     ap.add_argument("--bursts", action="store_true")
     ap.add_argument("--impulse", action="store_true")
     ap.add_argument("--replicas", type=int, default=1)
+    ap.add_argument("--replica", type=int, default=0,
+                    help="without --replicas: run this replica (pitch amplitude raised by it × 1e-9 rad)")
     ap.add_argument("--cycles", type=int, default=4)
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
@@ -190,8 +192,8 @@ def main() -> None:
     print("|" + "---|" * (head.count("|") - 1))
     for dt in (float(x) for x in args.dts.split(",")):
         for s in args.schemes:
-            r = run(dt, args.lesp, json.loads(s), args.accelerations, args.bursts, cycles=args.cycles,
-                    impulse=args.impulse)
+            r = run(dt, args.lesp, json.loads(s), args.accelerations, args.bursts, replica=args.replica,
+                    cycles=args.cycles, impulse=args.impulse)
             line = f"| {dt:g} | {s} | " + " | ".join(f"{v:.3f}" for v in r["cl"] + r["gamma_bound"]) + " |"
             if args.accelerations:
                 line += " " + " | ".join(f"{v:.1f}" for v in r["accelerations"]) + " |"
