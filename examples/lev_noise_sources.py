@@ -49,8 +49,7 @@ from ldvm_cosim.aero.config import Scheme
 from ldvm_cosim.aero.impulse import impulse_force, vorticity_moments
 from ldvm_cosim.aero.wake import LEV
 from ldvm_cosim.analysis import period_two_bursts
-from ldvm_cosim.motion import anderson
-from ldvm_cosim.validation.lev import PERTURBATION
+from ldvm_cosim.validation.lev import case_kinematics
 
 BANDS = ((10.0, 30.0), (30.0, 100.0), (100.0, math.inf))
 DISTANCES = ((0.0, 0.01), (0.01, 0.03), (0.03, 0.1), (0.1, math.inf))
@@ -87,8 +86,7 @@ def run(dt: float, lesp: float, overrides: dict, accelerations: bool, bursts: bo
     kw = dict(overrides)
     n_nodes = kw.pop("n_nodes", 70)
     core = kw.pop("core_radius", 0.02)
-    kin = anderson(0.75, math.radians(15.0) + PERTURBATION * replica, math.radians(90.0), 0.27,
-                   reading="pitch_amplitude", strouhal_basis="heave")
+    kin = case_kinematics("reference", replica)
     motion, period = kin.motion(), 2.0 * math.pi / kin.omega
     cfg = SolverConfig(pivot=1 / 3, lesp_crit=lesp, dt=dt, n_nodes=n_nodes, n_fourier=n_nodes // 2,
                        core_radius=core, scheme=Scheme(**kw),

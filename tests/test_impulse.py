@@ -50,10 +50,9 @@ def test_the_lev_loads_ripple_at_10_to_30_times_the_motion_frequency_is_in_the_i
     Can fail: any part of the band that came from the pressure evaluation (the rates Ȧ_n, the
     leading-edge term) would be missing from the impulse lift."""
     from ldvm_cosim.analysis import high_frequency_fraction
-    from ldvm_cosim.motion import anderson
+    from ldvm_cosim.validation.lev import case_kinematics
 
-    kin = anderson(0.75, math.radians(15.0), math.radians(90.0), 0.27, reading="pitch_amplitude",
-                   strouhal_basis="heave")
+    kin = case_kinematics("reference")
     motion, period, dt = kin.motion(), 2 * math.pi / kin.omega, 0.015
     config = SolverConfig(pivot=1 / 3, lesp_crit=0.19, dt=dt, n_nodes=140, n_fourier=70)
     solver = AeroSolver(config)

@@ -17,15 +17,14 @@ import pytest
 from ldvm_cosim import AeroSolver, SolverConfig
 from ldvm_cosim.aero.config import Scheme
 from ldvm_cosim.analysis import high_frequency_fraction
-from ldvm_cosim.motion import anderson
+from ldvm_cosim.validation.lev import case_kinematics
 
 DT = 0.015
 
 
 def reference_kinematics():
     """h0/c 0.75, pitch amplitude 15°, ψ 90°, St 0.27 on the heave basis."""
-    return anderson(0.75, math.radians(15.0), math.radians(90.0), 0.27, reading="pitch_amplitude",
-                    strouhal_basis="heave")
+    return case_kinematics("reference")
 
 
 def cycle_two(scheme: Scheme, n_nodes: int) -> dict:

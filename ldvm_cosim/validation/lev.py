@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["PERTURBATION", "CASES", "MAX_AOA", "LOADS", "Ensemble", "case_label", "ensemble", "smoothness", "observed_order"]
+__all__ = ["PERTURBATION", "CASES", "MAX_AOA", "LOADS", "Ensemble", "case_label", "case_kinematics", "ensemble", "smoothness", "observed_order"]
 
 #: The pitch-amplitude step between replicas [rad].
 PERTURBATION = 1e-9
@@ -76,7 +76,9 @@ def _config(case: str, dt: float, lesp_crit=CASE_LESP, scheme: dict | None = Non
                         **({"wake": wake} if wake is not None else {}), **extra)
 
 
-def _kinematics(case: str, replica: int):
+def case_kinematics(case: str, replica: int = 0):
+    """The kinematics of :data:`CASES` ``case``, its pitch amplitude raised by ``replica`` ×
+    :data:`PERTURBATION` (a replica of an ensemble; 0: the case itself)."""
     from ..motion import anderson
 
     h0, amp, psi, st, _, _ = CASES[case]
@@ -93,7 +95,7 @@ def _one_run(job) -> tuple[float, float, float]:
 
     numba.set_num_threads(1)
     case, dt, replica, cycles, first, overrides = job
-    kin = _kinematics(case, replica)
+    kin = case_kinematics(case, replica)
     period = 2 * math.pi / kin.omega
     hist = simulate(_config(case, dt, **overrides), kin.motion(), duration=cycles * period)
     a = cycle_analysis(hist, period, cycles=(first, cycles))
@@ -166,7 +168,7 @@ def _smoothness_job(job) -> dict:
 
     numba.set_num_threads(1)
     dt, lesp_crit, scheme, n_nodes, cycles = job
-    kin = _kinematics("reference", 0)
+    kin = case_kinematics("reference")
     motion, period = kin.motion(), 2 * math.pi / kin.omega
     solver = AeroSolver(_config("reference", dt, lesp_crit=lesp_crit, scheme=scheme, n_nodes=n_nodes))
     solver.reset(motion(0.0))
