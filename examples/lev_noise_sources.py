@@ -44,12 +44,11 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
-from ldvm_cosim import AeroSolver, SolverConfig, WakeManagement
-from ldvm_cosim.aero.config import Scheme
+from ldvm_cosim import AeroSolver, WakeManagement
 from ldvm_cosim.aero.impulse import impulse_force, vorticity_moments
 from ldvm_cosim.aero.wake import LEV
 from ldvm_cosim.analysis import period_two_bursts
-from ldvm_cosim.validation.lev import case_kinematics
+from ldvm_cosim.validation.lev import case_config, case_kinematics
 
 BANDS = ((10.0, 30.0), (30.0, 100.0), (100.0, math.inf))
 DISTANCES = ((0.0, 0.01), (0.01, 0.03), (0.03, 0.1), (0.1, math.inf))
@@ -88,10 +87,9 @@ def run(dt: float, lesp: float, overrides: dict, accelerations: bool, bursts: bo
     core = kw.pop("core_radius", 0.02)
     kin = case_kinematics("reference", replica)
     motion, period = kin.motion(), 2.0 * math.pi / kin.omega
-    cfg = SolverConfig(pivot=1 / 3, lesp_crit=lesp, dt=dt, n_nodes=n_nodes, n_fourier=n_nodes // 2,
-                       core_radius=core, scheme=Scheme(**kw),
-                       wake=WakeManagement() if impulse else WakeManagement(remove_beyond=10, merge_beyond=3,
-                                                                merge_tolerance=1e-4))
+    cfg = case_config("reference", dt, lesp_crit=lesp, scheme=kw, n_nodes=n_nodes, core_radius=core,
+                      wake=WakeManagement() if impulse else WakeManagement(remove_beyond=10, merge_beyond=3,
+                                                                           merge_tolerance=1e-4))
     solver = AeroSolver(cfg)
     solver.reset(motion(0.0))
     per = int(round(period / dt))

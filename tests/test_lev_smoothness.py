@@ -17,7 +17,7 @@ import pytest
 from ldvm_cosim import AeroSolver, SolverConfig
 from ldvm_cosim.aero.config import Scheme
 from ldvm_cosim.analysis import high_frequency_fraction
-from ldvm_cosim.validation.lev import case_kinematics
+from ldvm_cosim.validation.lev import case_kinematics, reference_loads
 
 DT = 0.015
 
@@ -27,15 +27,10 @@ def reference_kinematics():
     return case_kinematics("reference")
 
 
-def cycle_two(scheme: Scheme, n_nodes: int) -> dict:
-    """The loads of cycle 2 of the reference kinematics."""
-    kin = reference_kinematics()
-    motion, period = kin.motion(), 2 * math.pi / kin.omega
-    solver = AeroSolver(SolverConfig(pivot=1 / 3, lesp_crit=0.19, dt=DT, scheme=scheme, n_nodes=n_nodes,
-                                     n_fourier=n_nodes // 2))
-    solver.reset(motion(0.0))
+def cycle_two(scheme: dict, n_nodes: int) -> dict:
+    """The loads of cycle 2 of the reference kinematics (``scheme``: Scheme fields)."""
+    loads, period = reference_loads(DT, 0.19, scheme, n_nodes, cycles=2)
     per = int(round(period / DT))
-    loads = [solver.step(motion((k + 1) * DT), DT) for k in range(2 * per)][per:]
     assert sum(l.lev_shed for l in loads) > per // 4  # the case sheds LEVs
     return {name: high_frequency_fraction(np.array([getattr(l, name) for l in loads]), DT, period)
             for name in ("cl", "cd", "lesp")}
@@ -44,7 +39,7 @@ def cycle_two(scheme: Scheme, n_nodes: int) -> dict:
 @pytest.fixture(scope="module")
 def fractions():
     """The high-frequency fractions with the default scheme (70 nodes) and with Euler LEVs (140)."""
-    return cycle_two(Scheme(), 70), cycle_two(Scheme(lev_convection="euler"), 140)
+    return cycle_two({}, 70), cycle_two({"lev_convection": "euler"}, 140)
 
 
 def test_euler_lev_convection_with_140_nodes_gives_smooth_loads(fractions):
@@ -98,16 +93,11 @@ def test_the_step_scale_noise_at_small_dt_is_chord_resolution():
     from ldvm_cosim import WakeManagement
 
     dt = 0.005
-    kin = reference_kinematics()
-    motion, period = kin.motion(), 2 * math.pi / kin.omega
-    per = int(round(period / dt))
 
     def above_30(n_nodes):
-        cfg = SolverConfig(pivot=1 / 3, lesp_crit=0.19, dt=dt, n_nodes=n_nodes, n_fourier=n_nodes // 2,
-                           wake=WakeManagement(remove_beyond=10, merge_beyond=3, merge_tolerance=1e-4))
-        s = AeroSolver(cfg)
-        s.reset(motion(0.0))
-        cl = np.array([s.step(motion((k + 1) * dt), dt).cl for k in range(2 * per)][per:])
+        loads, period = reference_loads(dt, 0.19, n_nodes=n_nodes, cycles=2,
+                                        wake=WakeManagement(remove_beyond=10, merge_beyond=3, merge_tolerance=1e-4))
+        cl = np.array([x.cl for x in loads])
         return high_frequency_fraction(cl, dt, period, above=30.0), high_frequency_fraction(cl, dt, period)
 
     coarse, fine = above_30(70), above_30(140)

@@ -19,14 +19,14 @@ from ldvm_cosim.aero import substep as S
 from ldvm_cosim.aero.config import Scheme
 
 
-def _params(swept: bool):
-    solver = AeroSolver(SolverConfig(pivot=1 / 3, scheme=Scheme(plate_core_swept_tev=swept)))
+def _params(swept: bool, **scheme):
+    solver = AeroSolver(SolverConfig(pivot=1 / 3, scheme=Scheme(plate_core_swept_tev=swept, **scheme)))
     return S.Params(*solver._params)
 
 
-def _cores(swept: bool, s_upstream, alpha=math.radians(20.0)):
+def _cores(swept: bool, s_upstream, alpha=math.radians(20.0), **scheme):
     """Plate cores r_c of TEVs at s_upstream from the TE's line (negative: behind it), 0.001c off the chord."""
-    p = _params(swept)
+    p = _params(swept, **scheme)
     ca, sa = math.cos(alpha), math.sin(alpha)
     x_le, z_le, x_te, z_te = 0.0, 0.0, ca, -sa  # a unit chord at incidence alpha
     s = np.asarray(s_upstream, dtype=float)
@@ -50,6 +50,14 @@ def test_the_core_grows_continuously_from_the_te_line():
     s = np.linspace(-1e-4, 1e-4, 201)
     r = _cores(True, s)
     assert np.max(np.abs(np.diff(r))) < 1e-5
+
+
+def test_a_zero_largest_core_leaves_the_swept_back_tevs_on_their_distance_core():
+    """plate_core_tev_max = 0 is a valid scheme (every TEV core from the ratio, floored at plate_core_tev);
+    the knob then has no core to ramp to and changes nothing, rather than dividing by zero."""
+    s = np.array([-0.002, 0.002, 0.02])
+    swept = _cores(True, s, plate_core_tev_max=0.0)
+    assert swept == pytest.approx(_cores(False, s, plate_core_tev_max=0.0), rel=1e-15)
 
 
 def test_the_knob_must_be_a_bool():

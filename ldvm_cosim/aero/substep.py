@@ -171,7 +171,7 @@ def _plate_core4(p, x, z, kind, x_te, z_te, pow4, x_le, z_le):
             if kind[i] != _LEV:
                 s = -((x[i] - x_te) * cx + (z[i] - z_te) * cz) / length  # upstream of the TE's line
                 if s > 0.0:
-                    r = r_max * min(1.0, s / r_max)
+                    r = s if s < r_max else r_max  # r_max min(1, s / r_max), defined at r_max = 0
                     c4[i] = max(c4[i], (r * r) * (r * r))
     for i in range(n):
         if kind[i] == _LEV:

@@ -33,7 +33,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["PERTURBATION", "CASES", "MAX_AOA", "LOADS", "Ensemble", "case_label", "case_kinematics", "ensemble", "smoothness", "observed_order"]
+__all__ = ["PERTURBATION", "CASES", "MAX_AOA", "LOADS", "Ensemble", "case_label", "case_config", "case_kinematics",
+           "reference_loads", "ensemble", "smoothness", "observed_order"]
 
 #: The pitch-amplitude step between replicas [rad].
 PERTURBATION = 1e-9
@@ -57,20 +58,30 @@ def case_label(case: str) -> str:
     return f"h0/c = {h0}, {angle} = {amp}°, ψ = {psi:g}°, St = {st}"
 
 
-#: ``lesp_crit`` of :func:`_config` when the case's own is meant (None means no LEVs).
+#: ``lesp_crit`` of :func:`case_config` when the case's own is meant (None means no LEVs).
 CASE_LESP = "case"
 
+#: ``wake`` of :func:`case_config` when the case's own is meant: managed (removed beyond 10 c, merged
+#: beyond 3 c to a tolerance of 1e-3) or, for the cases whose entry says so, every vortex kept.
+CASE_WAKE = "case"
 
-def _config(case: str, dt: float, lesp_crit=CASE_LESP, scheme: dict | None = None, n_nodes: int = 70,
-            core_radius: float | None = None):
-    """The SolverConfig of ``case`` with the given overrides (``lesp_crit=None``: no LEVs)."""
+
+def case_config(case: str, dt: float, lesp_crit=CASE_LESP, scheme: dict | None = None, n_nodes: int = 70,
+                core_radius: float | None = None, wake=CASE_WAKE):
+    """The SolverConfig of :data:`CASES` ``case`` at time step ``dt`` [c/U], pivot c/3, with
+    ``n_nodes`` nodes and half as many Fourier terms.
+
+    Overrides: ``lesp_crit`` (None: no LEVs), ``scheme`` (Scheme fields), ``core_radius`` [c]
+    (None: the SolverConfig default), ``wake`` (a WakeManagement; None or the SolverConfig default
+    keeps every vortex)."""
     from ..aero.config import Scheme, SolverConfig, WakeManagement
 
     _, _, _, _, lc, managed = CASES[case]
     extra = {}
     if core_radius is not None:
         extra["core_radius"] = core_radius
-    wake = WakeManagement(remove_beyond=10.0, merge_beyond=3.0, merge_tolerance=1e-3) if managed else None
+    if wake == CASE_WAKE:
+        wake = WakeManagement(remove_beyond=10.0, merge_beyond=3.0, merge_tolerance=1e-3) if managed else None
     return SolverConfig(pivot=1 / 3, lesp_crit=lc if lesp_crit == CASE_LESP else lesp_crit, dt=dt,
                         scheme=Scheme(**(scheme or {})), n_nodes=n_nodes, n_fourier=n_nodes // 2,
                         **({"wake": wake} if wake is not None else {}), **extra)
@@ -97,7 +108,7 @@ def _one_run(job) -> tuple[float, float, float]:
     case, dt, replica, cycles, first, overrides = job
     kin = case_kinematics(case, replica)
     period = 2 * math.pi / kin.omega
-    hist = simulate(_config(case, dt, **overrides), kin.motion(), duration=cycles * period)
+    hist = simulate(case_config(case, dt, **overrides), kin.motion(), duration=cycles * period)
     a = cycle_analysis(hist, period, cycles=(first, cycles))
     return a.ct, a.cp, a.eta
 
@@ -160,20 +171,38 @@ def ensemble(specs, replicas: int = 4, cycles: int = 7, first: int = 2, workers:
     return [Ensemble(c, dt, o, results[i * replicas:(i + 1) * replicas]) for i, (c, dt, o) in enumerate(specs)]
 
 
+def reference_loads(dt: float, lesp_crit=0.19, scheme: dict | None = None, n_nodes: int = 70, cycles: int = 4,
+                    replica: int = 0, wake=CASE_WAKE):
+    """The loads of cycles 2…``cycles`` of the reference kinematics, step by step, and the period.
+
+    One run of :func:`case_config` ("reference", ``dt``, …) through ``AeroSolver.step`` at the
+    motion's state at t = (k + 1) ``dt``; ``replica`` raises the pitch amplitude by ``replica`` ×
+    :data:`PERTURBATION`; ``wake`` as in :func:`case_config` (the reference case keeps every vortex).
+
+    Returns
+    -------
+    (list of Loads, float)
+        The loads after the first cycle (its last step left out), and the period [c/U].
+    """
+    from ..aero.solver import AeroSolver
+
+    kin = case_kinematics("reference", replica)
+    motion, period = kin.motion(), 2 * math.pi / kin.omega
+    solver = AeroSolver(case_config("reference", dt, lesp_crit=lesp_crit, scheme=scheme, n_nodes=n_nodes, wake=wake))
+    solver.reset(motion(0.0))
+    per = int(round(period / dt))
+    return [solver.step(motion((k + 1) * dt), dt) for k in range(cycles * per)][per:], period
+
+
 def _smoothness_job(job) -> dict:
     import numba
 
-    from ..aero.solver import AeroSolver
     from ..analysis import high_frequency_fraction, period_two_bursts
 
     numba.set_num_threads(1)
-    dt, lesp_crit, scheme, n_nodes, cycles = job
-    kin = case_kinematics("reference")
-    motion, period = kin.motion(), 2 * math.pi / kin.omega
-    solver = AeroSolver(_config("reference", dt, lesp_crit=lesp_crit, scheme=scheme, n_nodes=n_nodes))
-    solver.reset(motion(0.0))
+    dt, lesp_crit, scheme, n_nodes, cycles, replica, wake = job
+    loads, period = reference_loads(dt, lesp_crit, scheme, n_nodes, cycles, replica, wake)
     per = int(round(period / dt))
-    loads = [solver.step(motion((k + 1) * dt), dt) for k in range(cycles * per)][per:]
     out = {name: high_frequency_fraction([getattr(x, name) for x in loads], dt, period) for name in LOADS}
     out["cl_trace"] = np.array([x.cl for x in loads])
     out["bursts"] = period_two_bursts(out["cl_trace"])
@@ -182,16 +211,20 @@ def _smoothness_job(job) -> dict:
     return out
 
 
-def smoothness(variants, cycles: int = 4, workers: int = 2) -> list[dict]:
+def smoothness(variants, cycles: int = 4, workers: int = 2, wake=CASE_WAKE) -> list[dict]:
     """The high-frequency fractions of Cl, Cd, Cm and LESP over cycles 2…``cycles``, reference kinematics.
 
     Parameters
     ----------
-    variants : sequence of (dt, lesp_crit, scheme fields, n_nodes)
+    variants : sequence of (dt, lesp_crit, scheme fields, n_nodes[, replica])
+        ``replica`` (default 0) raises the pitch amplitude by ``replica`` × :data:`PERTURBATION`.
     cycles : int
         Cycles run (the first is left out).
     workers : int
         Processes.
+    wake : WakeManagement, optional
+        The far wake's management in every variant, as in :func:`case_config` (by default every
+        vortex is kept, as in the reference case).
 
     Returns
     -------
@@ -200,7 +233,8 @@ def smoothness(variants, cycles: int = 4, workers: int = 2) -> list[dict]:
         periods) for plotting, ``bursts`` (:func:`ldvm_cosim.analysis.period_two_bursts` of Cl) and
         ``max_d2_cl``, the largest |Δ²Cl|.
     """
-    jobs = [(float(dt), lc, dict(s), int(n), cycles) for dt, lc, s, n in variants]
+    jobs = [(float(v[0]), v[1], dict(v[2]), int(v[3]), cycles, int(v[4]) if len(v) > 4 else 0, wake)
+            for v in variants]
     with ProcessPoolExecutor(max(1, workers)) as pool:
         return list(pool.map(_smoothness_job, jobs))
 

@@ -752,7 +752,7 @@ def lev_regularisation_section(out: Path, log, dt: float = 0.015, replicas: int 
         "amalgamation nor spreading cores is made the default: in the St 0.45 case of docs/formulation.md §12 "
         "both converge worse with dt than the default does, and amalgamation makes the loads noisier "
         "(previous sections). The swept-back TEVs' core leaves the means as they are; it matters below dt "
-        "0.0025, where it takes out the spikes of single runs down to dt 0.00175 (docs/formulation.md §12).",
+        "0.0025, where it makes the spikes of single runs rarer and smaller at dt 0.00175 (docs/formulation.md §12).",
         "",
     ])
 
