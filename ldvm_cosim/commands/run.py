@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import math
 import sys
+import textwrap
 import time
 from pathlib import Path
 
@@ -110,8 +111,11 @@ def execute(case: Case, progress: bool = True, live: bool = False) -> dict:
     dict
         ``case``, ``solver`` (its settings), ``steps``, ``t_end``, ``wall_time_s``, ``steps_per_s``,
         ``n_tev``, ``n_lev``, ``loads`` (mean, min, max of cl, cd, cm, ch, lesp), ``output``,
-        ``recording``, and for a periodic motion ``propulsion`` and ``period``.
+        ``recording``, ``advice`` (the rules of :mod:`ldvm_cosim.advice` that the settings meet, as
+        ``{"setting", "message"}`` dicts; empty when no LEV was shed), and for a periodic motion
+        ``propulsion`` and ``period``.
     """
+    from ..advice import lev_advice
     from ..analysis import cycle_analysis
     from ..simulate import simulate
     from ..aero.solver import AeroSolver
@@ -164,6 +168,7 @@ def execute(case: Case, progress: bool = True, live: bool = False) -> dict:
                          "max": float(np.max(hist[name]))} for name in ("cl", "cd", "cm", "ch", "lesp")},
         "output": str(case.output) if case.output else None,
         "recording": str(case.record_path) if case.record_path else None,
+        "advice": [a.as_dict() for a in lev_advice(cfg, bool(np.any(hist["lev_shed"])))],
     }
     if case.structure is not None:
         st = case.structure
@@ -200,7 +205,8 @@ def print_summary(s: dict, file=None) -> None:
     """Print the summary of :func:`execute`.
 
     The loads and, for a periodic motion, the cycle means with their standard errors over the cycles
-    (:func:`ldvm_cosim.analysis.cycle_analysis`).
+    (:func:`ldvm_cosim.analysis.cycle_analysis`); for a run that shed LEVs, the advice on its settings
+    (:mod:`ldvm_cosim.advice`).
 
     Parameters
     ----------
@@ -237,6 +243,10 @@ def print_summary(s: dict, file=None) -> None:
             w(f"  (no standard error: it needs at least 4 averaged cycles, cycles {c0}-{c1} are "
               f"{c1 - c0 + 1}; run more cycles)\n")
         w(f"  change over the last cycle: CT {100 * ch['ct']:.2f} %, CP {100 * ch['cp']:.2f} %\n")
+    if s.get("advice"):
+        w("  advice for LEV runs (docs/formulation.md section 12):\n")
+        for a in s["advice"]:
+            w(textwrap.fill(a["message"], width=100, initial_indent="    - ", subsequent_indent="      ") + "\n")
     if s.get("output"):
         w(f"  time histories: {s['output']}\n")
     if s.get("recording"):

@@ -79,12 +79,47 @@ def _main(args) -> int:
     report = run_sweep(spec, out, workers=args.workers, scheduler=args.scheduler,
                        progress=not args.no_progress, limit=args.limit)
     print(report.summary())
+    for line in _advice_lines(report.table):
+        print(line)
     if report.failed:
         bad = report.table.where(status="error")
         for key, err in list(zip(bad["key"], bad["error"]))[:5]:
             print(f"  failed {key}: {err}", file=sys.stderr)
         return 1
     return 0
+
+
+def _advice_lines(table) -> list[str]:
+    """The advice of :mod:`ldvm_cosim.advice` for the table's points that shed LEVs, one line per rule.
+
+    Each rule with how many of those points it applies to and its message for the first of them; the
+    rule to run replicas is left out when the points have them. No lines when no point shed an LEV.
+    """
+    import json
+    import textwrap
+
+    from ..advice import lev_advice
+    from ..sweep.build import build_case
+
+    found: dict[str, list] = {}
+    shed = 0
+    for row in table.rows():
+        lev_steps = row.get("lev_steps")
+        if row.get("status") != "ok" or not lev_steps or lev_steps != lev_steps:  # NaN: no such column
+            continue
+        shed += 1
+        parsed, options = build_case(json.loads(row["case"]))
+        for a in lev_advice(parsed.config, True):
+            if a.setting == "replicas" and options["replicas"]:
+                continue
+            found.setdefault(a.setting, [0, a.message])[0] += 1
+    if not found:
+        return []
+    lines = [f"advice for the {shed} points that shed LEVs (docs/formulation.md section 12):"]
+    for count, message in found.values():
+        lines.append(textwrap.fill(f"[{count} of {shed}] {message}", width=100, initial_indent="  - ",
+                                   subsequent_indent="    "))
+    return lines
 
 
 def _recheck(out: Path, args) -> int:
