@@ -31,7 +31,9 @@ SCHEMES = (("default (AB2), 70 nodes", {}),
            ("LEVs amalgamated, tolerance 1e-4", {"scheme": {"lev_merge_tolerance": 1e-4}}),
            ("LEVs amalgamated, tolerance 1e-3", {"scheme": {"lev_merge_tolerance": 1e-3}}),
            ("no flux through the wall near it", {"scheme": {"near_wall": "no_flux"}}),
-           ("swept-back TEVs with the full plate core", {"scheme": {"plate_core_swept_tev": True}}))
+           ("swept-back TEVs with the full plate core", {"scheme": {"plate_core_swept_tev": True}}),
+           ("wake core 0.03c", {"core_radius": 0.03}),
+           ("wake core 0.04c", {"core_radius": 0.04}))
 
 
 def main() -> None:

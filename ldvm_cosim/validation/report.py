@@ -501,6 +501,8 @@ LEV_SMOOTH_SCHEMES = (("default (AB2 for all vortices), 70 nodes", {}, 70),
 #: The regularisation variants at dt 0.015: (label, config overrides).
 LEV_REGULARISATIONS = (
     ("default: wake core 0.02c, LEV plate core 0.02c", {}),
+    ("wake core 0.03c", {"core_radius": 0.03}),
+    ("wake core 0.04c", {"core_radius": 0.04}),
     ("wake core 0.05c", {"core_radius": 0.05}),
     ("wake core 0.1c", {"core_radius": 0.1}),
     ("LEV plate core 0.05c", {"scheme": {"plate_core_lev": 0.05}}),
@@ -764,7 +766,11 @@ def lev_regularisation_section(out: Path, log, dt: float = 0.015, replicas: int 
         "",
         "A larger wake core smooths the sheet's roll-up, and the means move with it: the core is part of the "
         "model (it stands for the viscous core of the shed vorticity), not a numerical knob that a converged "
-        "answer is independent of. The default stays at 0.02c, the value of the published LDVM. Neither "
+        "answer is independent of; already 0.03c moves CT and CP by about +12 %. In the St 0.45 case of "
+        "docs/formulation.md §12 a core of 0.03c halves the replica spread of 6-cycle means (1.0 % against "
+        "1.8 % in CT, 8 replicas at dt 0.0075) and moves CP by +10 %, while 0.04c doubles the spread: a "
+        "smaller spread bought with a different answer, which no data here can choose over the default. "
+        "The default stays at 0.02c, the value of the published LDVM. Neither "
         "amalgamation nor spreading cores is made the default: in the St 0.45 case of docs/formulation.md §12 "
         "both converge worse with dt than the default does, and amalgamation makes the loads noisier "
         "(previous sections). The swept-back TEVs' core leaves the means as they are; it matters below dt "
