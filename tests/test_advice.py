@@ -125,3 +125,27 @@ def test_sweep_counts_the_advice_over_the_points_that_shed(tmp_path, capsys, rep
     assert rules[0].startswith("  - [2 of 2] dt = 0.1389 c/U")  # 40 steps per cycle of 5.56 c/U
     assert any(r.startswith("  - [1 of 2] a flap with LEVs") for r in rules)
     assert any("one run is one sample" in r for r in rules) == (not replicas)
+
+
+@pytest.mark.parametrize("shedding", [True, False])
+def test_the_fmu_logs_the_advice_at_terminate_when_its_wake_holds_levs(shedding):
+    from ldvm_cosim.fmu.aero.adapter import AeroAdapter
+    from ldvm_cosim.fmu.aero.variables import vr_of
+
+    messages = []
+    fmu = AeroAdapter(lambda status, text: messages.append(text))
+    fmu.set("Boolean", [vr_of("lev_shedding")], [shedding])
+    fmu.set("Real", [vr_of("lesp_crit"), vr_of("hinge")], [0.11, 0.75])
+    fmu.set("Integer", [vr_of("n_nodes"), vr_of("n_fourier")], [24, 12])
+    fmu.set("Real", [vr_of("alpha")], [0.3])                       # an impulsive start at 17°
+    assert fmu.exit_initialisation()
+    for k in range(10):
+        assert fmu.do_step(0.015 * k, 0.015)
+    assert (fmu.solver.wake.n_lev > 0) == shedding
+    fmu.terminate()
+    advice = [m for m in messages if m.startswith("advice for LEV runs")]
+    if shedding:
+        assert [m.split(")")[0] for m in advice] == ["advice for LEV runs (dt", "advice for LEV runs (hinge",
+                                                     "advice for LEV runs (replicas"]
+    else:
+        assert advice == []

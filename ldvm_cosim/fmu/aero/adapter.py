@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import operator
 
+from ...advice import lev_advice
 from ...aero.state import BodyState
 from ..adapter_base import DISCARD, ERROR, OK, STEPPING, TERMINATED, WARNING, AdapterBase
 from ..adapter_base import describe as _describe
@@ -254,7 +255,14 @@ class AeroAdapter(AdapterBase):
         return False
 
     def terminate(self) -> None:
-        """End the simulation: close the recording; no step is accepted after it."""
+        """End the simulation: close the recording; no step is accepted after it.
+
+        When the wake holds LEVs, the advice on the run's settings (:mod:`ldvm_cosim.advice`) goes to
+        the log first, one OK message per rule, as ``ldvm-cosim run`` prints it under its summary.
+        """
+        if self.solver is not None and self.solver.wake.n_lev:
+            for a in lev_advice(self.solver.config, True):
+                self._info(f"advice for LEV runs ({a.setting}): {a.message}")
         self._close_recorder()
         self._stepper = None
         self.phase = TERMINATED
