@@ -4,7 +4,8 @@ import math
 
 import pytest
 
-from ldvm_cosim.studies.amplitude_scaling import linear_point, run_motion, scaled_motion, with_profile_drag
+from ldvm_cosim.studies.amplitude_scaling import (linear_point, reading_error_difference, run_motion, scaled_motion,
+                                                  with_profile_drag)
 from ldvm_cosim.studies.reference import CASES
 
 CASE4 = CASES[3]  # h0/c = 0.75, α0 = 15°, ψ = 75°
@@ -58,3 +59,19 @@ def test_a_profile_drag_shifts_only_the_thrust_and_reruns_the_summary():
     assert e["CT"][0][2] == 0.06  # the input is left as it was
     with pytest.raises(ValueError, match="cd0"):
         with_profile_drag(e, -0.01)
+
+
+def test_the_reading_error_makes_an_error_difference_uncertain_and_is_reproducible():
+    nan = math.nan
+    # inside the model's range the LDVM is 5 % high at both points, the model 5 % low and 15 % high
+    e = {"CT": [(0.08, 0.05, 0.09, 0.0, nan), (0.2, 0.2, 0.21, 0.0, 0.19), (0.3, 0.4, 0.42, 0.0, 0.46)]}
+    exact = reading_error_difference(e, 0.0)
+    assert exact["difference"] == pytest.approx(0.05 - 0.10, abs=1e-12) and exact["sd"] == 0.0
+    assert exact["points"] == 2 and exact["p_no_worse"] == 1.0
+    noisy = reading_error_difference(e, 0.01, samples=4000, seed=3)
+    assert noisy == reading_error_difference(e, 0.01, samples=4000, seed=3)
+    assert 0.005 < noisy["sd"] < 0.1 and 0.0 < noisy["p_no_worse"] < 1.0
+    assert reading_error_difference(e, 0.02, samples=4000, seed=3)["sd"] > noisy["sd"]
+    for bad in (-0.01, math.inf, nan):
+        with pytest.raises(ValueError, match="reading error"):
+            reading_error_difference(e, bad)

@@ -37,7 +37,7 @@ from ..motion import Harmonic, anderson
 from .reference import CASES, AndersonCase, ReferenceData, load_reference
 
 __all__ = ["ScaledRun", "scaled_motion", "run_motion", "linear_point", "scaling_rows",
-           "experiment_errors", "table_errors", "with_profile_drag", "scaling_figure", "quasi_steady_a0", "theta_scan", "PIVOT"]
+           "experiment_errors", "table_errors", "with_profile_drag", "reading_error_difference", "scaling_figure", "quasi_steady_a0", "theta_scan", "PIVOT"]
 
 PIVOT = 1.0 / 3.0
 
@@ -439,6 +439,61 @@ def with_profile_drag(errors: dict, cd0: float) -> dict:
     return out
 
 
+def reading_error_difference(errors: dict, sigma: float, quantity: str = "CT", samples: int = 20000,
+                             seed: int = 0) -> dict:
+    """How sure "the LDVM is no worse than the paper's model" is, given the digitisation's reading error.
+
+    Both the experiment's points and the paper's inviscid-model points were read off the paper's
+    figures (``ldvm_cosim/data/README.md``: about ±0.01–0.02 in each value), so the two mean
+    |relative errors| that the comparison sets side by side are themselves uncertain, and in a
+    correlated way (both divide by the same experiment values). Each sample adds independent normal
+    errors of standard deviation ``sigma`` to every experiment value and every model value of the
+    points inside the model's St range, and recomputes the LDVM's error minus the model's. The LDVM's
+    own values are computed, not read, and carry no reading error; the St of each point is taken as
+    read (its error is not modelled).
+
+    Parameters
+    ----------
+    errors : dict
+        As returned by :func:`experiment_errors` or :func:`table_errors` (or :func:`with_profile_drag`).
+    sigma : float
+        Standard deviation of the reading error, in the quantity's units (≥ 0).
+    quantity : str, optional
+        ``"CT"`` or ``"CP"``.
+    samples : int, optional
+        Monte Carlo samples.
+    seed : int, optional
+        Seed of the generator (numpy's default), so that a table is reproducible.
+
+    Returns
+    -------
+    dict
+        ``difference`` (the LDVM's error minus the model's, as read), ``mean`` and ``sd`` of that
+        difference over the samples, ``p_no_worse`` (the fraction of samples where the LDVM's error is
+        at most the model's) and ``points``.
+
+    Raises
+    ------
+    ValueError
+        For a negative or non-finite ``sigma``, or fewer than 1 sample.
+    """
+    if not (sigma >= 0.0 and math.isfinite(sigma)):
+        raise ValueError(f"sigma = {sigma!r}: the reading error must be a finite number >= 0")
+    if samples < 1:
+        raise ValueError(f"samples = {samples!r}: must be >= 1")
+    inside = [p for p in errors[quantity] if not math.isnan(p[4])]
+    exp = np.array([p[1] for p in inside])
+    ldvm = np.array([p[2] for p in inside])
+    model = np.array([p[4] for p in inside])
+    rng = np.random.default_rng(seed)
+    e = exp + sigma * rng.standard_normal((samples, exp.size))
+    m = model + sigma * rng.standard_normal((samples, exp.size))
+    d = np.mean(np.abs(ldvm / e - 1.0), axis=1) - np.mean(np.abs(m / e - 1.0), axis=1)
+    return {"difference": float(np.mean(np.abs(ldvm / exp - 1.0)) - np.mean(np.abs(model / exp - 1.0))),
+            "mean": float(np.mean(d)), "sd": float(np.std(d)), "p_no_worse": float(np.mean(d <= 0.0)),
+            "points": len(inside)}
+
+
 def scaling_figure(rows_by_st: dict, path):
     """CT/s² and CP/s² (and the thrust split) against s, with linear theory's constant.
 
@@ -511,7 +566,13 @@ def main(argv=None) -> None:
     p.add_argument("--table", help="mean |rel. error| from a sweep results table at the experiment's St (--lesp values)")
     p.add_argument("--profile-drag", type=float, nargs="+", default=[], metavar="CD0",
                    help="--errors and --table also with a constant profile drag CD0 subtracted from CT")
+    p.add_argument("--reading-error", type=float, nargs="+", default=[], metavar="SIGMA",
+                   help="with --table: how sure the LDVM-minus-model error difference is, for reading errors "
+                        "of standard deviation SIGMA in the digitised points")
     a = p.parse_args(argv)
+    for sigma in a.reading_error:
+        if not (sigma >= 0.0 and math.isfinite(sigma)):
+            p.error(f"--reading-error: sigma = {sigma!r}: must be a finite number >= 0")
     for cd0 in a.profile_drag:  # refused before any run, not after minutes of them
         try:
             _check_drag(cd0)
@@ -576,6 +637,23 @@ def main(argv=None) -> None:
                 _print_errors(case, lc, "LDVM (replica means)", e)
                 for cd0 in a.profile_drag:
                     _print_errors(case, lc, f"LDVM (replica means), CT − {cd0:g}", with_profile_drag(e, cd0))
+        if a.reading_error:
+            print("\nThe LDVM's error minus the paper's model's (St ≥ 0.1), as read and under reading errors of "
+                  "standard deviation σ in the digitised experiment and model points (20 000 samples):")
+            print("| case | LESP_crit | CD0 | quantity | difference as read [points of %] | σ | mean ± SD over "
+                  "the samples | P(LDVM no worse) |")
+            print("|---|---|---|---|---|---|---|---|")
+            for lc in a.lesp:
+                for case in CASES[1:]:
+                    e0 = table_errors(table, case, None if lc == "none" else float(lc))
+                    for cd0 in (0.0, *a.profile_drag):
+                        e = with_profile_drag(e0, cd0) if cd0 else e0
+                        for q in ("CT", "CP") if cd0 == 0.0 else ("CT",):  # the drag leaves CP as it is
+                            for sigma in a.reading_error:
+                                r = reading_error_difference(e, sigma, q)
+                                print(f"| {case.h0:g}, {case.alpha0_deg:g}°, {case.psi_deg:g}° | {lc} | {cd0:g} | {q} "
+                                      f"| {100 * r['difference']:+.1f} | {sigma:g} | {100 * r['mean']:+.1f} ± "
+                                      f"{100 * r['sd']:.1f} | {r['p_no_worse']:.2f} |", flush=True)
 
 
 ERROR_HEADER = ("\n| case | LESP_crit | model | CT err, all St ≤ 0.45 | CP err, all | CT err, St ≥ 0.1 | CP err, St ≥ 0.1 "
