@@ -49,14 +49,13 @@ def test_euler_levs_and_a_flap_are_named():
     assert "hinge" not in settings(SolverConfig(lesp_crit=0.11, hinge=None))
 
 
-CASE = """
+# the reference kinematics on a coarse chord (24 nodes): LEVs within a few steps, runs of a second
+COARSE = """
 [solver]
 pivot = 0.3333333333333333
-lesp_crit = {lesp}
 n_nodes = 24
 n_fourier = 12
-dt = 0.05
-
+{solver}
 [motion]
 kind = "anderson"
 h0 = 0.75
@@ -66,7 +65,9 @@ strouhal = 0.27
 
 [run]
 cycles = 2
+{run}
 """
+CASE = COARSE.format(solver="lesp_crit = {lesp}\ndt = 0.05\n", run="")
 
 
 @pytest.mark.parametrize("lesp, shed", [(0.11, True), (5.0, False)])
@@ -85,24 +86,7 @@ def test_run_prints_the_advice_only_when_levs_were_shed(tmp_path, capsys, lesp, 
         assert max(len(line) for line in text.splitlines() if line.startswith("    ")) <= 100
 
 
-SWEEP = """
-[solver]
-pivot = 0.3333333333333333
-n_nodes = 24
-n_fourier = 12
-
-[motion]
-kind = "anderson"
-h0 = 0.75
-alpha0_deg = 15.0
-psi_deg = 90.0
-strouhal = 0.27
-
-[run]
-cycles = 2
-steps_per_cycle = 40
-{replicas}
-
+SWEEP = COARSE.format(solver="", run="steps_per_cycle = 40\n{replicas}") + """
 [sweep]
 solver.lesp_crit = ["none", 0.11]
 solver.hinge = ["none", 0.7]
