@@ -1,6 +1,7 @@
-"""The heavy LEV-shedding case converges with the time step as an ensemble, and in the St 0.45 case
-one run's stated standard error matches the replicas' spread (validation suite: pytest -m
-validation): replicas 1e-9 rad apart, compared as ensembles, never one run against another."""
+"""The heavy LEV-shedding case converges with the time step as an ensemble; in the St 0.45 case
+one run's stated standard error matches the replicas' spread; and the time-step rule of
+ldvm_cosim.advice holds in both (validation suite: pytest -m validation). Replicas 1e-9 rad apart,
+compared as ensembles, never one run against another."""
 
 import math
 
@@ -30,3 +31,19 @@ def test_one_runs_stated_stderr_matches_the_replica_spread_in_the_st045_case():
     ratio = e.std / e.run_stderr
     assert np.all(np.isfinite(e.stated))
     assert np.all((ratio[:2] > 0.6) & (ratio[:2] < 1.0 / 0.6)), (ratio, e.spread, e.run_stderr)
+
+
+@pytest.mark.validation
+def test_the_time_step_rule_that_the_advice_gives_holds_in_both_lev_cases():
+    # ldvm_cosim.advice tells LEV runs to take dt <= LEV_DT_FOR_MEANS where 2 % matters: at that
+    # step the ensemble means of both measured cases must be within 2 % (or 2 standard errors) of
+    # the means at dt 0.005.
+    from ldvm_cosim.advice import LEV_DT_FOR_MEANS
+
+    for case, cycles, first in (("heavy", 7, 2), ("st045", 8, 3)):
+        at_rule, finer = ensemble([(case, LEV_DT_FOR_MEANS, {}), (case, 0.005, {})], replicas=4, cycles=cycles,
+                                  first=first)
+        for j in (0, 1):  # CT, CP
+            diff = abs(at_rule.mean[j] - finer.mean[j])
+            se = math.hypot(at_rule.stderr[j], finer.stderr[j])
+            assert diff <= 0.02 * abs(finer.mean[j]) or diff <= 2 * se, (case, j, at_rule.mean, finer.mean, se)
