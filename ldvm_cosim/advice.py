@@ -104,7 +104,7 @@ def lev_advice(config: SolverConfig, shed_levs: bool) -> list[Advice]:
             "Euler convection of the LEVs: smooth loads, but the means have not converged in dt (CT 8.5 % "
             "higher at dt 0.005 than at 0.015, 5.8 % above the default's at 0.00125); use AB2, the default, "
             "for means")))
-    if config.hinge is not None and config.hinge < 1.0:
+    if config.has_flap:
         out.append(Advice("hinge", (
             "a flap with LEVs: Ch is the noisiest load (4–12 % of its variance above 10× the motion "
             "frequency, from LEVs passing over the flap); quote Ch and the hinge power as cycle means with "

@@ -411,6 +411,12 @@ def _check_drag(cd0: float) -> None:
         raise ValueError(f"cd0 = {cd0!r}: the profile drag coefficient must be a finite number >= 0")
 
 
+def _check_reading_error(sigma: float) -> None:
+    """Refuse a reading error that is not a finite number ≥ 0 (ValueError naming it)."""
+    if not (sigma >= 0.0 and math.isfinite(sigma)):
+        raise ValueError(f"sigma = {sigma!r}: the reading error must be a finite number >= 0")
+
+
 def with_profile_drag(errors: dict, cd0: float) -> dict:
     """The errors of :func:`experiment_errors` or :func:`table_errors` with a profile drag subtracted.
 
@@ -477,8 +483,7 @@ def reading_error_difference(errors: dict, sigma: float, quantity: str = "CT", s
     ValueError
         For a negative or non-finite ``sigma``, or fewer than 1 sample.
     """
-    if not (sigma >= 0.0 and math.isfinite(sigma)):
-        raise ValueError(f"sigma = {sigma!r}: the reading error must be a finite number >= 0")
+    _check_reading_error(sigma)
     if samples < 1:
         raise ValueError(f"samples = {samples!r}: must be >= 1")
     inside = [p for p in errors[quantity] if not math.isnan(p[4])]
@@ -570,14 +575,16 @@ def main(argv=None) -> None:
                    help="with --table: how sure the LDVM-minus-model error difference is, for reading errors "
                         "of standard deviation SIGMA in the digitised points")
     a = p.parse_args(argv)
-    for sigma in a.reading_error:
-        if not (sigma >= 0.0 and math.isfinite(sigma)):
-            p.error(f"--reading-error: sigma = {sigma!r}: must be a finite number >= 0")
     for cd0 in a.profile_drag:  # refused before any run, not after minutes of them
         try:
             _check_drag(cd0)
         except ValueError as e:
             p.error(f"--profile-drag: {e}")
+    for sigma in a.reading_error:
+        try:
+            _check_reading_error(sigma)
+        except ValueError as e:
+            p.error(f"--reading-error: {e}")
     if a.scaling:
         case = CASES[3]
         by_st = {}
@@ -631,9 +638,10 @@ def main(argv=None) -> None:
 
         table = read_results(a.table)
         print(ERROR_HEADER)
+        errors = {}  # (LESP_crit, case) -> table_errors, for the reading-error table too
         for lc in a.lesp:
             for case in CASES[1:]:
-                e = table_errors(table, case, None if lc == "none" else float(lc))
+                e = errors[lc, case.name] = table_errors(table, case, None if lc == "none" else float(lc))
                 _print_errors(case, lc, "LDVM (replica means)", e)
                 for cd0 in a.profile_drag:
                     _print_errors(case, lc, f"LDVM (replica means), CT − {cd0:g}", with_profile_drag(e, cd0))
@@ -645,7 +653,7 @@ def main(argv=None) -> None:
             print("|---|---|---|---|---|---|---|---|")
             for lc in a.lesp:
                 for case in CASES[1:]:
-                    e0 = table_errors(table, case, None if lc == "none" else float(lc))
+                    e0 = errors[lc, case.name]
                     for cd0 in (0.0, *a.profile_drag):
                         e = with_profile_drag(e0, cd0) if cd0 else e0
                         for q in ("CT", "CP") if cd0 == 0.0 else ("CT",):  # the drag leaves CP as it is
